@@ -1,0 +1,1 @@
+"""The knowledge language: spans, reader, syntax records, builder and printer."""

@@ -1,0 +1,229 @@
+"""The reader: text to s-expressions with a source span on every atom and list.
+
+A regular-expression tokenizer runs over the whole text; an explicit stack
+(not recursion) builds the lists, so nesting depth is bounded by a documented
+limit and never by Python's stack. Limits (see `ReaderLimits`): 10 MB of text,
+1,000 levels of nesting, number literals of at most 64 characters. Numbers
+must be finite.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from pugu.errors import PugResourceError, PugScenarioError, PugSyntaxError
+from pugu.lang.sexpr import AtomKind, Comment, SAtom, SExpr, SFile, SList
+from pugu.lang.span import Source, Span
+
+
+@dataclass(frozen=True, slots=True)
+class ReaderLimits:
+    """Bounds checked before any deep work on a text."""
+
+    max_bytes: int = 10_000_000
+    max_depth: int = 1_000
+    max_number_length: int = 64
+
+
+_TOKEN = re.compile(
+    r"""(?P<ws>[ \t\r\f\v]+)|(?P<nl>\n)|(?P<comment>;[^\n]*)|(?P<open>\()|(?P<close>\))
+    |(?P<string>"[^"\n]*")|(?P<badstring>"[^"\n]*)|(?P<atom>[^\s();"]+)""",
+    re.VERBOSE,
+)
+_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
+_LOOKS_NUMERIC = re.compile(r"[+-]?\.?\d")
+_NAME = re.compile(r"[A-Za-z_*+\-/<>=!%&][A-Za-z0-9_*+\-/<>=!%&.]*")
+_SIGILS = {
+    "?": AtomKind.VARIABLE,
+    "^": AtomKind.ATTRIBUTE,
+    ":": AtomKind.FIELD,
+    "$": AtomKind.SPECIAL,
+}
+
+
+@dataclass
+class _Frame:
+    """A list being read: its opening span, items so far, pending comments."""
+
+    open_span: Span
+    items: list[SExpr] = field(default_factory=list)
+    pending: list[Comment] = field(default_factory=list)
+
+
+def read_file(path: Path | str, limits: ReaderLimits | None = None) -> SFile:
+    """Read the file at `path`, checking its size before reading its text."""
+    limits = limits or ReaderLimits()
+    file = Path(path)
+    try:
+        size = file.stat().st_size
+    except OSError as exc:
+        raise PugScenarioError(f"cannot read {file}: {exc.strerror}") from None
+    if size > limits.max_bytes:
+        span = Span(Source(str(file), ""), 1, 1, 1, 2)
+        raise PugResourceError(
+            f"file is {size} bytes, over the limit of {limits.max_bytes} bytes "
+            "(setting max-file-bytes)",
+            span,
+        )
+    try:
+        text = file.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise PugScenarioError(f"cannot read {file} as UTF-8 text: {exc}") from None
+    return read(Source(str(file), text), limits)
+
+
+def read_text(text: str, name: str = "<string>") -> SFile:
+    """Read `text`, naming it `name` in messages."""
+    return read(Source(name, text))
+
+
+def read(source: Source, limits: ReaderLimits | None = None) -> SFile:
+    """Read every top-level form of `source`."""
+    limits = limits or ReaderLimits()
+    if len(source.text.encode("utf-8", "surrogatepass")) > limits.max_bytes:
+        raise PugResourceError(
+            f"text is over the limit of {limits.max_bytes} bytes",
+            Span(source, 1, 1, 1, 2),
+        )
+    return _Reader(source, limits).run()
+
+
+class _Reader:
+    """One pass over the tokens of a source, building lists on a stack."""
+
+    def __init__(self, source: Source, limits: ReaderLimits) -> None:
+        self.source = source
+        self.limits = limits
+        self.line = 1
+        self.line_start = 0
+        self.top = _Frame(Span(source, 1, 1, 1, 1))
+        self.stack: list[_Frame] = [self.top]
+        self.last: tuple[SExpr, int] | None = None  # last datum and its end line
+
+    def span(self, start: int, end: int) -> Span:
+        col = start - self.line_start + 1
+        return Span(self.source, self.line, col, self.line, col + (end - start))
+
+    def run(self) -> SFile:
+        for match in _TOKEN.finditer(self.source.text):
+            self.token(match)
+        if len(self.stack) > 1:
+            frame = self.stack[-1]
+            raise PugSyntaxError(
+                "unclosed list: this ( has no matching )", frame.open_span
+            )
+        end = Span(self.source, self.line, 1, self.line, 1)
+        return SFile(
+            tuple(self.top.items), self.top.open_span.to(end), tuple(self.top.pending)
+        )
+
+    def token(self, match: re.Match[str]) -> None:
+        kind = match.lastgroup
+        start, end = match.span()
+        if kind == "nl":
+            self.line += 1
+            self.line_start = end
+        elif kind == "comment":
+            self.comment(match.group(), self.span(start, end))
+        elif kind == "open":
+            self.open(self.span(start, end))
+        elif kind == "close":
+            self.close(self.span(start, end))
+        elif kind == "badstring":
+            raise PugSyntaxError(
+                'unterminated string: expected a closing " on the same line',
+                self.span(start, end),
+            )
+        elif kind in ("atom", "string"):
+            self.add(self.atom(match.group(), self.span(start, end), kind))
+
+    def comment(self, text: str, span: Span) -> None:
+        comment = Comment(text.lstrip(";").removeprefix(" ").rstrip(), span)
+        if self.last is not None and self.last[1] == self.line:
+            datum = self.last[0]
+            parent = self.stack[-1].items
+            if parent and parent[-1] is datum and datum.note is None:
+                parent[-1] = _with_note(datum, comment)
+                self.last = None
+                return
+        self.stack[-1].pending.append(comment)
+
+    def open(self, span: Span) -> None:
+        if len(self.stack) > self.limits.max_depth:
+            raise PugResourceError(
+                f"lists nested deeper than the limit of {self.limits.max_depth} levels",
+                span,
+            )
+        self.stack.append(_Frame(span))
+        self.last = None
+
+    def close(self, span: Span) -> None:
+        if len(self.stack) == 1:
+            raise PugSyntaxError("unexpected ): no list is open here", span)
+        frame = self.stack.pop()
+        parent = self.stack[-1]
+        slist = SList(
+            tuple(frame.items),
+            frame.open_span.to(span),
+            tuple(parent.pending),
+            None,
+            tuple(frame.pending),
+        )
+        parent.pending.clear()
+        parent.items.append(slist)
+        self.last = (slist, self.line)
+
+    def add(self, atom: SAtom) -> None:
+        frame = self.stack[-1]
+        if frame.pending:
+            atom = _with_comments(atom, tuple(frame.pending))
+            frame.pending.clear()
+        frame.items.append(atom)
+        self.last = (atom, self.line)
+
+    def atom(self, text: str, span: Span, kind: str | None) -> SAtom:
+        if kind == "string":
+            return SAtom(text, AtomKind.STRING, span)
+        if _LOOKS_NUMERIC.match(text):
+            return SAtom(text, AtomKind.NUMBER, span, self.number(text, span))
+        sigil = _SIGILS.get(text[0])
+        name = text[1:] if sigil else text
+        if not _NAME.fullmatch(name):
+            what = f"a name after {text[0]!r}" if sigil else "a symbol or number"
+            raise PugSyntaxError(f"malformed atom {text!r}: expected {what}", span)
+        return SAtom(text, sigil or AtomKind.SYMBOL, span)
+
+    def number(self, text: str, span: Span) -> float:
+        if len(text) > self.limits.max_number_length:
+            raise PugSyntaxError(
+                f"number literal of {len(text)} characters: expected at most "
+                f"{self.limits.max_number_length}",
+                span,
+            )
+        if not _NUMBER.fullmatch(text):
+            raise PugSyntaxError(
+                f"malformed number {text!r}: expected digits with an optional "
+                "point and exponent, such as 2.5 or -1e-3",
+                span,
+            )
+        value = float(text)
+        if not math.isfinite(value):
+            raise PugSyntaxError(
+                f"number {text} is not finite: expected a finite number", span
+            )
+        return value
+
+
+def _with_note(datum: SExpr, note: Comment) -> SExpr:
+    if isinstance(datum, SAtom):
+        return SAtom(
+            datum.text, datum.kind, datum.span, datum.number, datum.comments, note
+        )
+    return SList(datum.items, datum.span, datum.comments, note, datum.closing)
+
+
+def _with_comments(atom: SAtom, comments: tuple[Comment, ...]) -> SAtom:
+    return SAtom(atom.text, atom.kind, atom.span, atom.number, comments, atom.note)

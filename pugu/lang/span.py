@@ -1,0 +1,60 @@
+"""Source spans: where in which file a piece of text came from.
+
+Every atom and list the reader produces carries a `Span`, and every error and
+diagnostic renders it as ``file:line:col`` followed by the source line and a
+caret under the offending text.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True, slots=True)
+class Source:
+    """A named text: the file name used in messages and the full text."""
+
+    name: str
+    text: str
+
+    def line(self, number: int) -> str:
+        """The 1-based line `number` of the text, without its newline."""
+        lines = self.text.splitlines()
+        if 1 <= number <= len(lines):
+            return lines[number - 1]
+        return ""
+
+
+@dataclass(frozen=True, slots=True)
+class Span:
+    """A region of a source: 1-based line and column of start and end (exclusive)."""
+
+    source: Source
+    line: int
+    col: int
+    end_line: int
+    end_col: int
+
+    @property
+    def file(self) -> str:
+        """The file name shown in messages."""
+        return self.source.name
+
+    def location(self) -> str:
+        """``file:line:col`` as used at the start of every message."""
+        return f"{self.file}:{self.line}:{self.col}"
+
+    def excerpt(self) -> str:
+        """The first source line of the span with a caret line under it."""
+        text = self.source.line(self.line).expandtabs(1)
+        width = self.end_col - self.col if self.end_line == self.line else 1
+        width = max(1, min(width, max(1, len(text) - self.col + 1)))
+        caret = " " * (self.col - 1) + "^" * width
+        return f"    {text}\n    {caret}"
+
+    def to(self, other: Span) -> Span:
+        """The span from the start of this one to the end of `other`."""
+        return Span(self.source, self.line, self.col, other.end_line, other.end_col)
+
+    def __repr__(self) -> str:
+        return f"Span({self.location()})"

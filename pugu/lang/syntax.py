@@ -1,0 +1,284 @@
+"""The surface syntax tree: frozen records for every form of the language.
+
+The builder (`pugu.lang.build`) produces these from s-expressions and the
+printer (`pugu.lang.printer`) turns them back into canonical text. Spans are
+kept on every record for messages but are excluded from equality, and so are
+comments, which only the printer reads.
+
+Expressions (`Expr`) are immutable trees of numbers, symbols, ``?variables``,
+``$specials`` (``$MISMATCH`` and named parameters), calls, ``cond`` and
+``if``. Patterns (`Pattern`) describe a percept or a belief: a type or
+predicate name, the ``^id`` value (one term, or a tuple of terms for a
+relation), and ``^attribute`` terms.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import StrEnum
+
+from pugu.lang.span import Span
+
+Value = float | str
+"""A value in a percept, a belief or an expression: a number or a symbol."""
+
+MISMATCH = "MISMATCH"
+"""The name of the special ``$MISMATCH`` (one minus the target's veracity)."""
+
+
+@dataclass(frozen=True, slots=True)
+class Num:
+    """A number literal."""
+
+    value: float
+    span: Span = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Sym:
+    """A symbol constant, such as ``target`` in ``^type target``."""
+
+    name: str
+    span: Span = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Var:
+    """A ``?variable``; `name` is without the question mark."""
+
+    name: str
+    span: Span = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Special:
+    """``$MISMATCH`` or a named parameter such as ``$avoid-gain``."""
+
+    name: str
+    span: Span = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Call:
+    """An operator or function applied to arguments: ``(+ ?a 1)``."""
+
+    op: str
+    args: tuple[Expr, ...]
+    span: Span = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Cond:
+    """``(cond (test value) ... (t value))``; `default` is the ``t`` clause."""
+
+    clauses: tuple[tuple[Expr, Expr], ...]
+    default: Expr | None
+    span: Span = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class If:
+    """``(if test then else)``."""
+
+    test: Expr
+    then: Expr
+    orelse: Expr
+    span: Span = field(compare=False, repr=False)
+
+
+Expr = Num | Sym | Var | Special | Call | Cond | If
+Term = Num | Sym | Var
+"""What may stand in a pattern slot: a constant or a variable."""
+
+
+@dataclass(frozen=True, slots=True)
+class Pattern:
+    """A percept or belief pattern: ``(object ^id ?o ^angle ?a)``.
+
+    `ids` holds one term for a percept (``^id ?o``) or a relation written with
+    one id, and several for a relation written ``^id (?r ?o)``; `relation`
+    records which way it was written so the printer can restore it.
+    `negated` is true for ``(not PATTERN)``.
+    """
+
+    name: str
+    ids: tuple[Term, ...]
+    attrs: tuple[tuple[str, Term], ...]
+    span: Span = field(compare=False, repr=False)
+    negated: bool = False
+    relation: bool = False
+
+
+@dataclass(frozen=True, slots=True)
+class Update:
+    """One entity's new values: a ``:control`` or ``:changes`` clause."""
+
+    kind: str
+    ident: Term
+    values: tuple[tuple[str, Expr], ...]
+    span: Span = field(compare=False, repr=False)
+
+
+Binds = tuple[tuple[str, Expr], ...]
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class ConceptDef:
+    """A conceptual rule (paper 3.1): a graded relation over percepts."""
+
+    head: Pattern
+    elements: tuple[Pattern, ...] = ()
+    conditions: tuple[Pattern, ...] = ()
+    binds: Binds = ()
+    tests: tuple[Expr, ...] = ()
+    veracity: Expr | None = None
+    span: Span = field(compare=False, repr=False)
+
+    @property
+    def name(self) -> str:
+        """The concept's predicate."""
+        return self.head.name
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class SkillDef:
+    """A skill (paper 3.1): control equations driven by a target's mismatch."""
+
+    name: str
+    params: tuple[Var, ...]
+    elements: tuple[Pattern, ...] = ()
+    conditions: tuple[Pattern, ...] = ()
+    binds: Binds = ()
+    tests: tuple[Expr, ...] = ()
+    control: tuple[Update, ...] = ()
+    target: Pattern
+    span: Span = field(compare=False, repr=False)
+
+
+class MotiveKind(StrEnum):
+    """Whether a motive scores a belief once (achievement) or every cycle."""
+
+    ACHIEVEMENT = "achievement"
+    MAINTENANCE = "maintenance"
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class MotiveDef:
+    """A motive (paper 3.1): the utility of a belief, as a function of a match."""
+
+    head: Pattern
+    conditions: tuple[Pattern, ...] = ()
+    binds: Binds = ()
+    tests: tuple[Expr, ...] = ()
+    function: Expr
+    kind: MotiveKind
+    span: Span = field(compare=False, repr=False)
+
+    @property
+    def name(self) -> str:
+        """The predicate of the belief this motive scores."""
+        return self.head.name
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class ProcessDef:
+    """A process (paper 3.1): summed changes to entity attributes each cycle."""
+
+    name: str
+    params: tuple[Var, ...]
+    elements: tuple[Pattern, ...] = ()
+    conditions: tuple[Pattern, ...] = ()
+    binds: Binds = ()
+    tests: tuple[Expr, ...] = ()
+    changes: tuple[Update, ...] = ()
+    span: Span = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class FunctionDef:
+    """A function written in the language itself, such as the rover's ``*dd``."""
+
+    name: str
+    params: tuple[Var, ...]
+    binds: Binds = ()
+    value: Expr
+    span: Span = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class ParameterDef:
+    """A named numeric parameter with its default, used as ``$name``."""
+
+    name: str
+    value: Value
+    span: Span = field(compare=False, repr=False)
+
+
+Definition = ConceptDef | SkillDef | MotiveDef | ProcessDef | FunctionDef | ParameterDef
+
+
+class Section(StrEnum):
+    """The top-level sections of a knowledge file, in canonical order."""
+
+    PARAMETERS = "parameters"
+    FUNCTIONS = "functions"
+    CONCEPTS = "concepts"
+    SKILLS = "skills"
+    MOTIVES = "motives"
+    PROCESSES = "processes"
+
+
+@dataclass(frozen=True, slots=True)
+class Percept:
+    """A percept in a problem file: a typed entity with attribute values."""
+
+    kind: str
+    ident: str
+    attrs: tuple[tuple[str, Value], ...]
+    span: Span = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class ControlSpec:
+    """A control attribute of an entity type and its cap range ``(low high)``."""
+
+    kind: str
+    attr: str
+    low: float
+    high: float
+    span: Span = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Setting:
+    """A named setting or parameter override in a problem file."""
+
+    name: str
+    value: Value
+    span: Span = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class ScenarioDef:
+    """A problem file: knowledge used, percepts, controls, goals and settings."""
+
+    name: str
+    knowledge: tuple[tuple[str, Span], ...] = ()
+    percepts: tuple[Percept, ...] = ()
+    controls: tuple[ControlSpec, ...] = ()
+    goals: tuple[Pattern, ...] = ()
+    settings: tuple[Setting, ...] = ()
+    span: Span = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Module:
+    """What one knowledge file defines, by section, in file order."""
+
+    file: str
+    parameters: tuple[ParameterDef, ...] = ()
+    functions: tuple[FunctionDef, ...] = ()
+    concepts: tuple[ConceptDef, ...] = ()
+    skills: tuple[SkillDef, ...] = ()
+    motives: tuple[MotiveDef, ...] = ()
+    processes: tuple[ProcessDef, ...] = ()
