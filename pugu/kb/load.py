@@ -1,0 +1,137 @@
+"""Loading: problem and knowledge files to a checked, compiled `Problem`.
+
+A problem file names its knowledge files (paths relative to itself); they
+load in order, then the problem file's own sections. Every file is read with
+the reader's limits, built, checked as a whole (`pugu.kb.check`), and only
+then compiled, so a file with errors never reaches an engine. Loading never
+executes code a file names: expressions compile from the validated tree.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from pugu.errors import PugDefinitionError, PugScenarioError
+from pugu.kb.check import check_documents
+from pugu.kb.diagnostics import Diagnostic, Severity
+from pugu.kb.knowledge_base import (
+    KnowledgeBase,
+    belief_pattern,
+    compile_knowledge,
+    declared_parameters,
+)
+from pugu.kb.model import BeliefPattern
+from pugu.lang.build import Document, build_document
+from pugu.lang.reader import ReaderLimits, read_file
+from pugu.lang.syntax import ControlSpec, Percept, ScenarioDef, Value
+from pugu.settings import Settings, apply_settings
+
+
+@dataclass(frozen=True, slots=True)
+class LoadedFile:
+    """One file that was read: its path, content hash and built document."""
+
+    path: Path
+    sha256: str
+    document: Document
+
+
+@dataclass(frozen=True, slots=True)
+class Problem:
+    """A scenario ready for the engines: knowledge, percepts, goals, settings."""
+
+    name: str
+    kb: KnowledgeBase
+    percepts: tuple[Percept, ...]
+    controls: tuple[ControlSpec, ...]
+    goals: tuple[BeliefPattern, ...]
+    settings: Settings
+    files: tuple[LoadedFile, ...]
+
+
+def read_documents(
+    path: Path | str, limits: ReaderLimits | None = None
+) -> tuple[LoadedFile, ...]:
+    """The knowledge files a file names, in order, then the file itself."""
+    main = _load_file(Path(path), limits)
+    scenario = main.document.scenario
+    files: list[LoadedFile] = []
+    seen = {main.path.resolve()}
+    for name, span in scenario.knowledge if scenario else ():
+        target = (main.path.parent / name).resolve()
+        if target in seen:
+            continue
+        seen.add(target)
+        if not target.is_file():
+            raise PugScenarioError(
+                f"knowledge file {name!r} not found (looked for {target}): "
+                "expected a path relative to the problem file",
+                span,
+            )
+        files.append(_load_file(target, limits))
+    return (*files, main)
+
+
+def _load_file(path: Path, limits: ReaderLimits | None) -> LoadedFile:
+    sfile = read_file(path, limits)
+    digest = hashlib.sha256(sfile.span.source.text.encode("utf-8")).hexdigest()
+    return LoadedFile(path, digest, build_document(sfile))
+
+
+def errors_of(diagnostics: Iterable[Diagnostic]) -> list[Diagnostic]:
+    """The diagnostics that are errors, in order."""
+    return [d for d in diagnostics if d.severity is Severity.ERROR]
+
+
+def raise_first_error(diagnostics: Sequence[Diagnostic]) -> None:
+    """Raise the first error diagnostic as a `PugDefinitionError`, if any."""
+    errors = errors_of(diagnostics)
+    if errors:
+        first = errors[0]
+        more = (
+            f" (and {len(errors) - 1} more; run pugu check)" if len(errors) > 1 else ""
+        )
+        raise PugDefinitionError(first.message + more, first.span)
+
+
+def load_problem(
+    path: Path | str,
+    overrides: Iterable[tuple[str, Value]] = (),
+    limits: ReaderLimits | None = None,
+) -> Problem:
+    """Read, check and compile a problem file with optional setting overrides."""
+    files = read_documents(path, limits)
+    raise_first_error(check_documents(files_documents(files)))
+    scenario = files[-1].document.scenario
+    if scenario is None:
+        raise PugScenarioError(
+            f"{files[-1].path} holds no (scenario ...) form: expected a problem file"
+        )
+    settings = problem_settings(files, scenario, overrides)
+    modules = [f.document.module for f in files]
+    kb = compile_knowledge(modules, settings.parameters)
+    goals = tuple(belief_pattern(g) for g in scenario.goals)
+    return Problem(
+        scenario.name, kb, scenario.percepts, scenario.controls, goals, settings, files
+    )
+
+
+def files_documents(files: Sequence[LoadedFile]) -> list[Document]:
+    """The documents of `files`, in load order."""
+    return [f.document for f in files]
+
+
+def problem_settings(
+    files: Sequence[LoadedFile],
+    scenario: ScenarioDef,
+    overrides: Iterable[tuple[str, Value]],
+) -> Settings:
+    """Defaults, then the knowledge parameters, the file's settings, overrides."""
+    modules = [f.document.module for f in files]
+    base = Settings(parameters=declared_parameters(modules))
+    in_file = [(s.name, s.value, s.span) for s in scenario.settings]
+    settings = apply_settings(base, in_file)
+    return apply_settings(settings, [(n, v, None) for n, v in overrides])

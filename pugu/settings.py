@@ -1,0 +1,170 @@
+"""Settings: thresholds, limits and planner parameters, with the paper's defaults.
+
+A `Settings` value travels to every engine; nothing reads a global. Problem
+files set values with ``:settings ((NAME VALUE) ...)`` and the command line
+with ``--set NAME=VALUE``; both go through `apply_settings`, which also
+accepts the knowledge file's named parameters (such as ``avoid-gain``).
+Every setting has a documented default in `SETTINGS`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field, replace
+from types import MappingProxyType
+
+from pugu.errors import PugScenarioError
+from pugu.lang.span import Span
+from pugu.lang.syntax import Value
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Settings:
+    """Every tunable number of the architecture, frozen."""
+
+    inference_threshold: float = 0.0
+    satisfaction_threshold: float = 0.99
+    step_limit: int = 500
+    max_motion_plans: int = 8
+    max_solutions: int = 3
+    max_supporting_intentions: int = 6
+    node_limit: int = 10_000
+    cpu_limit: float = 120.0
+    max_beliefs: int = 1_000_000
+    parameters: Mapping[str, Value] = field(
+        default_factory=lambda: MappingProxyType({})
+    )
+
+    def parameter(self, name: str) -> Value:
+        """The value of the knowledge file's parameter `name`."""
+        return self.parameters[name]
+
+
+@dataclass(frozen=True, slots=True)
+class SettingSpec:
+    """One setting: its attribute, its type, and what it means."""
+
+    attribute: str
+    kind: type
+    low: float
+    high: float
+    doc: str
+
+
+SETTINGS: dict[str, SettingSpec] = {
+    "inference-threshold": SettingSpec(
+        "inference_threshold",
+        float,
+        0.0,
+        1.0,
+        "beliefs are kept only when their veracity exceeds this (default 0)",
+    ),
+    "satisfaction-threshold": SettingSpec(
+        "satisfaction_threshold",
+        float,
+        0.0,
+        1.0,
+        "a belief is satisfied at or above this veracity (default 0.99)",
+    ),
+    "step-limit": SettingSpec(
+        "step_limit", int, 1, 1e9, "most states in one mental simulation (500)"
+    ),
+    "max-motion-plans": SettingSpec(
+        "max_motion_plans",
+        int,
+        1,
+        1e6,
+        "most motion plans in one task-plan candidate (paper: 8)",
+    ),
+    "max-solutions": SettingSpec(
+        "max_solutions", int, 1, 1e6, "task plans to find before stopping (paper: 3)"
+    ),
+    "max-supporting-intentions": SettingSpec(
+        "max_supporting_intentions",
+        int,
+        0,
+        1e6,
+        "most intentions the motion planner adds to a primary one (6)",
+    ),
+    "node-limit": SettingSpec(
+        "node_limit", int, 1, 1e12, "most task-planner nodes expanded (10000)"
+    ),
+    "cpu-limit": SettingSpec(
+        "cpu_limit", float, 0.0, 1e9, "most CPU seconds for one planning call (120)"
+    ),
+    "max-beliefs": SettingSpec(
+        "max_beliefs", int, 1, 1e12, "most beliefs in one state (1000000)"
+    ),
+}
+"""Every setting by the name used in problem files and on the command line."""
+
+
+def apply_settings(
+    base: Settings, pairs: Iterable[tuple[str, Value, Span | None]]
+) -> Settings:
+    """`base` with each ``(name, value, span)`` applied, checked by name and range.
+
+    A name is either a setting of `SETTINGS` or one of the parameters already
+    present in ``base.parameters`` (declared by the knowledge file).
+    """
+    changes: dict[str, object] = {}
+    parameters = dict(base.parameters)
+    for name, value, span in pairs:
+        if name in SETTINGS:
+            spec = SETTINGS[name]
+            changes[spec.attribute] = _convert(name, spec, value, span)
+        elif name in parameters:
+            parameters[name] = _parameter_value(name, parameters[name], value, span)
+        else:
+            known = ", ".join([*SETTINGS, *sorted(parameters)])
+            raise PugScenarioError(
+                f"unknown setting {name!r}: expected one of {known}", span
+            )
+    return replace(base, parameters=MappingProxyType(parameters), **changes)  # type: ignore[arg-type]
+
+
+def _convert(name: str, spec: SettingSpec, value: Value, span: Span | None) -> object:
+    number = _number(name, value, span)
+    if spec.kind is int and number != int(number):
+        raise PugScenarioError(
+            f"setting {name} must be a whole number, found {value}", span
+        )
+    if not spec.low <= number <= spec.high:
+        raise PugScenarioError(
+            f"setting {name} = {value} is out of range: expected {spec.low:g} to "
+            f"{spec.high:g}",
+            span,
+        )
+    return int(number) if spec.kind is int else float(number)
+
+
+def _parameter_value(name: str, old: Value, value: Value, span: Span | None) -> Value:
+    if isinstance(old, float):
+        return _number(name, value, span)
+    return value
+
+
+def _number(name: str, value: Value, span: Span | None) -> float:
+    if isinstance(value, str):
+        try:
+            number = float(value)
+        except ValueError:
+            raise PugScenarioError(
+                f"setting {name} = {value!r}: expected a number", span
+            ) from None
+    else:
+        number = value
+    if not math.isfinite(number):
+        raise PugScenarioError(
+            f"setting {name} = {value!r}: expected a finite number", span
+        )
+    return number
+
+
+def parse_assignment(text: str) -> tuple[str, str]:
+    """``NAME=VALUE`` from the command line, as a pair of strings."""
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip() or not value.strip():
+        raise PugScenarioError(f"bad --set {text!r}: expected NAME=VALUE")
+    return name.strip(), value.strip()
