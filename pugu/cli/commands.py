@@ -5,3 +5,12 @@ from __future__ import annotations
 import click
 
 COMMANDS: list[click.Command] = []
+
+from pugu.cli.infer import infer_command  # noqa: E402
+from pugu.cli.simulate import simulate_command  # noqa: E402
+
+COMMANDS += [infer_command, simulate_command]
+
+from pugu.cli.fmt import fmt_command  # noqa: E402
+
+COMMANDS += [fmt_command]

@@ -28,6 +28,7 @@ from pugu.kb.model import (
     Slot,
     Update,
 )
+from pugu.kb.strata import Stratum, stratify
 from pugu.lang import syntax as syn
 from pugu.lang.syntax import Value
 
@@ -45,6 +46,7 @@ class KnowledgeBase:
     parameters: Mapping[str, Value]
     by_concept: Mapping[str, tuple[Concept, ...]] = field(repr=False)
     by_target: Mapping[str, tuple[Skill, ...]] = field(repr=False)
+    strata: tuple[Stratum, ...] = field(repr=False)
 
     def concept_names(self) -> frozenset[str]:
         """The predicates some concept defines."""
@@ -93,6 +95,7 @@ def compile_knowledge(
         parameters=MappingProxyType(dict(parameters)),
         by_concept=_index(concepts, lambda c: c.name),
         by_target=_index(skills, lambda s: s.target.predicate),
+        strata=stratify(concepts),
     )
 
 

@@ -1,0 +1,194 @@
+"""State processing (paper 4.3): controls from intentions, effects from processes.
+
+For each intention whose conditions and tests hold in the current state,
+``$MISMATCH`` is one minus the veracity of its target (one minus that of
+``(not X)``, that is the veracity of X, for a negated target) and its
+``:control`` expressions give values for control attributes. Values for the
+same entity attribute are summed, then clamped to that attribute's cap
+range; every declared control attribute not driven this cycle is 0. Then
+every matching process gives changes (deltas), summed per entity and
+attribute, and added to the percepts.
+
+Entry points: `initial_percepts`, `compute_controls`, `write_controls`,
+`process_changes`, `apply_changes`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+
+from pugu.errors import PugEvaluationError
+from pugu.kb.load import Problem
+from pugu.kb.model import Update
+from pugu.lang.syntax import ControlSpec, Value
+from pugu.match import Env, Scene, ground_ids, match_rule, pattern_veracity
+from pugu.mind.beliefs import Percept
+from pugu.mind.intentions import Intention, bind_skill
+from pugu.mind.state import Percepts, State
+
+EntityAttr = tuple[str, str, str]
+"""An entity attribute: ``(type, id, attribute)``."""
+
+
+@dataclass(frozen=True, slots=True)
+class ActiveIntention:
+    """An intention that applied on a cycle, with its mismatch and controls."""
+
+    intention: Intention
+    mismatch: float
+    controls: tuple[tuple[EntityAttr, float], ...]
+
+
+def initial_percepts(problem: Problem) -> Percepts:
+    """The scenario's percepts, with every declared control attribute at 0 if unset."""
+    caps = _caps_by_kind(problem.controls)
+    made = []
+    for percept in problem.percepts:
+        values: dict[str, Value] = dict.fromkeys(caps.get(percept.kind, {}), 0.0)
+        values.update(percept.attrs)
+        made.append(Percept.make(percept.kind, percept.ident, values))
+    return Percepts.of(made)
+
+
+def _caps_by_kind(controls: Iterable[ControlSpec]) -> dict[str, dict[str, ControlSpec]]:
+    table: dict[str, dict[str, ControlSpec]] = {}
+    for spec in controls:
+        table.setdefault(spec.kind, {})[spec.attr] = spec
+    return table
+
+
+def compute_controls(
+    problem: Problem, state: State, intentions: Sequence[Intention]
+) -> tuple[dict[EntityAttr, float], tuple[ActiveIntention, ...]]:
+    """Summed (uncapped) control values and the intentions that applied."""
+    scene = Scene(
+        state.percepts, state.beliefs, problem.settings.satisfaction_threshold
+    )
+    sums: dict[EntityAttr, float] = {}
+    active: list[ActiveIntention] = []
+    for intention in intentions:
+        skill = problem.kb.skill(intention.skill)
+        if skill is None:
+            continue
+        env = next(
+            match_rule(skill.rule, scene, bind_skill(skill, intention.args)), None
+        )
+        if env is None:
+            continue
+        ids = ground_ids(skill.target.ids, env)
+        assert ids is not None  # targets are bound by the head (checked at load)
+        veracity = pattern_veracity(
+            (skill.target.predicate, ids), skill.target.negated, state.beliefs
+        )
+        mismatch = 1.0 - veracity
+        values = _evaluate_updates(skill.control, env, mismatch)
+        for entity_attr, value in values:
+            sums[entity_attr] = sums.get(entity_attr, 0.0) + value
+        active.append(ActiveIntention(intention, mismatch, tuple(values)))
+    return sums, tuple(active)
+
+
+def write_controls(
+    problem: Problem, percepts: Percepts, sums: Mapping[EntityAttr, float]
+) -> tuple[Percepts, dict[EntityAttr, float]]:
+    """Percepts with capped controls written in, and the values written."""
+    caps = _caps_by_kind(problem.controls)
+    written: dict[EntityAttr, float] = {}
+    for percept in percepts.items:
+        for attr, spec in caps.get(percept.kind, {}).items():
+            value = sums.get((percept.kind, percept.ident, attr), 0.0)
+            written[(percept.kind, percept.ident, attr)] = min(
+                spec.high, max(spec.low, value)
+            )
+    for entity_attr, value in sums.items():
+        written.setdefault(entity_attr, value)  # an undeclared control: no cap
+    return _with_values(percepts, written, add=False), written
+
+
+def process_changes(
+    problem: Problem, percepts: Percepts, state: State
+) -> dict[EntityAttr, float]:
+    """The summed deltas of every matching process instance."""
+    scene = Scene(percepts, state.beliefs, problem.settings.satisfaction_threshold)
+    deltas: dict[EntityAttr, float] = {}
+    for process in problem.kb.processes:
+        for env in match_rule(process.rule, scene):
+            for entity_attr, value in _evaluate_updates(process.changes, env, 0.0):
+                deltas[entity_attr] = deltas.get(entity_attr, 0.0) + value
+    return deltas
+
+
+def apply_changes(percepts: Percepts, deltas: Mapping[EntityAttr, float]) -> Percepts:
+    """Percepts with each delta added to its attribute."""
+    return _with_values(percepts, deltas, add=True)
+
+
+def _evaluate_updates(
+    updates: Iterable[Update], env: Env, mismatch: float
+) -> list[tuple[EntityAttr, float]]:
+    values: list[tuple[EntityAttr, float]] = []
+    for update in updates:
+        ident = (
+            update.ident.const
+            if update.ident.var is None
+            else env.get(update.ident.var)
+        )
+        for attr, evaluator in update.values:
+            value = evaluator(env, mismatch)
+            values.append(((update.kind, str(ident), attr), _as_number(value, attr)))
+    return values
+
+
+def _as_number(value: Value | bool, attr: str) -> float:
+    if isinstance(value, str):
+        raise PugEvaluationError(
+            f"^{attr} was given the symbol {value!r}: expected a number"
+        )
+    return float(value)
+
+
+def _with_values(
+    percepts: Percepts, values: Mapping[EntityAttr, float], *, add: bool
+) -> Percepts:
+    grouped: dict[tuple[str, str], dict[str, float]] = {}
+    for (kind, ident, attr), value in values.items():
+        grouped.setdefault((kind, ident), {})[attr] = value
+    updated: list[Percept] = []
+    for percept in percepts.items:
+        changes = grouped.pop((percept.kind, percept.ident), None)
+        if changes is None:
+            updated.append(percept)
+            continue
+        updated.append(percept.replaced(_merged(percept, changes, add)))
+    if grouped:
+        kind, ident = next(iter(sorted(grouped)))
+        raise PugEvaluationError(
+            f"a control or change names {kind} {ident}, which is "
+            "not in the state: expected an existing entity"
+        )
+    return Percepts.of(updated)
+
+
+def _merged(
+    percept: Percept, changes: Mapping[str, float], add: bool
+) -> dict[str, Value]:
+    merged: dict[str, Value] = {}
+    for attr, value in changes.items():
+        if not add:
+            merged[attr] = value
+            continue
+        old = percept.attr(attr)
+        if not isinstance(old, float | int):
+            what = "has no" if old is None else "has a symbol in"
+            raise PugEvaluationError(
+                f"a process changes ^{attr} of {percept.kind} {percept.ident}, which "
+                f"{what} ^{attr}: expected a numeric attribute"
+            )
+        merged[attr] = old + value
+        if not math.isfinite(float(merged[attr])):
+            raise PugEvaluationError(
+                f"^{attr} of {percept.ident} became {merged[attr]}"
+            )
+    return merged

@@ -1,0 +1,165 @@
+"""Mental simulation (paper 4.2, 4.3): the trajectory a set of intentions produces.
+
+From a start state and a set of intentions (the first is primary), each cycle
+infers beliefs, scores the state with the motives, stops if the primary
+target is satisfied, and otherwise runs state processing to predict the next
+state. It also stops at the step limit, or when nothing changes (every delta
+below 1e-12). Step 0 is the start state and ``steps`` counts every state,
+the start included (33 and 65 in basic navigation). A trajectory is a pure
+function of its start and intentions, so it can always be regenerated.
+
+Entry points: `simulate` (the summary the planners keep) and `trajectory`
+(every step, for display and output).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence, Set
+from dataclasses import dataclass
+from enum import StrEnum
+
+from pugu.infer import infer
+from pugu.kb.load import Problem
+from pugu.lang.syntax import MotiveKind
+from pugu.mind.beliefs import BeliefKey
+from pugu.mind.intentions import Intention, Target, ground_goal
+from pugu.mind.state import Percepts, State
+from pugu.processing import (
+    ActiveIntention,
+    EntityAttr,
+    apply_changes,
+    compute_controls,
+    process_changes,
+    write_controls,
+)
+from pugu.utility import UtilityEvent, score_state
+
+STILL = 1e-12
+"""Deltas below this in absolute value count as no change."""
+
+
+class Ending(StrEnum):
+    """Why a simulation stopped."""
+
+    SATISFIED = "satisfied"
+    STEP_LIMIT = "step_limit"
+    STILL = "no_change"
+
+
+@dataclass(frozen=True, slots=True)
+class Step:
+    """One simulated cycle: the state, its utilities and what the agent did."""
+
+    index: int
+    state: State
+    utilities: tuple[UtilityEvent, ...]
+    active: tuple[ActiveIntention, ...]
+    controls: tuple[tuple[EntityAttr, float], ...]
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Simulation:
+    """The summary of a trajectory that motion plans keep (paper 3.2)."""
+
+    start: Percepts
+    intentions: tuple[Intention, ...]
+    target: Target
+    steps: int
+    ending: Ending
+    utility: float
+    negative: tuple[UtilityEvent, ...]
+    final: State
+    achieved: frozenset[BeliefKey]
+
+    @property
+    def satisfied(self) -> bool:
+        """Whether the primary target was reached."""
+        return self.ending is Ending.SATISFIED
+
+    @property
+    def average_utility(self) -> float:
+        """Utility per simulated state."""
+        return self.utility / self.steps
+
+
+def trajectory(
+    problem: Problem,
+    start: Percepts,
+    intentions: Sequence[Intention],
+    target: Target,
+    achieved: Set[BeliefKey] = frozenset(),
+) -> Iterator[Step]:
+    """Every step of the simulation, lazily; the last step says why it ended."""
+    goals = frozenset(g.key for g in problem_goals(problem))
+    done = set(achieved)
+    settings = problem.settings
+    state = infer(problem.kb, start, settings)
+    for index in range(settings.step_limit):
+        utilities = tuple(
+            score_state(
+                problem.kb, state, index, settings.satisfaction_threshold, goals, done
+            )
+        )
+        if state.satisfied(target.key, settings.satisfaction_threshold, target.negated):
+            yield Step(index, state, utilities, (), ())
+            return
+        if index + 1 == settings.step_limit:
+            yield Step(index, state, utilities, (), ())
+            return
+        sums, active = compute_controls(problem, state, intentions)
+        percepts, written = write_controls(problem, state.percepts, sums)
+        deltas = process_changes(problem, percepts, state)
+        yield Step(index, state, utilities, active, tuple(sorted(written.items())))
+        if all(abs(delta) < STILL for delta in deltas.values()):
+            return
+        state = infer(problem.kb, apply_changes(percepts, deltas), settings)
+
+
+def problem_goals(problem: Problem) -> tuple[Target, ...]:
+    """The problem's top-level goals as targets."""
+    return tuple(ground_goal(g) for g in problem.goals)
+
+
+def simulate(
+    problem: Problem,
+    start: Percepts,
+    intentions: Sequence[Intention],
+    target: Target,
+    achieved: Set[BeliefKey] = frozenset(),
+) -> Simulation:
+    """Run the simulation and keep what a motion plan needs."""
+    steps = 0
+    utility = 0.0
+    negative: list[UtilityEvent] = []
+    last: Step | None = None
+    done = set(achieved)
+    for step in trajectory(problem, start, intentions, target, achieved):
+        steps += 1
+        for event in step.utilities:
+            utility += event.value
+            if event.kind is MotiveKind.ACHIEVEMENT:
+                done.add(event.key)
+            if event.value < 0:
+                negative.append(event)
+        last = step
+    assert last is not None
+    return Simulation(
+        start=start,
+        intentions=tuple(intentions),
+        target=target,
+        steps=steps,
+        ending=_ending(problem, last, target),
+        utility=utility,
+        negative=tuple(negative),
+        final=last.state,
+        achieved=frozenset(done),
+    )
+
+
+def _ending(problem: Problem, last: Step, target: Target) -> Ending:
+    threshold = problem.settings.satisfaction_threshold
+    if last.state.satisfied(target.key, threshold, target.negated):
+        return Ending.SATISFIED
+    if last.index + 1 == problem.settings.step_limit:
+        return Ending.STEP_LIMIT
+    return Ending.STILL
