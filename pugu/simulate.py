@@ -32,6 +32,8 @@ from pugu.processing import (
     process_changes,
     write_controls,
 )
+from pugu.trace.events import SimulationFinished, StateSimulated
+from pugu.trace.tracer import NullTracer, Tracer
 from pugu.utility import UtilityEvent, score_state
 
 STILL = 1e-12
@@ -55,6 +57,31 @@ class Step:
     utilities: tuple[UtilityEvent, ...]
     active: tuple[ActiveIntention, ...]
     controls: tuple[tuple[EntityAttr, float], ...]
+    changes: tuple[tuple[EntityAttr, float], ...] = ()
+
+    def event(self, simulation: int) -> StateSimulated:
+        """This step as a trace event of simulation number `simulation`."""
+        return StateSimulated(
+            simulation=simulation,
+            step=self.index,
+            beliefs=tuple(b.to_json() for b in self.state.beliefs),
+            active=tuple(
+                {
+                    "intention": a.intention.text(),
+                    "mismatch": a.mismatch,
+                    "controls": [_attr_json(k, v) for k, v in a.controls],
+                }
+                for a in self.active
+            ),
+            controls=tuple(_attr_json(k, v) for k, v in self.controls),
+            changes=tuple(_attr_json(k, v) for k, v in self.changes),
+            utilities=tuple(e.to_json() for e in self.utilities),
+        )
+
+
+def _attr_json(entity_attr: EntityAttr, value: float) -> dict[str, object]:
+    kind, ident, attr = entity_attr
+    return {"type": kind, "id": ident, "attribute": attr, "value": value}
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -81,6 +108,19 @@ class Simulation:
         """Utility per simulated state."""
         return self.utility / self.steps
 
+    def event(self, number: int) -> SimulationFinished:
+        """This simulation's summary as a trace event."""
+        return SimulationFinished(
+            simulation=number,
+            intentions=tuple(i.text() for i in self.intentions),
+            target=self.target.text(),
+            steps=self.steps,
+            ending=self.ending.value,
+            utility=self.utility,
+            average_utility=self.average_utility,
+            negative_utility=tuple(e.to_json() for e in self.negative),
+        )
+
 
 def trajectory(
     problem: Problem,
@@ -89,7 +129,7 @@ def trajectory(
     target: Target,
     achieved: Set[BeliefKey] = frozenset(),
 ) -> Iterator[Step]:
-    """Every step of the simulation, lazily; the last step says why it ended."""
+    """Every step of the simulation, lazily, from the start state to the end."""
     goals = frozenset(g.key for g in problem_goals(problem))
     done = set(achieved)
     settings = problem.settings
@@ -109,7 +149,14 @@ def trajectory(
         sums, active = compute_controls(problem, state, intentions)
         percepts, written = write_controls(problem, state.percepts, sums)
         deltas = process_changes(problem, percepts, state)
-        yield Step(index, state, utilities, active, tuple(sorted(written.items())))
+        yield Step(
+            index,
+            state,
+            utilities,
+            active,
+            tuple(sorted(written.items())),
+            tuple(sorted(deltas.items())),
+        )
         if all(abs(delta) < STILL for delta in deltas.values()):
             return
         state = infer(problem.kb, apply_changes(percepts, deltas), settings)
@@ -126,8 +173,16 @@ def simulate(
     intentions: Sequence[Intention],
     target: Target,
     achieved: Set[BeliefKey] = frozenset(),
+    tracer: Tracer | None = None,
+    number: int = 0,
 ) -> Simulation:
-    """Run the simulation and keep what a motion plan needs."""
+    """Run the simulation and keep what a motion plan needs.
+
+    With an active `tracer`, every step is reported as a `StateSimulated`
+    event and the end as a `SimulationFinished` event, both carrying
+    `number` to tell simulations apart.
+    """
+    tracer = tracer or NullTracer()
     steps = 0
     utility = 0.0
     negative: list[UtilityEvent] = []
@@ -142,8 +197,10 @@ def simulate(
             if event.value < 0:
                 negative.append(event)
         last = step
+        if tracer.active:
+            tracer.emit(step.event(number))
     assert last is not None
-    return Simulation(
+    result = Simulation(
         start=start,
         intentions=tuple(intentions),
         target=target,
@@ -154,6 +211,9 @@ def simulate(
         final=last.state,
         achieved=frozenset(done),
     )
+    if tracer.active:
+        tracer.emit(result.event(number))
+    return result
 
 
 def _ending(problem: Problem, last: Step, target: Target) -> Ending:

@@ -1,0 +1,222 @@
+"""Motion planning (paper 4.2): greedy repair of a set of intentions.
+
+Starting from the primary intention the task planner proposes, simulate;
+take the sources of negative utility in step order (earliest first); for a
+source belief, chain backward to skills whose target, or negated target,
+matches it, bound to its entities, leaving out any whose target an intention
+in the set already serves (so avoid-on-left and avoid-on-right never join on
+one obstacle); simulate each candidate added to the set and keep the best.
+Repeat until no source yields an improvement or the limit on supporting
+intentions is reached. A candidate that never satisfies the primary target
+loses; candidates compare by average utility, then fewer states, then skill
+order in the knowledge file, then entity names. Within one planning call no
+simulation runs twice (`Simulations` memoises them).
+
+Entry points: `plan_motion`, `Simulations`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+
+from pugu.kb.load import Problem
+from pugu.kb.model import Skill
+from pugu.mind.beliefs import BeliefKey, key_text
+from pugu.mind.intentions import Intention, Target, target_of
+from pugu.mind.state import State
+from pugu.plans import MotionPlan
+from pugu.simulate import Simulation, simulate
+from pugu.trace.events import MotionCandidate, MotionPlanned
+from pugu.trace.tracer import NullTracer, Tracer
+
+SimKey = tuple[object, tuple[Intention, ...], Target, frozenset[BeliefKey]]
+
+
+@dataclass
+class Simulations:
+    """Memoised mental simulation for one planning call, with counts."""
+
+    problem: Problem
+    tracer: Tracer = field(default_factory=NullTracer)
+    runs: int = 0
+    states: int = 0
+    memo: dict[SimKey, Simulation] = field(default_factory=dict)
+
+    def run(
+        self,
+        start: State,
+        intentions: tuple[Intention, ...],
+        target: Target,
+        achieved: frozenset[BeliefKey],
+    ) -> Simulation:
+        """The simulation of `intentions` from `start`, run at most once."""
+        key: SimKey = (start.percepts, intentions, target, achieved)
+        found = self.memo.get(key)
+        if found is None:
+            found = simulate(
+                self.problem,
+                start.percepts,
+                intentions,
+                target,
+                achieved,
+                self.tracer,
+                self.runs,
+            )
+            self.memo[key] = found
+            self.runs += 1
+            self.states += found.steps
+        return found
+
+
+def _order(problem: Problem, intention: Intention) -> tuple[int, tuple[str, ...]]:
+    skill = problem.kb.skill(intention.skill)
+    return (skill.rule.order if skill else -1, intention.args)
+
+
+def _target(problem: Problem, intention: Intention) -> Target:
+    skill = problem.kb.skill(intention.skill)
+    assert skill is not None
+    return target_of(skill, intention.args)
+
+
+def candidates(
+    problem: Problem, source: BeliefKey, current: tuple[Intention, ...]
+) -> Iterator[Intention]:
+    """Skills whose (negated) target matches `source`, bound to its entities."""
+    served = {_target(problem, i).key for i in current}
+    predicate, ids = source
+    for skill in problem.kb.skills_for(predicate):
+        args = _bind_target(skill, ids)
+        if args is None:
+            continue
+        intention = Intention(skill.name, args)
+        if intention in current or target_of(skill, args).key in served:
+            continue
+        yield intention
+
+
+def _bind_target(skill: Skill, ids: tuple[str, ...]) -> tuple[str, ...] | None:
+    if len(skill.target.ids) != len(ids):
+        return None
+    env: dict[str, str] = {}
+    for slot, name in zip(skill.target.ids, ids, strict=True):
+        if slot.var is None:
+            if slot.const != name:
+                return None
+        elif env.setdefault(slot.var, name) != name:
+            return None
+    if not all(p in env for p in skill.params):
+        return None
+    return tuple(env[p] for p in skill.params)
+
+
+def _score(problem: Problem, run: Simulation) -> tuple[object, ...]:
+    """Sort key, best first: reached, higher average, fewer states, order."""
+    supporting = run.intentions[1:]
+    orders = tuple(_order(problem, i) for i in supporting)
+    return (not run.satisfied, -run.average_utility, run.steps, orders)
+
+
+def _better(new: Simulation, old: Simulation) -> bool:
+    if new.satisfied != old.satisfied:
+        return new.satisfied
+    return new.satisfied and new.average_utility > old.average_utility
+
+
+@dataclass(frozen=True, slots=True)
+class MotionResult:
+    """The motion planner's answer: a plan if the target was reached."""
+
+    plan: MotionPlan | None
+    simulation: Simulation
+
+
+def plan_motion(
+    problem: Problem,
+    start: State,
+    primary: Intention,
+    achieved: frozenset[BeliefKey],
+    sims: Simulations,
+) -> MotionResult:
+    """Greedily add supporting intentions to `primary` to raise utility."""
+    target = _target(problem, primary)
+    current = (primary,)
+    best = sims.run(start, current, target, achieved)
+    while len(current) - 1 < problem.settings.max_supporting_intentions:
+        repaired = _repair(problem, start, current, best, achieved, sims)
+        if repaired is None:
+            break
+        current, best = repaired
+    plan = MotionPlan.of(best, start, achieved) if best.satisfied else None
+    if sims.tracer.active:
+        sims.tracer.emit(
+            MotionPlanned(
+                primary=primary.text(),
+                intentions=tuple(i.text() for i in current),
+                target=target.text(),
+                steps=best.steps,
+                utility=best.utility,
+                reached_target=best.satisfied,
+            )
+        )
+    return MotionResult(plan, best)
+
+
+def _repair(
+    problem: Problem,
+    start: State,
+    current: tuple[Intention, ...],
+    best: Simulation,
+    achieved: frozenset[BeliefKey],
+    sims: Simulations,
+) -> tuple[tuple[Intention, ...], Simulation] | None:
+    """The first source (in step order) whose best candidate improves `best`."""
+    for source in _sources(best):
+        tried: list[tuple[tuple[Intention, ...], Simulation]] = []
+        for candidate in candidates(problem, source, current):
+            supporting = sorted(
+                (*current[1:], candidate), key=lambda i: _order(problem, i)
+            )
+            intentions = (current[0], *supporting)
+            run = sims.run(start, intentions, best.target, achieved)
+            tried.append((intentions, run))
+        tried.sort(key=lambda pair: _score(problem, pair[1]))
+        winner = tried[0] if tried and _better(tried[0][1], best) else None
+        _trace(sims, current[0], source, tried, winner)
+        if winner is not None:
+            return winner
+    return None
+
+
+def _sources(run: Simulation) -> list[BeliefKey]:
+    """Distinct negative-utility beliefs, earliest first."""
+    seen: list[BeliefKey] = []
+    for event in sorted(run.negative, key=lambda e: (e.step, e.key)):
+        if event.key not in seen:
+            seen.append(event.key)
+    return seen
+
+
+def _trace(
+    sims: Simulations,
+    primary: Intention,
+    source: BeliefKey,
+    tried: list[tuple[tuple[Intention, ...], Simulation]],
+    winner: tuple[tuple[Intention, ...], Simulation] | None,
+) -> None:
+    if not sims.tracer.active:
+        return
+    for intentions, run in tried:
+        sims.tracer.emit(
+            MotionCandidate(
+                primary=primary.text(),
+                intentions=tuple(i.text() for i in intentions),
+                source=key_text(source),
+                steps=run.steps,
+                utility=run.utility,
+                average_utility=run.average_utility,
+                reached_target=run.satisfied,
+                chosen=winner is not None and winner[0] == intentions,
+            )
+        )
