@@ -14,7 +14,7 @@ Entry points: `simulate` (the summary the planners keep) and `trajectory`
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence, Set
+from collections.abc import Iterable, Iterator, Sequence, Set
 from dataclasses import dataclass
 from enum import StrEnum
 
@@ -182,14 +182,31 @@ def simulate(
     event and the end as a `SimulationFinished` event, both carrying
     `number` to tell simulations apart.
     """
+    steps = trajectory(problem, start, intentions, target, achieved)
+    return summarize(
+        problem, steps, start, intentions, target, achieved, tracer, number
+    )
+
+
+def summarize(
+    problem: Problem,
+    steps: Iterable[Step],
+    start: Percepts,
+    intentions: Sequence[Intention],
+    target: Target,
+    achieved: Set[BeliefKey] = frozenset(),
+    tracer: Tracer | None = None,
+    number: int = 0,
+) -> Simulation:
+    """The `Simulation` summary of `steps`, tracing each step on the way."""
     tracer = tracer or NullTracer()
-    steps = 0
+    count = 0
     utility = 0.0
     negative: list[UtilityEvent] = []
     last: Step | None = None
     done = set(achieved)
-    for step in trajectory(problem, start, intentions, target, achieved):
-        steps += 1
+    for step in steps:
+        count += 1
         for event in step.utilities:
             utility += event.value
             if event.kind is MotiveKind.ACHIEVEMENT:
@@ -199,12 +216,12 @@ def simulate(
         last = step
         if tracer.active:
             tracer.emit(step.event(number))
-    assert last is not None
+    assert last is not None, "a trajectory always holds its start state"
     result = Simulation(
         start=start,
         intentions=tuple(intentions),
         target=target,
-        steps=steps,
+        steps=count,
         ending=_ending(problem, last, target),
         utility=utility,
         negative=tuple(negative),

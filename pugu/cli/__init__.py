@@ -3,7 +3,8 @@
 `main` runs a command and returns its exit code. Every `PugError` is printed
 as its located message, never as a traceback (``--debug`` shows one).
 Exit codes: 0 clean or solved; 1 problems found, no plan, a partial plan or a
-failed run; 2 bad input or usage; 3 a resource limit reached; 130 interrupted.
+failed run (an internal error counts as a failed run); 2 bad input or usage;
+3 a resource limit reached; 130 interrupted.
 """
 
 from __future__ import annotations
@@ -54,9 +55,23 @@ def main(argv: list[str] | None = None) -> int:
     except click.ClickException as error:
         error.show()
         return EXIT_BAD_INPUT
+    except RecursionError:
+        click.echo(
+            "error: input nested too deeply to process (resource limit)", err=True
+        )
+        return EXIT_RESOURCE
     except (KeyboardInterrupt, click.Abort):
         click.echo("interrupted", err=True)
         return EXIT_INTERRUPTED
+    except Exception as error:  # a bug in pugu: say so, without a traceback
+        if debug:
+            traceback.print_exc()
+        click.echo(
+            f"internal error: {type(error).__name__}: {error} (this is a bug in "
+            "pugu; run with --debug for the traceback and please report it)",
+            err=True,
+        )
+        return EXIT_PROBLEMS
     return int(result) if isinstance(result, int) else EXIT_OK
 
 

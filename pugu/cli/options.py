@@ -8,6 +8,7 @@ from typing import Any, TypeVar
 
 import click
 
+from pugu import __version__
 from pugu.domains import resolve
 from pugu.kb.load import Problem, load_problem
 from pugu.settings import parse_assignment
@@ -48,7 +49,5 @@ def inputs(problem: Problem) -> list[dict[str, str]]:
 
 def emit_json(payload: dict[str, Any]) -> None:
     """Print `payload` as JSON: sorted keys, no NaN, with a schema version."""
-    from pugu import __version__
-
     body = {"schema_version": SCHEMA_VERSION, "pugu_version": __version__, **payload}
     click.echo(json.dumps(body, sort_keys=True, allow_nan=False, indent=2))

@@ -3,8 +3,9 @@
 A regular-expression tokenizer runs over the whole text; an explicit stack
 (not recursion) builds the lists, so nesting depth is bounded by a documented
 limit and never by Python's stack. Limits (see `ReaderLimits`): 10 MB of text,
-1,000 levels of nesting, number literals of at most 64 characters. Numbers
-must be finite.
+200 levels of nesting (later passes walk the tree recursively, and no real
+knowledge file comes near it), number literals of at most 64 characters.
+Numbers must be finite and written with ASCII digits.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ class ReaderLimits:
     """Bounds checked before any deep work on a text."""
 
     max_bytes: int = 10_000_000
-    max_depth: int = 1_000
+    max_depth: int = 200
     max_number_length: int = 64
 
 
@@ -33,8 +34,8 @@ _TOKEN = re.compile(
     |(?P<string>"[^"\n]*")|(?P<badstring>"[^"\n]*)|(?P<atom>[^\s();"]+)""",
     re.VERBOSE,
 )
-_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
-_LOOKS_NUMERIC = re.compile(r"[+-]?\.?\d")
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+_LOOKS_NUMERIC = re.compile(r"[+-]?\.?[0-9]")
 _NAME = re.compile(r"[A-Za-z_*+\-/<>=!%&][A-Za-z0-9_*+\-/<>=!%&.]*")
 _SIGILS = {
     "?": AtomKind.VARIABLE,

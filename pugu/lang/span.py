@@ -19,7 +19,7 @@ class Source:
 
     def line(self, number: int) -> str:
         """The 1-based line `number` of the text, without its newline."""
-        lines = self.text.splitlines()
+        lines = self.text.split("\n")
         if 1 <= number <= len(lines):
             return lines[number - 1]
         return ""

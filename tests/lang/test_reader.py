@@ -80,6 +80,7 @@ def test_bad_text_gives_a_located_syntax_error(text: str, message: str) -> None:
     assert caught.value.render().startswith("bad.pug:1:")
 
 
+
 def test_nesting_past_the_limit_is_a_resource_error() -> None:
     limits = ReaderLimits(max_depth=10)
     read(Source("ok.pug", "(" * 10 + ")" * 10), limits)
@@ -90,6 +91,28 @@ def test_nesting_past_the_limit_is_a_resource_error() -> None:
 def test_deep_nesting_never_reaches_python_recursion() -> None:
     with pytest.raises(PugResourceError):
         read_text("(" * 100_000)
+
+
+def test_nesting_at_the_limit_builds_and_compares() -> None:
+    from pugu.lang.build import build_document
+
+    depth = ReaderLimits().max_depth
+    text = "(concepts ((c ^id ?x) :veracity " + "(+ 1 " * (depth - 4) + "1"
+    text += ")" * (depth - 4) + "))"
+    one, two = read_text(text), read_text(text)
+    assert one == two
+    assert build_document(one) == build_document(two)
+
+
+def test_only_ascii_digits_make_numbers() -> None:
+    with pytest.raises(PugSyntaxError):
+        read_text("\u0663")  # ARABIC-INDIC DIGIT THREE is no number here
+
+
+def test_excerpt_line_counts_only_newlines() -> None:
+    with pytest.raises(PugSyntaxError) as caught:
+        read_text("(a)\f\n(b\n", "ff.pug")
+    assert "(b" in caught.value.render()
 
 
 def test_text_past_the_size_limit_is_a_resource_error() -> None:

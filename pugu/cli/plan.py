@@ -1,0 +1,115 @@
+"""``pugu plan SCENARIO``: task planning, printed as the paper's Table 3."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+
+from pugu.cli.options import emit_json, inputs, json_option, load, set_option
+from pugu.cli.tracing import finish, run_trace, settings_json, trace_option
+from pugu.plans import PlanResult, PlanStatus, TaskPlan
+from pugu.task import plan_task
+from pugu.trace.render import node_json, render_plan
+
+EXIT_CODES = {
+    PlanStatus.SOLVED: 0,
+    PlanStatus.PARTIAL: 1,
+    PlanStatus.NO_PLAN: 1,
+    PlanStatus.LIMIT_REACHED: 3,
+}
+
+
+@click.command("plan")
+@click.argument("scenario")
+@set_option
+@trace_option
+@json_option
+@click.option(
+    "--detail", is_flag=True, help="Show veracities, attributes, steps and utilities."
+)
+def plan_command(
+    scenario: str,
+    sets: tuple[str, ...],
+    trace_path: Path | None,
+    as_json: bool,
+    detail: bool,
+) -> int:
+    """Find and rank task plans for SCENARIO's goals.
+
+    Exit 0 solved; 1 partial or no plan; 2 bad input; 3 a limit was reached.
+    """
+    problem = load(scenario, sets)
+    with run_trace(trace_path, "plan", problem) as tracer:
+        result = plan_task(problem, tracer)
+        finish(tracer, result.status.value, _stats(result, timed=False))
+    threshold = problem.settings.satisfaction_threshold
+    if as_json:
+        emit_json(
+            {
+                "scenario": problem.name,
+                "inputs": inputs(problem),
+                "settings": settings_json(problem),
+                "status": result.status.value,
+                "limit": result.limit,
+                "plans": [
+                    _plan_json(rank, plan, threshold)
+                    for rank, plan in enumerate(result.plans, 1)
+                ],
+                "stats": _stats(result, timed=True),
+            }
+        )
+    else:
+        _print(result, threshold, detail)
+    return EXIT_CODES[result.status]
+
+
+def _stats(result: PlanResult, timed: bool) -> dict[str, Any]:
+    stats: dict[str, Any] = {
+        "nodes": result.stats.nodes,
+        "simulations": result.stats.simulations,
+        "simulated_states": result.stats.simulated_states,
+    }
+    if timed:
+        stats["seconds"] = result.stats.seconds
+    return stats
+
+
+def _plan_json(rank: int, plan: TaskPlan, threshold: float) -> dict[str, Any]:
+    return {
+        "rank": rank,
+        "complete": plan.complete,
+        "average_utility": plan.average_utility,
+        "utility": plan.utility,
+        "steps": plan.steps,
+        "motion_plans": [
+            {
+                "intentions": [i.text() for i in m.intentions],
+                "target": m.target.text(),
+                "steps": m.steps,
+                "utility": m.utility,
+            }
+            for m in plan.motion_plans
+        ],
+        "tree": node_json(plan.root, threshold),
+    }
+
+
+def _print(result: PlanResult, threshold: float, detail: bool) -> None:
+    for rank, plan in enumerate(result.plans, 1):
+        click.echo(
+            f"Plan {rank}: average utility {plan.average_utility:.4f} "
+            f"(utility {plan.utility:g} over {plan.steps} states, "
+            f"{len(plan.motion_plans)} motion plans)"
+            + ("" if plan.complete else ", leaves goals unachieved")
+        )
+        click.echo(render_plan(plan, threshold, detail))
+        click.echo("")
+    stats = result.stats
+    limit = f" ({result.limit})" if result.limit else ""
+    click.echo(
+        f"status: {result.status.value}{limit}; {len(result.plans)} plans, "
+        f"{stats.nodes} nodes, {stats.simulations} simulations, "
+        f"{stats.simulated_states} simulated states"
+    )
