@@ -141,7 +141,7 @@ def plan_motion(
 ) -> MotionResult:
     """Greedily add supporting intentions to `primary` to raise utility."""
     target = _target(problem, primary)
-    current = (primary,)
+    current: tuple[Intention, ...] = (primary,)
     best = sims.run(start, current, target, achieved)
     while len(current) - 1 < problem.settings.max_supporting_intentions:
         repaired = _repair(problem, start, current, best, achieved, sims)

@@ -19,12 +19,13 @@ Entry point: `plan_task`.
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, replace
 
 from pugu.infer import infer
 from pugu.kb.load import Problem
 from pugu.kb.model import BeliefPattern, Rule, Skill
+from pugu.lang.syntax import Value
 from pugu.match import Scene, ground_ids, match_rule
 from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target
@@ -292,10 +293,10 @@ def _retrieve(
             yield intention, _conditions(skill, match)
 
 
-def _unify(pattern: BeliefPattern, ids: tuple[str, ...]) -> dict[str, object] | None:
+def _unify(pattern: BeliefPattern, ids: tuple[str, ...]) -> dict[str, Value] | None:
     if len(pattern.ids) != len(ids):
         return None
-    env: dict[str, object] = {}
+    env: dict[str, Value] = {}
     for slot, name in zip(pattern.ids, ids, strict=True):
         if slot.var is None:
             if slot.const != name:
@@ -317,11 +318,11 @@ def _applicability(search: _Search, skill: Skill) -> Rule:
     return rule
 
 
-def _conditions(skill: Skill, env: dict[str, object]) -> tuple[Target, ...]:
+def _conditions(skill: Skill, env: Mapping[str, Value]) -> tuple[Target, ...]:
     targets: list[Target] = []
     for condition in skill.rule.conditions:
         if isinstance(condition, BeliefPattern):
-            ids = ground_ids(condition.ids, env)  # type: ignore[arg-type]
+            ids = ground_ids(condition.ids, env)
             if ids is not None:
                 targets.append(Target((condition.predicate, ids), condition.negated))
     return tuple(targets)

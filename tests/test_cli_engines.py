@@ -34,8 +34,9 @@ def test_infer_prints_a_table(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_simulate_json_fields(capsys: pytest.CaptureFixture[str]) -> None:
-    code, data = run_json(capsys, "simulate", "rover/navigation",
-                          "--intention", "(turn-to-oblique R1 O1)")
+    code, data = run_json(
+        capsys, "simulate", "rover/navigation", "--intention", "(turn-to-oblique R1 O1)"
+    )
     assert code == 0
     assert data["steps"] == 33 and data["satisfied"] is True
     assert data["utility"] == 0.0 and data["negative_utility"] == []
@@ -43,33 +44,55 @@ def test_simulate_json_fields(capsys: pytest.CaptureFixture[str]) -> None:
     first = data["states"][0]
     assert set(first) >= {"step", "percepts", "beliefs", "controls"}
     robot = next(p for p in first["percepts"] if p["type"] == "robot")
-    assert robot == {"type": "robot", "id": "R1",
-                     "attributes": {"move-rate": 0.0, "radius": 0.15, "turn-rate": 0.0}}
+    assert robot == {
+        "type": "robot",
+        "id": "R1",
+        "attributes": {"move-rate": 0.0, "radius": 0.15, "turn-rate": 0.0},
+    }
     turn = next(c for c in first["controls"] if c["attribute"] == "turn-rate")
     assert turn["value"] == pytest.approx(10.0 * 15.0 / 135.0)
 
 
 def test_simulate_reports_both_obstacles(capsys: pytest.CaptureFixture[str]) -> None:
-    code, data = run_json(capsys, "simulate", "rover/obstacles",
-                          "--intention", "(move-to R1 O3)")
+    code, data = run_json(
+        capsys, "simulate", "rover/obstacles", "--intention", "(move-to R1 O3)"
+    )
     assert code == 0
     sources = {(n["motive"], n["belief"]) for n in data["negative_utility"]}
-    assert sources == {("approaching", "(approaching ^id (R1 O1))"),
-                       ("approaching", "(approaching ^id (R1 O2))")}
+    assert sources == {
+        ("approaching", "(approaching ^id (R1 O1))"),
+        ("approaching", "(approaching ^id (R1 O2))"),
+    }
     assert all(isinstance(n["step"], int) for n in data["negative_utility"])
 
 
-def test_simulate_with_explicit_target_and_set(capsys: pytest.CaptureFixture[str]) -> None:
+def test_simulate_with_explicit_target_and_set(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
     code, data = run_json(
-        capsys, "simulate", "rover/navigation", "--intention", "(turn-to-oblique R1 O1)",
-        "--target", "(robot-oblique ^id (R1 O1))", "--set", "satisfaction-threshold=0.98")
+        capsys,
+        "simulate",
+        "rover/navigation",
+        "--intention",
+        "(turn-to-oblique R1 O1)",
+        "--target",
+        "(robot-oblique ^id (R1 O1))",
+        "--set",
+        "satisfaction-threshold=0.98",
+    )
     assert code == 0 and data["steps"] == 24  # rover-domain.md 2.2
 
 
 def test_simulate_unsatisfied_exits_1(capsys: pytest.CaptureFixture[str]) -> None:
-    code, data = run_json(capsys, "simulate", "rover/navigation",
-                          "--intention", "(turn-to-oblique R1 O1)", "--set",
-                          "step-limit=5")
+    code, data = run_json(
+        capsys,
+        "simulate",
+        "rover/navigation",
+        "--intention",
+        "(turn-to-oblique R1 O1)",
+        "--set",
+        "step-limit=5",
+    )
     assert code == 1 and data["satisfied"] is False and data["steps"] == 5
 
 
@@ -80,8 +103,10 @@ def test_simulate_unsatisfied_exits_1(capsys: pytest.CaptureFixture[str]) -> Non
         (["--intention", "(move-to R1)"], "takes 2 entities"),
         (["--intention", "move-to R1 O1"], "bad intention"),
         (["--intention", "(move-to R1 O1)", "--set", "nope=1"], "unknown setting"),
-        (["--intention", "(move-to R1 O1)", "--set", "step-limit=x"],
-         "expected a number"),
+        (
+            ["--intention", "(move-to R1 O1)", "--set", "step-limit=x"],
+            "expected a number",
+        ),
     ],
 )
 def test_simulate_bad_input_exits_2(
@@ -96,16 +121,36 @@ def test_plan_json_fields(capsys: pytest.CaptureFixture[str]) -> None:
     code, data = run_json(capsys, "plan", "rover/delivery")
     assert code == 0 and data["status"] == "solved"
     (plan,) = data["plans"]
-    assert set(plan) >= {"rank", "average_utility", "utility", "steps",
-                         "motion_plans", "tree"}
+    assert set(plan) >= {
+        "rank",
+        "average_utility",
+        "utility",
+        "steps",
+        "motion_plans",
+        "tree",
+    }
     assert [m["intentions"] for m in plan["motion_plans"]] == [
-        ["(turn-to-oblique R1 O1)"], ["(move-to R1 O1)"], ["(deposit R1 S1 O1)"]]
-    assert plan["motion_plans"][2] == {"intentions": ["(deposit R1 S1 O1)"],
-                                       "target": "(sensor-at ^id (S1 O1))",
-                                       "steps": 2, "utility": 10.0}
+        ["(turn-to-oblique R1 O1)"],
+        ["(move-to R1 O1)"],
+        ["(deposit R1 S1 O1)"],
+    ]
+    assert plan["motion_plans"][2] == {
+        "intentions": ["(deposit R1 S1 O1)"],
+        "target": "(sensor-at ^id (S1 O1))",
+        "steps": 2,
+        "utility": 10.0,
+    }
     tree = plan["tree"]
-    assert set(tree) == {"initial", "goals", "down", "before", "mplan", "after",
-                         "right", "final"}
+    assert set(tree) == {
+        "initial",
+        "goals",
+        "down",
+        "before",
+        "mplan",
+        "after",
+        "right",
+        "final",
+    }
     assert tree["mplan"] == ["(deposit R1 S1 O1)"] and tree["right"] is None
     assert tree["down"]["down"]["mplan"] == ["(turn-to-oblique R1 O1)"]
     assert set(data["stats"]) >= {"nodes", "simulations", "seconds"}

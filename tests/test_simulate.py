@@ -5,11 +5,11 @@ import math
 import pytest
 from rover import intention, primary_target, rover, run, start_state
 
+from pugu.infer import infer
 from pugu.mind.beliefs import Percept
 from pugu.mind.state import Percepts
 from pugu.processing import compute_controls, process_changes, write_controls
 from pugu.simulate import Ending, simulate, trajectory
-from pugu.infer import infer
 
 THETA = 0.99
 
@@ -50,12 +50,18 @@ def _plain_move_states(distance: float, angle: float) -> int:
 
 
 def _scene(distance: float, angle: float) -> Percepts:
-    return Percepts.of([
-        Percept.make("robot", "R1", {"radius": 0.15, "move-rate": 0.0,
-                                     "turn-rate": 0.0}),
-        Percept.make("object", "O1", {"type": "target", "distance": distance,
-                                      "angle": angle, "radius": 0.4}),
-    ])
+    return Percepts.of(
+        [
+            Percept.make(
+                "robot", "R1", {"radius": 0.15, "move-rate": 0.0, "turn-rate": 0.0}
+            ),
+            Percept.make(
+                "object",
+                "O1",
+                {"type": "target", "distance": distance, "angle": angle, "radius": 0.4},
+            ),
+        ]
+    )
 
 
 def test_basic_navigation_takes_33_then_65_states() -> None:
@@ -75,7 +81,8 @@ def test_turn_counts_match_the_closed_form(angle: float) -> None:
     problem = rover("navigation")
     state = infer(problem.kb, _scene(3.0, angle), problem.settings)
     assert run(problem, state, "turn-to-oblique R1 O1").steps == _plain_turn_states(
-        angle)
+        angle
+    )
 
 
 @pytest.mark.parametrize(
@@ -103,8 +110,9 @@ def test_turn_relative_shifts_bearings_against_the_turn() -> None:
     # the paper's example with the sign fixed (errata): turning right by 3.5
     problem = rover("navigation")
     state = infer(problem.kb, _scene(3.0, -30.0), problem.settings)
-    percepts, _ = write_controls(problem, state.percepts,
-                                 {("robot", "R1", "turn-rate"): -3.5})
+    percepts, _ = write_controls(
+        problem, state.percepts, {("robot", "R1", "turn-rate"): -3.5}
+    )
     deltas = process_changes(problem, percepts, state)
     assert -30.0 + deltas[("object", "O1", "angle")] == pytest.approx(-26.5)
 
@@ -115,8 +123,12 @@ def test_controls_are_summed_then_capped() -> None:
     intentions = [intention("move-to R1 O3"), intention("avoid-on-left R1 O1")]
     sums, active = compute_controls(problem, state, intentions)
     assert len(active) == 2
-    raw = sum(value for a in active for (_, _, attr), value in a.controls
-              if attr == "turn-rate")
+    raw = sum(
+        value
+        for a in active
+        for (_, _, attr), value in a.controls
+        if attr == "turn-rate"
+    )
     assert sums[("robot", "R1", "turn-rate")] == pytest.approx(raw)
     _, written = write_controls(problem, state.percepts, sums)
     assert written[("robot", "R1", "turn-rate")] == min(15.0, raw)
@@ -167,8 +179,12 @@ def _world(steps: list, sensor: str) -> list[tuple[float, float]]:  # type: igno
     for step in steps:
         percept = step.state.percepts.get("sensor", sensor)
         d, a = percept.attr("distance"), percept.attr("angle")
-        positions.append((x + d * math.cos(math.radians(heading + a)),
-                          y + d * math.sin(math.radians(heading + a))))
+        positions.append(
+            (
+                x + d * math.cos(math.radians(heading + a)),
+                y + d * math.sin(math.radians(heading + a)),
+            )
+        )
         controls = dict(((k, i, attr), v) for (k, i, attr), v in step.controls)
         move = controls.get(("robot", "R1", "move-rate"), 0.0)
         turn = controls.get(("robot", "R1", "turn-rate"), 0.0)
@@ -182,14 +198,23 @@ def test_held_sensor_keeps_its_egocentric_position() -> None:
     problem = rover("delivery")
     state = start_state(problem)
     turn = run(problem, state, "turn-to-oblique R1 O1")
-    steps = list(trajectory(problem, turn.final.percepts, [intention("move-to R1 O1")],
-                            primary_target(problem, intention("move-to R1 O1"))))
+    steps = list(
+        trajectory(
+            problem,
+            turn.final.percepts,
+            [intention("move-to R1 O1")],
+            primary_target(problem, intention("move-to R1 O1")),
+        )
+    )
     assert len(steps) == 65
     for step in steps:
         sensor = step.state.percepts.get("sensor", "S1")
         assert sensor is not None
         assert (sensor.attr("distance"), sensor.attr("angle"), sensor.attr("held")) == (
-            0.0, 0.0, 1.0)
+            0.0,
+            0.0,
+            1.0,
+        )
 
 
 def test_deposited_sensor_stays_put_in_the_world() -> None:

@@ -132,8 +132,8 @@ BUILTINS: dict[str, Builtin] = _table(
     Builtin("sign", 1, 1, Emit.CALL, _sign),
     Builtin("abs", 1, 1, Emit.CALL, abs),
     Builtin("sqrt", 1, 1, Emit.CALL, math.sqrt),
-    Builtin("min", 1, None, Emit.CALL, min),
-    Builtin("max", 1, None, Emit.CALL, max),
+    Builtin("min", 2, None, Emit.CALL, min),  # min(x) would iterate x
+    Builtin("max", 2, None, Emit.CALL, max),
     Builtin("sin", 1, 1, Emit.CALL, math.sin),
     Builtin("cos", 1, 1, Emit.CALL, math.cos),
     Builtin("tan", 1, 1, Emit.CALL, math.tan),

@@ -57,8 +57,10 @@ def test_skill_target_may_be_negated_and_control_uses_mismatch() -> None:
 
 
 def test_motive_type_becomes_an_enum() -> None:
-    doc = build("(motives ((g ^id ?x) :conditions ((thing ^id ?x)) :function 1.0"
-                " :type maintenance))")
+    doc = build(
+        "(motives ((g ^id ?x) :conditions ((thing ^id ?x)) :function 1.0"
+        " :type maintenance))"
+    )
     assert doc.module.motives[0].kind is MotiveKind.MAINTENANCE
 
 
@@ -79,13 +81,16 @@ def test_scenario_fields() -> None:
 
 def test_equality_ignores_spans() -> None:
     one = build("(concepts ((c ^id ?x) :elements ((t ^id ?x)) :veracity 1.0))")
-    two = build("(concepts\n  ((c ^id ?x)\n   :elements ((t ^id ?x))\n   :veracity 1.0))")
+    two = build(
+        "(concepts\n  ((c ^id ?x)\n   :elements ((t ^id ?x))\n   :veracity 1.0))"
+    )
     assert one.module.concepts == two.module.concepts
 
 
 def test_symbols_in_expressions_are_constants() -> None:
-    doc = build("(concepts ((c ^id ?x) :elements ((t ^id ?x ^k ?k))"
-                " :tests ((= ?k target))))")
+    doc = build(
+        "(concepts ((c ^id ?x) :elements ((t ^id ?x ^k ?k)) :tests ((= ?k target))))"
+    )
     test = doc.module.concepts[0].tests[0]
     assert isinstance(test, Call) and test.args[1] == Sym("target", None)  # type: ignore[arg-type]
 
@@ -94,7 +99,10 @@ def test_symbols_in_expressions_are_constants() -> None:
     ("text", "message"),
     [
         ("(concepts ((c ^id ?x) :bogus 1))", "unknown field :bogus"),
-        ("(concepts ((c ^id ?x) :veracity 1 :veracity 2))", "duplicate field :veracity"),
+        (
+            "(concepts ((c ^id ?x) :veracity 1 :veracity 2))",
+            "duplicate field :veracity",
+        ),
         ("(skills ((s ?x) :elements ()))", "skill s has no :target"),
         ("(motives ((m ^id ?x) :function 1 :type sometimes))", "bad :type"),
         ("(widgets)", "unknown section"),
