@@ -39,5 +39,6 @@ def primary_target(problem: Problem, primary: Intention) -> Target:
 def run(problem: Problem, state: State, *texts: str) -> Simulation:
     """Simulate intentions (the first primary) from `state`."""
     intentions = [intention(t) for t in texts]
-    return simulate(problem, state.percepts, intentions,
-                    primary_target(problem, intentions[0]))
+    return simulate(
+        problem, state.percepts, intentions, primary_target(problem, intentions[0])
+    )

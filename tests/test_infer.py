@@ -30,11 +30,19 @@ def test_navigation_initial_beliefs() -> None:
 
 
 def _scene(*objects: tuple[str, str, float, float]) -> Percepts:
-    percepts = [Percept.make("robot", "R1", {"radius": 0.15, "move-rate": 0.0,
-                                              "turn-rate": 0.0})]
+    percepts = [
+        Percept.make(
+            "robot", "R1", {"radius": 0.15, "move-rate": 0.0, "turn-rate": 0.0}
+        )
+    ]
     for ident, kind, distance, angle in objects:
-        percepts.append(Percept.make("object", ident, {
-            "type": kind, "distance": distance, "angle": angle, "radius": 0.4}))
+        percepts.append(
+            Percept.make(
+                "object",
+                ident,
+                {"type": kind, "distance": distance, "angle": angle, "radius": 0.4},
+            )
+        )
     return Percepts.of(percepts)
 
 
@@ -54,10 +62,14 @@ def test_inference_threshold_drops_weak_beliefs() -> None:
 
 def test_constant_attribute_filters_and_missing_attribute_means_no_match() -> None:
     problem = rover("navigation")
-    percepts = Percepts.of([
-        *_scene(("O1", "target", 2.0, 5.0), ("O2", "obstacle", 2.0, 5.0)).items,
-        Percept.make("object", "O3", {"distance": 2.0, "angle": 5.0, "radius": 0.4}),
-    ])
+    percepts = Percepts.of(
+        [
+            *_scene(("O1", "target", 2.0, 5.0), ("O2", "obstacle", 2.0, 5.0)).items,
+            Percept.make(
+                "object", "O3", {"distance": 2.0, "angle": 5.0, "radius": 0.4}
+            ),
+        ]
+    )
     state = infer(problem.kb, percepts, problem.settings)
     approaching = {b.ids for b in state.beliefs.with_predicate("approaching")}
     assert approaching == {("R1", "O2")}  # O1 is a target, O3 has no ^type

@@ -80,7 +80,6 @@ def test_bad_text_gives_a_located_syntax_error(text: str, message: str) -> None:
     assert caught.value.render().startswith("bad.pug:1:")
 
 
-
 def test_nesting_past_the_limit_is_a_resource_error() -> None:
     limits = ReaderLimits(max_depth=10)
     read(Source("ok.pug", "(" * 10 + ")" * 10), limits)

@@ -25,8 +25,10 @@ def test_basic_navigation_turns_then_moves() -> None:
     result = plan_task(rover("navigation"))
     assert result.status is PlanStatus.SOLVED
     (plan,) = result.plans
-    assert shape(plan) == [(("(turn-to-oblique R1 O1)",), 33),
-                           (("(move-to R1 O1)",), 65)]
+    assert shape(plan) == [
+        (("(turn-to-oblique R1 O1)",), 33),
+        (("(move-to R1 O1)",), 65),
+    ]
     root = plan.root
     assert root.down is not None and root.right is None
     assert root.down.motion is not None
@@ -41,8 +43,10 @@ def test_obstacle_avoidance_swerves_on_opposite_sides(gain: float) -> None:
     best = result.plans[0]
     (motion,) = best.motion_plans
     assert motion.primary == intention("move-to R1 O3")
-    assert set(motion.supporting) == {intention("avoid-on-left R1 O1"),
-                                      intention("avoid-on-right R1 O2")}
+    assert set(motion.supporting) == {
+        intention("avoid-on-left R1 O1"),
+        intention("avoid-on-right R1 O2"),
+    }
     assert motion.negative == ()
     assert motion.steps == 86
 
@@ -50,9 +54,11 @@ def test_obstacle_avoidance_swerves_on_opposite_sides(gain: float) -> None:
 def test_object_delivery_nests_three_motion_plans_as_down_subproblems() -> None:
     result = plan_task(rover("delivery"))
     (plan,) = result.plans
-    assert shape(plan) == [(("(turn-to-oblique R1 O1)",), 33),
-                           (("(move-to R1 O1)",), 65),
-                           (("(deposit R1 S1 O1)",), 2)]
+    assert shape(plan) == [
+        (("(turn-to-oblique R1 O1)",), 33),
+        (("(move-to R1 O1)",), 65),
+        (("(deposit R1 S1 O1)",), 2),
+    ]
     root = plan.root
     assert root.right is None and root.down is not None
     assert root.motion is not None and root.motion.primary.skill == "deposit"
@@ -78,8 +84,13 @@ def test_plan_selection_prefers_delivering_s1_first() -> None:
 def test_table3_rendering_matches_golden(name: str, update_golden: bool) -> None:
     problem = rover(name)
     result = plan_task(problem)
-    text = "\n\n".join(render_plan(p, problem.settings.satisfaction_threshold, True)
-                       for p in result.plans) + "\n"
+    text = (
+        "\n\n".join(
+            render_plan(p, problem.settings.satisfaction_threshold, True)
+            for p in result.plans
+        )
+        + "\n"
+    )
     path = GOLDEN / f"{name}.txt"
     if update_golden:
         path.write_text(text, encoding="utf-8")
@@ -119,7 +130,10 @@ def test_motion_plan_limit_can_leave_a_partial_plan() -> None:
     assert all(len(p.motion_plans) <= 4 for p in result.plans)
     best = result.plans[0]
     assert [m.primary.skill for m in best.motion_plans] == [
-        "turn-to-oblique", "move-to", "deposit"]
+        "turn-to-oblique",
+        "move-to",
+        "deposit",
+    ]
     assert best.utility == 10.0
 
 
@@ -132,8 +146,15 @@ def test_plan_traces_are_identical_across_runs(tmp_path: Path) -> None:
     assert events[0]["event"] == "run_started"
     assert events[-1]["event"] == "run_finished"
     kinds = {e["event"] for e in events}
-    assert kinds == {"run_started", "state", "simulation", "motion_plan", "task_node",
-                     "ranking", "run_finished"}
+    assert kinds == {
+        "run_started",
+        "state",
+        "simulation",
+        "motion_plan",
+        "task_node",
+        "ranking",
+        "run_finished",
+    }
     assert not any("seconds" in json.dumps(e) for e in events)
 
 
@@ -141,13 +162,22 @@ def test_obstacle_trace_scores_motion_candidates(tmp_path: Path) -> None:
     path = tmp_path / "trace.jsonl"
     assert main(["plan", "rover/obstacles", "--trace", str(path)]) == 0
     events = [json.loads(line) for line in path.read_text().splitlines()]
-    scored = [(e["intentions"], e["reached_target"], e["chosen"])
-              for e in events if e["event"] == "motion_candidate"]
+    scored = [
+        (e["intentions"], e["reached_target"], e["chosen"])
+        for e in events
+        if e["event"] == "motion_candidate"
+    ]
     assert scored == [
         (["(move-to R1 O3)", "(avoid-on-left R1 O1)"], True, True),
         (["(move-to R1 O3)", "(avoid-on-right R1 O1)"], False, False),
-        (["(move-to R1 O3)", "(avoid-on-left R1 O1)", "(avoid-on-right R1 O2)"],
-         True, True),
-        (["(move-to R1 O3)", "(avoid-on-left R1 O1)", "(avoid-on-left R1 O2)"],
-         False, False),
+        (
+            ["(move-to R1 O3)", "(avoid-on-left R1 O1)", "(avoid-on-right R1 O2)"],
+            True,
+            True,
+        ),
+        (
+            ["(move-to R1 O3)", "(avoid-on-left R1 O1)", "(avoid-on-left R1 O2)"],
+            False,
+            False,
+        ),
     ]
