@@ -5,7 +5,7 @@ from typing import Any
 import pytest
 from rover import intention, rover, start_state
 
-import pugu.motion
+import pugu.simulate
 from pugu.motion import Simulations, candidates, plan_motion
 from pugu.task import plan_task
 
@@ -14,7 +14,7 @@ def test_no_simulation_runs_twice_in_one_planning_call(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     seen: list[Any] = []
-    real = pugu.motion.simulate
+    real = pugu.simulate.simulate
 
     def counting(
         problem: Any,
@@ -27,7 +27,7 @@ def test_no_simulation_runs_twice_in_one_planning_call(
         seen.append((start, tuple(intentions), target, frozenset(achieved)))
         return real(problem, start, intentions, target, achieved, *rest)
 
-    monkeypatch.setattr(pugu.motion, "simulate", counting)
+    monkeypatch.setattr("pugu.motion.simulate", counting)
     for name in ("obstacles", "selection"):
         seen.clear()
         result = plan_task(rover(name))

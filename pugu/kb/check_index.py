@@ -11,6 +11,7 @@ levels, past Python's own stack) and suggest near misses.
 from __future__ import annotations
 
 import difflib
+import re
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
@@ -146,22 +147,30 @@ def rule_expressions(rule: RuleDef | FunctionDef) -> Iterator[Expr]:
 
 def walk(expr: Expr) -> Iterator[Expr]:
     """`expr` and every expression inside it, without recursion."""
-    stack: list[Expr] = [expr]
-    while stack:
-        node = stack.pop()
+    for node, _ in walk_depth(expr):
         yield node
+
+
+def walk_depth(expr: Expr) -> Iterator[tuple[Expr, int]]:
+    """Every node of `expr` with its nesting depth (`expr` itself is at 1)."""
+    stack: list[tuple[Expr, int]] = [(expr, 1)]
+    while stack:
+        node, depth = stack.pop()
+        yield node, depth
+        children: list[Expr] = []
         match node:
             case Call(args=args):
-                stack.extend(reversed(args))
+                children.extend(args)
             case Cond(clauses=clauses, default=default):
+                for test, value in clauses:
+                    children.extend((test, value))
                 if default is not None:
-                    stack.append(default)
-                for test, value in reversed(clauses):
-                    stack.extend((value, test))
+                    children.append(default)
             case If(test=test, then=then, orelse=orelse):
-                stack.extend((orelse, then, test))
+                children.extend((test, then, orelse))
             case _:
                 pass
+        stack.extend((child, depth + 1) for child in reversed(children))
 
 
 def pattern_vars(pattern: Pattern) -> list[Var]:
@@ -181,16 +190,20 @@ def warning(code: str, message: str, span: Span | None) -> Diagnostic:
 
 
 def name_span(span: Span, name: str) -> Span:
-    """The span of the first `name` on `span`'s first line, else `span` itself.
+    """The span of the first token `name` within `span`, else `span` itself.
 
     Forms keep only their whole span; this points a caret at the name a
     message is about (the ``move-to`` of ``((move-to ?r ?o) ...``).
     """
-    line = span.source.line(span.line)
-    at = line.find(name, span.col - 1)
-    if at < 0:
-        return span
-    return Span(span.source, span.line, at + 1, span.line, at + 1 + len(name))
+    token = re.compile(rf"(?<![^\s(]){re.escape(name)}(?=[\s()]|$)")
+    start = span.col - 1
+    for number in range(span.line, span.end_line + 1):
+        found = token.search(span.source.line(number), start)
+        if found is not None:
+            col = found.start() + 1
+            return Span(span.source, number, col, number, col + len(name))
+        start = 0
+    return span
 
 
 def suggest(name: str, candidates: Iterable[str]) -> str:

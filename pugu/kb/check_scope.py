@@ -14,7 +14,8 @@ variables. A function body sees its parameters and its earlier binds.
 Expressions are checked node by node: every call names a builtin or a
 function of the knowledge file with the right number of arguments, no
 arithmetic takes a symbol constant, ``$MISMATCH`` appears only in a skill's
-``:control``, and every other ``$name`` is a declared parameter.
+``:control``, every other ``$name`` is a declared parameter, and no
+expression nests deeper than the compiler's limit.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from pugu.expr.builtins import BUILTINS, Builtin, Emit
+from pugu.expr.validate import MAX_NESTING
 from pugu.kb.check_index import (
     Index,
     RuleDef,
@@ -29,7 +31,7 @@ from pugu.kb.check_index import (
     error,
     pattern_vars,
     suggest,
-    walk,
+    walk_depth,
     warning,
 )
 from pugu.kb.diagnostics import Diagnostic
@@ -71,6 +73,8 @@ def check_rule_scope(label: str, rule: RuleDef, index: Index) -> list[Diagnostic
     """Scoping and expression diagnostics for one concept, skill, motive or process."""
     params = rule.params if isinstance(rule, SkillDef | ProcessDef) else ()
     binders = ":elements, :conditions or an earlier :binds"
+    if isinstance(rule, MotiveDef):
+        binders = ":conditions or an earlier :binds"
     if params:
         binders = "a parameter, " + binders
     place = _Place(label, "", frozenset(), binders)
@@ -191,7 +195,11 @@ def check_function_scope(function: FunctionDef, index: Index) -> list[Diagnostic
 def check_expr(expr: Expr, place: _Place, index: Index) -> list[Diagnostic]:
     """Diagnostics for every node of `expr` standing at `place`."""
     out: list[Diagnostic] = []
-    for node in walk(expr):
+    deepest = 0
+    for node, depth in walk_depth(expr):
+        if depth > MAX_NESTING >= deepest:
+            out.append(_too_deep(node, place))
+        deepest = max(deepest, depth)
         match node:
             case Var(name=name) if name not in place.bound:
                 out.append(_unbound(node, place))
@@ -202,6 +210,16 @@ def check_expr(expr: Expr, place: _Place, index: Index) -> list[Diagnostic]:
             case _:
                 pass
     return out
+
+
+def _too_deep(node: Expr, place: _Place) -> Diagnostic:
+    return error(
+        "E117",
+        f"expression in {place.field} of {place.label} nested deeper than the "
+        f"limit of {MAX_NESTING} levels: expected a flatter expression (move "
+        "parts into :binds or functions)",
+        node.span,
+    )
 
 
 def _unbound(var: Var, place: _Place) -> Diagnostic:

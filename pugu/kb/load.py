@@ -61,10 +61,10 @@ def read_documents(
     files: list[LoadedFile] = []
     seen = {main.path.resolve()}
     for name, span in scenario.knowledge if scenario else ():
-        target = (main.path.parent / name).resolve()
-        if target in seen:
+        target = main.path.parent / name
+        if target.resolve() in seen:
             continue
-        seen.add(target)
+        seen.add(target.resolve())
         if not target.is_file():
             raise PugScenarioError(
                 f"knowledge file {name!r} not found (looked for {target}): "

@@ -61,19 +61,29 @@ def read_file(path: Path | str, limits: ReaderLimits | None = None) -> SFile:
     try:
         size = file.stat().st_size
     except OSError as exc:
-        raise PugScenarioError(f"cannot read {file}: {exc.strerror}") from None
+        raise PugScenarioError(
+            f"cannot read {file}: {exc.strerror}: expected an existing, readable file"
+        ) from None
     if size > limits.max_bytes:
-        span = Span(Source(str(file), ""), 1, 1, 1, 2)
         raise PugResourceError(
-            f"file is {size} bytes, over the limit of {limits.max_bytes} bytes "
-            "(setting max-file-bytes)",
-            span,
+            f"file of {size} bytes is too big: expected at most {limits.max_bytes} "
+            "bytes",
+            _first_line(file),
         )
     try:
         text = file.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
-        raise PugScenarioError(f"cannot read {file} as UTF-8 text: {exc}") from None
+        raise PugScenarioError(
+            f"cannot read {file}: {exc}: expected a readable UTF-8 text file"
+        ) from None
     return read(Source(str(file), text), limits)
+
+
+def _first_line(file: Path) -> Span:
+    """A span on the first line of a file too big to read, for the excerpt."""
+    with file.open("rb") as stream:
+        head = stream.read(4096).decode("utf-8", "replace").split("\n")[0]
+    return Span(Source(str(file), head), 1, 1, 1, 2)
 
 
 def read_text(text: str, name: str = "<string>") -> SFile:
@@ -86,7 +96,7 @@ def read(source: Source, limits: ReaderLimits | None = None) -> SFile:
     limits = limits or ReaderLimits()
     if len(source.text.encode("utf-8", "surrogatepass")) > limits.max_bytes:
         raise PugResourceError(
-            f"text is over the limit of {limits.max_bytes} bytes",
+            f"text is too big: expected at most {limits.max_bytes} bytes",
             Span(source, 1, 1, 1, 2),
         )
     return _Reader(source, limits).run()
@@ -114,7 +124,7 @@ class _Reader:
         if len(self.stack) > 1:
             frame = self.stack[-1]
             raise PugSyntaxError(
-                "unclosed list: this ( has no matching )", frame.open_span
+                "unclosed list: expected a ) to match this (", frame.open_span
             )
         end = Span(self.source, self.line, 1, self.line, 1)
         return SFile(
@@ -155,7 +165,8 @@ class _Reader:
     def open(self, span: Span) -> None:
         if len(self.stack) > self.limits.max_depth:
             raise PugResourceError(
-                f"lists nested deeper than the limit of {self.limits.max_depth} levels",
+                f"lists nested too deeply: expected at most {self.limits.max_depth} "
+                "levels",
                 span,
             )
         self.stack.append(_Frame(span))
@@ -163,7 +174,9 @@ class _Reader:
 
     def close(self, span: Span) -> None:
         if len(self.stack) == 1:
-            raise PugSyntaxError("unexpected ): no list is open here", span)
+            raise PugSyntaxError(
+                "unexpected ): expected no ) where no list is open", span
+            )
         frame = self.stack.pop()
         parent = self.stack[-1]
         slist = SList(

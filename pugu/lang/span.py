@@ -9,6 +9,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+EXCERPT_WIDTH = 100
+"""The most characters of a source line an excerpt shows."""
+
 
 @dataclass(frozen=True, slots=True)
 class Source:
@@ -45,11 +48,25 @@ class Span:
         return f"{self.file}:{self.line}:{self.col}"
 
     def excerpt(self) -> str:
-        """The first source line of the span with a caret line under it."""
-        text = self.source.line(self.line).expandtabs(1)
+        """The first source line of the span with a caret line under it.
+
+        A line longer than `EXCERPT_WIDTH` is cut to a window around the
+        column, marked with ``...``, so a huge line never floods a message;
+        unprintable characters show as ``?``.
+        """
+        line = self.source.line(self.line).expandtabs(1).rstrip()
+        text = "".join(c if c.isprintable() else "?" for c in line)
+        col = self.col
+        if len(text) > EXCERPT_WIDTH:
+            start = max(0, col - 1 - EXCERPT_WIDTH // 2)
+            window = text[start : start + EXCERPT_WIDTH]
+            prefix = "..." if start else ""
+            suffix = "..." if start + EXCERPT_WIDTH < len(text) else ""
+            text = prefix + window + suffix
+            col = col - start + len(prefix)
         width = self.end_col - self.col if self.end_line == self.line else 1
-        width = max(1, min(width, max(1, len(text) - self.col + 1)))
-        caret = " " * (self.col - 1) + "^" * width
+        width = max(1, min(width, max(1, len(text) - col + 1)))
+        caret = " " * (col - 1) + "^" * width
         return f"    {text}\n    {caret}"
 
     def to(self, other: Span) -> Span:

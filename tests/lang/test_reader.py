@@ -83,7 +83,7 @@ def test_bad_text_gives_a_located_syntax_error(text: str, message: str) -> None:
 def test_nesting_past_the_limit_is_a_resource_error() -> None:
     limits = ReaderLimits(max_depth=10)
     read(Source("ok.pug", "(" * 10 + ")" * 10), limits)
-    with pytest.raises(PugResourceError, match="nested deeper"):
+    with pytest.raises(PugResourceError, match="nested too deeply"):
         read(Source("deep.pug", "(" * 11 + ")" * 11), limits)
 
 
@@ -115,7 +115,7 @@ def test_excerpt_line_counts_only_newlines() -> None:
 
 
 def test_text_past_the_size_limit_is_a_resource_error() -> None:
-    with pytest.raises(PugResourceError, match="over the limit"):
+    with pytest.raises(PugResourceError, match="too big"):
         read(Source("big.pug", "a " * 60), ReaderLimits(max_bytes=100))
 
 

@@ -1,0 +1,131 @@
+"""Cycle checks: recursive functions and concepts that depend on their own negation.
+
+Functions of a knowledge file must terminate, so no function may call
+itself, directly or through others; the message names the whole cycle.
+Concepts may be recursive (inference runs a recursive group to a fixpoint),
+but a cycle that passes through a ``(not ...)`` condition has no stratified
+meaning: the negated concept would have to be complete before the concept
+that needs it, which needs it back.
+
+Both checks use plain reachability over small graphs (a knowledge file has
+tens or hundreds of definitions), iteratively, so deep chains cannot exhaust
+the Python stack.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+
+from pugu.kb.check_index import Index, error, name_span, rule_expressions, walk
+from pugu.kb.diagnostics import Diagnostic
+from pugu.lang.syntax import Call, FunctionDef, Pattern
+
+Graph = Mapping[str, Iterable[str]]
+
+
+def path_between(graph: Graph, start: str, goal: str) -> list[str] | None:
+    """The shortest path ``start ... goal`` along `graph`'s edges, if any.
+
+    The path has at least one edge, so ``path_between(g, a, a)`` finds a
+    cycle through `a`.
+    """
+    parents: dict[str, str] = {}
+    frontier = [start]
+    while frontier:
+        following: list[str] = []
+        for node in frontier:
+            for child in sorted(graph.get(node, ())):
+                if child in parents:
+                    continue
+                parents[child] = node
+                if child == goal:
+                    return _unwind(parents, start, goal)
+                following.append(child)
+        frontier = following
+    return None
+
+
+def _unwind(parents: Mapping[str, str], start: str, goal: str) -> list[str]:
+    path = [goal]
+    node = parents[goal]
+    while node != start:
+        path.append(node)
+        node = parents[node]
+    path.append(start)
+    return path[::-1]
+
+
+def call_graph(index: Index) -> dict[str, set[str]]:
+    """For each function of the knowledge file, the functions its body calls."""
+    graph: dict[str, set[str]] = {}
+    for name, function in index.functions.items():
+        graph[name] = {
+            node.op
+            for expr in rule_expressions(function)
+            for node in walk(expr)
+            if isinstance(node, Call) and node.op in index.functions
+        }
+    return graph
+
+
+def check_recursion(index: Index) -> list[Diagnostic]:
+    """One error per group of functions that call each other in a cycle."""
+    graph = call_graph(index)
+    reported: set[str] = set()
+    out: list[Diagnostic] = []
+    for name, function in index.functions.items():
+        if name in reported:
+            continue
+        cycle = path_between(graph, name, name)
+        if cycle is None:
+            continue
+        reported.update(cycle)
+        out.append(_recursion_error(function, cycle))
+    return out
+
+
+def _recursion_error(function: FunctionDef, cycle: list[str]) -> Diagnostic:
+    shown = " calls ".join(cycle)
+    how = "itself" if len(cycle) == 2 else "itself through others"
+    return error(
+        "E104",
+        f"recursive function {function.name} calls {how} ({shown}): expected "
+        "functions that do not call themselves, directly or through others",
+        name_span(function.span, function.name),
+    )
+
+
+def concept_graph(index: Index) -> dict[str, list[tuple[str, Pattern]]]:
+    """For each concept, the concepts its ``:conditions`` name, with the pattern."""
+    graph: dict[str, list[tuple[str, Pattern]]] = {name: [] for name in index.concepts}
+    for name, rules in index.concepts.items():
+        for rule in rules:
+            graph[name].extend(
+                (p.name, p) for p in rule.conditions if p.name in index.concepts
+            )
+    return graph
+
+
+def check_negation_cycles(index: Index) -> list[Diagnostic]:
+    """An error at every ``(not X)`` condition that lies on a cycle back to itself."""
+    edges = concept_graph(index)
+    graph = {name: {child for child, _ in deps} for name, deps in edges.items()}
+    out: list[Diagnostic] = []
+    for name, deps in edges.items():
+        for child, pattern in deps:
+            if not pattern.negated:
+                continue
+            back = [child] if child == name else path_between(graph, child, name)
+            if back is None:
+                continue
+            cycle = " -> ".join([name, f"(not {child})", *back[1:]])
+            out.append(
+                error(
+                    "E112",
+                    f"concept {name} depends on its own negation ({cycle}): "
+                    "expected no cycle through (not ...), since a negated concept "
+                    "must be fully inferred before the concepts that use it",
+                    pattern.span,
+                )
+            )
+    return out
