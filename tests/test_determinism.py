@@ -12,9 +12,20 @@ from pathlib import Path
 def _plan(seed: str, trace: Path) -> tuple[str, bytes]:
     env = {**os.environ, "PYTHONHASHSEED": seed}
     done = subprocess.run(
-        [sys.executable, "-m", "pugu", "plan", "rover/selection", "--json",
-         "--trace", str(trace)],
-        capture_output=True, text=True, env=env, check=False,
+        [
+            sys.executable,
+            "-m",
+            "pugu",
+            "plan",
+            "rover/selection",
+            "--json",
+            "--trace",
+            str(trace),
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
     )
     assert done.returncode == 0, done.stderr
     data = json.loads(done.stdout)
