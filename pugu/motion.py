@@ -141,10 +141,11 @@ def plan_motion(
 ) -> MotionResult:
     """Greedily add supporting intentions to `primary` to raise utility."""
     target = _target(problem, primary)
+    context = _Context(problem, start, target, achieved, sims)
     current: tuple[Intention, ...] = (primary,)
     best = sims.run(start, current, target, achieved)
     while len(current) - 1 < problem.settings.max_supporting_intentions:
-        repaired = _repair(problem, start, current, best, achieved, sims)
+        repaired = _repair(context, current, best)
         if repaired is None:
             break
         current, best = repaired
@@ -163,30 +164,74 @@ def plan_motion(
     return MotionResult(plan, best)
 
 
+@dataclass(frozen=True, slots=True)
+class _Context:
+    """What every repair step of one motion-planning call shares."""
+
+    problem: Problem
+    start: State
+    target: Target
+    achieved: frozenset[BeliefKey]
+    sims: Simulations
+
+
+Tried = tuple[tuple[Intention, ...], Simulation]
+
+
+def _extend(
+    context: _Context, current: tuple[Intention, ...], source: BeliefKey
+) -> list[Tried]:
+    """`current` plus each candidate for `source`, simulated."""
+    problem = context.problem
+    tried: list[Tried] = []
+    for candidate in candidates(problem, source, current):
+        supporting = sorted((*current[1:], candidate), key=lambda i: _order(problem, i))
+        intentions = (current[0], *supporting)
+        run = context.sims.run(
+            context.start, intentions, context.target, context.achieved
+        )
+        tried.append((intentions, run))
+    return tried
+
+
+def _winner(context: _Context, tried: list[Tried], best: Simulation) -> Tried | None:
+    """The best of `tried` if it improves on `best`."""
+    tried.sort(key=lambda pair: _score(context.problem, pair[1]))
+    return tried[0] if tried and _better(tried[0][1], best) else None
+
+
 def _repair(
-    problem: Problem,
-    start: State,
-    current: tuple[Intention, ...],
-    best: Simulation,
-    achieved: frozenset[BeliefKey],
-    sims: Simulations,
-) -> tuple[tuple[Intention, ...], Simulation] | None:
-    """The first source (in step order) whose best candidate improves `best`."""
+    context: _Context, current: tuple[Intention, ...], best: Simulation
+) -> Tried | None:
+    """The first source (in step order) whose best candidate improves `best`.
+
+    When no single candidate for a source improves and the repair depth is 2,
+    each candidate is tried again with each candidate for the sources of its
+    own run (a second repair); the best such pair wins if it improves.
+    """
+    settings = context.problem.settings
+    room = settings.max_supporting_intentions - (len(current) - 1)
     for source in _sources(best):
-        tried: list[tuple[tuple[Intention, ...], Simulation]] = []
-        for candidate in candidates(problem, source, current):
-            supporting = sorted(
-                (*current[1:], candidate), key=lambda i: _order(problem, i)
-            )
-            intentions = (current[0], *supporting)
-            run = sims.run(start, intentions, best.target, achieved)
-            tried.append((intentions, run))
-        tried.sort(key=lambda pair: _score(problem, pair[1]))
-        winner = tried[0] if tried and _better(tried[0][1], best) else None
-        _trace(sims, current[0], source, tried, winner)
+        tried = _extend(context, current, source)
+        winner = _winner(context, tried, best)
+        if winner is None and room >= 2 and settings.repair_depth >= 2:
+            pairs = _pairs(context, tried)
+            winner = _winner(context, pairs, best)
+            tried += pairs
+        _trace(context.sims, current[0], source, tried, winner)
         if winner is not None:
             return winner
     return None
+
+
+def _pairs(context: _Context, singles: list[Tried]) -> list[Tried]:
+    """Each single repair extended by a repair of its own run's sources."""
+    pairs: dict[tuple[Intention, ...], Simulation] = {}
+    for intentions, run in singles:
+        for source in _sources(run):
+            for extended, result in _extend(context, intentions, source):
+                pairs.setdefault(extended, result)
+    return list(pairs.items())
 
 
 def _sources(run: Simulation) -> list[BeliefKey]:

@@ -29,6 +29,7 @@ class Settings:
     max_motion_plans: int = 8
     max_solutions: int = 3
     max_supporting_intentions: int = 6
+    repair_depth: int = 2
     node_limit: int = 10_000
     cpu_limit: float = 120.0
     max_beliefs: int = 1_000_000
@@ -86,6 +87,14 @@ SETTINGS: dict[str, SettingSpec] = {
         0,
         1e6,
         "most intentions the motion planner adds to a primary one (6)",
+    ),
+    "repair-depth": SettingSpec(
+        "repair_depth",
+        int,
+        1,
+        2,
+        "1: the paper's greedy repair; 2: also try pairs when no single "
+        "intention improves (2)",
     ),
     "node-limit": SettingSpec(
         "node_limit", int, 1, 1e12, "most task-planner nodes expanded (10000)"

@@ -14,10 +14,12 @@ Entry points: `simulate` (the summary the planners keep) and `trajectory`
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Sequence, Set
+from collections.abc import Callable, Iterable, Iterator, Sequence, Set
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import Any, TypeVar
 
+from pugu.errors import PugEvaluationError
 from pugu.infer import infer
 from pugu.kb.load import Problem
 from pugu.lang.syntax import MotiveKind
@@ -35,6 +37,8 @@ from pugu.processing import (
 from pugu.trace.events import SimulationFinished, StateSimulated
 from pugu.trace.tracer import NullTracer, Tracer
 from pugu.utility import UtilityEvent, score_state
+
+T = TypeVar("T")
 
 STILL = 1e-12
 """Deltas below this in absolute value count as no change."""
@@ -129,37 +133,80 @@ def trajectory(
     target: Target,
     achieved: Set[BeliefKey] = frozenset(),
 ) -> Iterator[Step]:
-    """Every step of the simulation, lazily, from the start state to the end."""
+    """Every step of the simulation, lazily, from the start state to the end.
+
+    An evaluation error on the way names the step and the intentions.
+    """
     goals = frozenset(g.key for g in problem_goals(problem))
     done = set(achieved)
-    settings = problem.settings
-    state = infer(problem.kb, start, settings)
-    for index in range(settings.step_limit):
-        utilities = tuple(
-            score_state(
-                problem.kb, state, index, settings.satisfaction_threshold, goals, done
-            )
-        )
-        if state.satisfied(target.key, settings.satisfaction_threshold, target.negated):
-            yield Step(index, state, utilities, (), ())
-            return
-        if index + 1 == settings.step_limit:
-            yield Step(index, state, utilities, (), ())
-            return
-        sums, active = compute_controls(problem, state, intentions)
-        percepts, written = write_controls(problem, state.percepts, sums)
-        deltas = process_changes(problem, percepts, state)
-        yield Step(
+    state: State | None = _at_step(
+        0, intentions, infer, problem.kb, start, problem.settings
+    )
+    index = 0
+    while state is not None:
+        step, state = _at_step(
             index,
+            intentions,
+            _cycle,
+            problem,
             state,
-            utilities,
-            active,
-            tuple(sorted(written.items())),
-            tuple(sorted(deltas.items())),
+            index,
+            intentions,
+            target,
+            goals,
+            done,
         )
-        if all(abs(delta) < STILL for delta in deltas.values()):
-            return
-        state = infer(problem.kb, apply_changes(percepts, deltas), settings)
+        yield step
+        index += 1
+
+
+def _cycle(
+    problem: Problem,
+    state: State,
+    index: int,
+    intentions: Sequence[Intention],
+    target: Target,
+    goals: frozenset[BeliefKey],
+    done: set[BeliefKey],
+) -> tuple[Step, State | None]:
+    """One cycle: score, test the target, act, predict; None when it ends."""
+    settings = problem.settings
+    threshold = settings.satisfaction_threshold
+    utilities = tuple(score_state(problem.kb, state, index, threshold, goals, done))
+    if state.satisfied(target.key, threshold, target.negated) or (
+        index + 1 >= settings.step_limit
+    ):
+        return Step(index, state, utilities, (), ()), None
+    sums, active = compute_controls(problem, state, intentions)
+    percepts, written = write_controls(problem, state.percepts, sums)
+    deltas = process_changes(problem, percepts, state)
+    step = Step(
+        index,
+        state,
+        utilities,
+        active,
+        tuple(sorted(written.items())),
+        tuple(sorted(deltas.items())),
+    )
+    if all(abs(delta) < STILL for delta in deltas.values()):
+        return step, None
+    return step, infer(problem.kb, apply_changes(percepts, deltas), settings)
+
+
+def _at_step(
+    index: int,
+    intentions: Sequence[Intention],
+    function: Callable[..., T],
+    *args: Any,
+) -> T:
+    """`function(*args)`, with the step named in any evaluation error."""
+    try:
+        return function(*args)
+    except PugEvaluationError as error:
+        where = " ".join(i.text() for i in intentions)
+        raise PugEvaluationError(
+            f"{error.message} (at step {index} of simulating {where})", error.span
+        ) from None
 
 
 def problem_goals(problem: Problem) -> tuple[Target, ...]:
