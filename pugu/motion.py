@@ -139,16 +139,21 @@ def plan_motion(
     achieved: frozenset[BeliefKey],
     sims: Simulations,
 ) -> MotionResult:
-    """Greedily add supporting intentions to `primary` to raise utility."""
+    """Add supporting intentions to `primary` to raise utility.
+
+    First the paper's greedy repair. If its result still has negative utility
+    and the repair depth is 2, every set of up to two supporting intentions
+    that chaining from negative-utility sources can form is simulated, and
+    the best of them, if it beats the greedy result, is repaired further.
+    """
     target = _target(problem, primary)
     context = _Context(problem, start, target, achieved, sims)
-    current: tuple[Intention, ...] = (primary,)
-    best = sims.run(start, current, target, achieved)
-    while len(current) - 1 < problem.settings.max_supporting_intentions:
-        repaired = _repair(context, current, best)
-        if repaired is None:
-            break
-        current, best = repaired
+    first = sims.run(start, (primary,), target, achieved)
+    current, best = _greedy(context, (primary,), first)
+    if best.negative and problem.settings.repair_depth >= 2:
+        wider = _winner(context, _two_step(context, primary, first), best)
+        if wider is not None:
+            current, best = _greedy(context, *wider)
     plan = MotionPlan.of(best, start, achieved) if best.satisfied else None
     if sims.tracer.active:
         sims.tracer.emit(
@@ -200,38 +205,49 @@ def _winner(context: _Context, tried: list[Tried], best: Simulation) -> Tried | 
     return tried[0] if tried and _better(tried[0][1], best) else None
 
 
+def _greedy(
+    context: _Context, current: tuple[Intention, ...], best: Simulation
+) -> Tried:
+    """Repair until no source improves or the set is full (paper 4.2)."""
+    limit = context.problem.settings.max_supporting_intentions
+    while len(current) - 1 < limit:
+        repaired = _repair(context, current, best)
+        if repaired is None:
+            break
+        current, best = repaired
+    return current, best
+
+
 def _repair(
     context: _Context, current: tuple[Intention, ...], best: Simulation
 ) -> Tried | None:
-    """The first source (in step order) whose best candidate improves `best`.
-
-    When no single candidate for a source improves and the repair depth is 2,
-    each candidate is tried again with each candidate for the sources of its
-    own run (a second repair); the best such pair wins if it improves.
-    """
-    settings = context.problem.settings
-    room = settings.max_supporting_intentions - (len(current) - 1)
+    """The first source (in step order) whose best candidate improves `best`."""
     for source in _sources(best):
         tried = _extend(context, current, source)
         winner = _winner(context, tried, best)
-        if winner is None and room >= 2 and settings.repair_depth >= 2:
-            pairs = _pairs(context, tried)
-            winner = _winner(context, pairs, best)
-            tried += pairs
         _trace(context.sims, current[0], source, tried, winner)
         if winner is not None:
             return winner
     return None
 
 
-def _pairs(context: _Context, singles: list[Tried]) -> list[Tried]:
-    """Each single repair extended by a repair of its own run's sources."""
-    pairs: dict[tuple[Intention, ...], Simulation] = {}
-    for intentions, run in singles:
-        for source in _sources(run):
-            for extended, result in _extend(context, intentions, source):
-                pairs.setdefault(extended, result)
-    return list(pairs.items())
+def _two_step(context: _Context, primary: Intention, first: Simulation) -> list[Tried]:
+    """Every set of one or two supporting intentions chained from sources."""
+    found: dict[tuple[Intention, ...], Simulation] = {}
+    limit = context.problem.settings.max_supporting_intentions
+    for source in _sources(first):
+        for intentions, run in _extend(context, (primary,), source):
+            found.setdefault(intentions, run)
+    if limit >= 2:
+        for intentions, run in list(found.items()):
+            for source in _sources(run):
+                for extended, result in _extend(context, intentions, source):
+                    found.setdefault(extended, result)
+    if limit < 1:
+        return []
+    tried = list(found.items())
+    _trace(context.sims, primary, None, tried, None)
+    return tried
 
 
 def _sources(run: Simulation) -> list[BeliefKey]:
@@ -246,7 +262,7 @@ def _sources(run: Simulation) -> list[BeliefKey]:
 def _trace(
     sims: Simulations,
     primary: Intention,
-    source: BeliefKey,
+    source: BeliefKey | None,
     tried: list[tuple[tuple[Intention, ...], Simulation]],
     winner: tuple[tuple[Intention, ...], Simulation] | None,
 ) -> None:
@@ -257,7 +273,7 @@ def _trace(
             MotionCandidate(
                 primary=primary.text(),
                 intentions=tuple(i.text() for i in intentions),
-                source=key_text(source),
+                source=key_text(source) if source else "(two-step search)",
                 steps=run.steps,
                 utility=run.utility,
                 average_utility=run.average_utility,

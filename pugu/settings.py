@@ -93,8 +93,9 @@ SETTINGS: dict[str, SettingSpec] = {
         int,
         1,
         2,
-        "1: the paper's greedy repair; 2: also try pairs when no single "
-        "intention improves (2)",
+        "1: the paper's greedy repair only; 2: when greedy repair leaves "
+        "negative utility, also search all sets of up to two supporting "
+        "intentions (2)",
     ),
     "node-limit": SettingSpec(
         "node_limit", int, 1, 1e12, "most task-planner nodes expanded (10000)"
