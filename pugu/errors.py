@@ -50,3 +50,21 @@ class PugResourceError(PugError):
     """A documented limit was reached (file size, nesting depth, steps, nodes)."""
 
     exit_code = 3
+
+
+class PugInterrupted(KeyboardInterrupt):
+    """A run was stopped by a signal: SIGINT (Ctrl-C) or SIGTERM.
+
+    A `KeyboardInterrupt`, not a `PugError`: it is not a fault of the input,
+    and code that catches ``Exception`` must let it through. The exit code
+    follows the shell's convention, 128 plus the signal number (130, 143).
+    """
+
+    def __init__(self, signum: int, name: str) -> None:
+        super().__init__(f"interrupted by {name}")
+        self.signum = signum
+        self.name = name
+        self.exit_code = 128 + signum
+
+    def __str__(self) -> str:
+        return f"interrupted by {self.name}"

@@ -8,26 +8,186 @@ one belief per key (predicate and ids): the highest veracity wins, and on a
 tie the earlier rule in the knowledge file. A recursive stratum repeats until
 nothing changes.
 
-Entry point: `infer`.
+Each concept runs as its generated function (`pugu.kb.rulebody`). Given the
+previous state of a trajectory (`since`), a stratum none of whose inputs
+changed (the percept attributes and beliefs its patterns read) keeps its
+beliefs from that state instead of being matched again. The reference path
+(``reference=True``) matches every rule with `pugu.match.match_rule`; it also
+reports every error, so when generated code fails, inference is replayed
+there and raises the same located error it always has.
+
+Entry points: `infer` (and `infer_compiled`, for tests).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from types import MappingProxyType
 
 from pugu.errors import PugEvaluationError, PugResourceError
 from pugu.kb.knowledge_base import KnowledgeBase
 from pugu.kb.model import Concept
+from pugu.kb.rulegen import Replay
+from pugu.kb.strata import Stratum
 from pugu.lang.syntax import Value
 from pugu.match import Env, Scene, ground_ids, match_rule
-from pugu.mind.beliefs import Belief, BeliefKey
-from pugu.mind.state import Beliefs, Percepts, State
+from pugu.mind.beliefs import BELIEF_KIT, Belief, BeliefKey
+from pugu.mind.state import Beliefs, Changes, Percepts, State, percept_changes
 from pugu.settings import Settings
 
+_NONE = Beliefs(MappingProxyType({}), MappingProxyType({}))
 
-def infer(kb: KnowledgeBase, percepts: Percepts, settings: Settings) -> State:
-    """The state of `percepts` with every belief the concepts support."""
+
+def infer(
+    kb: KnowledgeBase,
+    percepts: Percepts,
+    settings: Settings,
+    *,
+    since: State | None = None,
+    changes: Changes | None = None,
+    reference: bool = False,
+) -> State:
+    """The state of `percepts` with every belief the concepts support.
+
+    `since` is the state before `percepts` in a trajectory, inferred by the
+    same knowledge and settings; strata whose inputs did not change keep its
+    beliefs. `changes` says what changed since then (`percept_changes` finds
+    out when it is not given). `reference` runs the interpreted matcher
+    instead of generated code; the two give identical states.
+    """
+    if not reference:
+        try:
+            return infer_compiled(kb, percepts, settings, since, changes)
+        except Exception:  # the reference path reports what went wrong
+            pass
+    return State(percepts, Beliefs.of(_closure_by_matching(kb, percepts, settings)))
+
+
+def infer_compiled(
+    kb: KnowledgeBase,
+    percepts: Percepts,
+    settings: Settings,
+    since: State | None = None,
+    changes: Changes | None = None,
+) -> State:
+    """Inference with generated code; it raises where the reference would report.
+
+    Exposed for the differential tests; engines call `infer`.
+    """
+    if since is not None and changes is None:
+        changes = percept_changes(since.percepts, percepts)
+    run = _Run(percepts, settings)
+    reused: list[str] = []
+    stale: set[str] = set()  # predicates computed afresh in this state
+    kinds, attributes = changes if since is not None and changes else ((), ())
+    for stratum in kb.strata:
+        if (
+            since is not None
+            and changes is not None
+            and stratum.kinds.isdisjoint(kinds)
+            and stratum.attributes.isdisjoint(attributes)
+            and stratum.predicates.isdisjoint(stale)
+        ):
+            run.reuse(stratum, since)
+            reused.extend(stratum.names)
+            continue
+        stale.update(stratum.names)
+        if stratum.simple:
+            run.simple(stratum)
+        else:
+            run.stratum(stratum)
+    if run.total > settings.max_beliefs:
+        raise Replay
+    ordered = kb.ordered.union(reused) if reused else kb.ordered  # reused: sorted
+    return State(percepts, Beliefs.of_tables(run.tables, ordered))
+
+
+class _Run:
+    """One inference: the beliefs found so far, one table per predicate."""
+
+    __slots__ = ("indexes", "percepts", "settings", "tables", "total")
+
+    def __init__(self, percepts: Percepts, settings: Settings) -> None:
+        self.percepts = percepts
+        self.settings = settings
+        self.tables: dict[str, dict[BeliefKey, Belief]] = {}
+        self.total = 0
+        self.indexes = (percepts.rows.get, percepts.by_ident.get)
+
+    def reuse(self, stratum: Stratum, since: State) -> None:
+        """Take the stratum's beliefs from the previous state."""
+        for name in stratum.names:
+            group = since.beliefs.with_predicate(name)
+            if group:
+                self.tables[name] = {(name, b.ids): b for b in group}
+                self.total += len(group)
+        if self.total > self.settings.max_beliefs:
+            raise Replay
+
+    def simple(self, stratum: Stratum) -> None:
+        """Run a simple stratum's rules: one pass, no beliefs read."""
+        rows, ident = self.indexes
+        settings, tables = self.settings, self.tables
+        for concept in stratum.concepts:
+            table = tables.get(concept.name)
+            if table is None:
+                table = tables[concept.name] = {}
+            size = len(table)
+            concept.code(  # type: ignore[misc]  # simple strata have code
+                rows,
+                ident,
+                None,
+                None,
+                settings.satisfaction_threshold,
+                table,
+                table.get,
+                settings.inference_threshold,
+                settings.max_beliefs - self.total + size,
+                BELIEF_KIT,
+            )
+            self.total += len(table) - size
+
+    def stratum(self, stratum: Stratum) -> None:
+        """Run a stratum's rules with snapshots, to a fixpoint if recursive."""
+        settings, tables = self.settings, self.tables
+        threshold = settings.satisfaction_threshold
+        while True:
+            # Rules see the beliefs as the pass started, as the reference does.
+            snapshot = Beliefs.of_tables(tables) if stratum.predicates else _NONE
+            key, predicate = snapshot.by_key.get, snapshot.by_predicate.get
+            changed = False
+            for concept in stratum.concepts:
+                table = tables.setdefault(concept.name, {})
+                others = self.total - len(table)
+                if concept.code is None:
+                    scene = Scene(self.percepts, snapshot, threshold)
+                    changed |= _apply((concept,), scene, table, settings)
+                else:
+                    changed |= concept.code(
+                        *self.indexes,
+                        key,
+                        predicate,
+                        threshold,
+                        table,
+                        table.get,
+                        settings.inference_threshold,
+                        settings.max_beliefs - others,
+                        BELIEF_KIT,
+                    )
+                self.total = others + len(table)
+                if self.total > settings.max_beliefs:
+                    raise Replay
+            if not (changed and stratum.recursive):
+                return
+
+
+# ------------------------------------------------------------ reference path
+
+
+def _closure_by_matching(
+    kb: KnowledgeBase, percepts: Percepts, settings: Settings
+) -> dict[BeliefKey, Belief]:
     found: dict[BeliefKey, Belief] = {}
     for stratum in kb.strata:
         while True:
@@ -35,7 +195,7 @@ def infer(kb: KnowledgeBase, percepts: Percepts, settings: Settings) -> State:
             changed = _apply(stratum.concepts, scene, found, settings)
             if not (changed and stratum.recursive):
                 break
-    return State(percepts, Beliefs.of(found))
+    return found
 
 
 def _apply(

@@ -10,7 +10,9 @@ Repeat until no source yields an improvement or the limit on supporting
 intentions is reached. A candidate that never satisfies the primary target
 loses; candidates compare by average utility, then fewer states, then skill
 order in the knowledge file, then entity names. Within one planning call no
-simulation runs twice (`Simulations` memoises them).
+simulation runs twice (`Simulations` memoises them), and a candidate that
+adds one intention to a set already simulated takes the steps before that
+intention first applies from the earlier run (`pugu.simulate.shared_with`).
 
 Entry points: `plan_motion`, `Simulations`.
 """
@@ -18,7 +20,8 @@ Entry points: `plan_motion`, `Simulations`.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Any
 
 from pugu.kb.load import Problem
 from pugu.kb.model import Skill
@@ -26,8 +29,8 @@ from pugu.mind.beliefs import BeliefKey, key_text
 from pugu.mind.intentions import Intention, Target, target_of
 from pugu.mind.state import State
 from pugu.plans import MotionPlan
-from pugu.simulate import Simulation, simulate
-from pugu.trace.events import MotionCandidate, MotionPlanned
+from pugu.simulate import Shared, Simulation, Step, shared_with, simulate
+from pugu.trace.events import MotionCandidate, MotionPlanned, source_summary
 from pugu.trace.tracer import NullTracer, Tracer
 
 SimKey = tuple[object, tuple[Intention, ...], Target, frozenset[BeliefKey]]
@@ -42,6 +45,7 @@ class Simulations:
     runs: int = 0
     states: int = 0
     memo: dict[SimKey, Simulation] = field(default_factory=dict)
+    trajectories: dict[SimKey, tuple[Step, ...]] = field(default_factory=dict)
 
     def run(
         self,
@@ -62,11 +66,37 @@ class Simulations:
                 achieved,
                 self.tracer,
                 self.runs,
+                self._shared(key),
             )
+            self.trajectories[key] = found.trajectory
+            found = replace(found, trajectory=())
             self.memo[key] = found
             self.runs += 1
             self.states += found.steps
         return found
+
+    def forget(self) -> None:
+        """Drop the steps kept for sharing (the summaries stay memoised)."""
+        self.trajectories.clear()
+
+    def _shared(self, key: SimKey) -> Shared | None:
+        """The most steps a run of `key` shares with a run kept for sharing.
+
+        The runs considered have one supporting intention fewer: the set a
+        motion-plan candidate extends.
+        """
+        start, intentions, target, achieved = key
+        best: Shared | None = None
+        for index in range(1, len(intentions)):
+            others = (*intentions[:index], *intentions[index + 1 :])
+            fewer: SimKey = (start, others, target, achieved)
+            steps = self.trajectories.get(fewer)
+            if steps:
+                base = self.memo[fewer]
+                shared = shared_with(self.problem, base, steps, intentions[index])
+                if best is None or len(shared.steps) > len(best.steps):
+                    best = shared
+        return best if best is not None and best.steps else None
 
 
 def _order(problem: Problem, intention: Intention) -> tuple[int, tuple[str, ...]]:
@@ -151,9 +181,12 @@ def plan_motion(
     first = sims.run(start, (primary,), target, achieved)
     current, best = _greedy(context, (primary,), first)
     if best.negative and problem.settings.repair_depth >= 2:
-        wider = _winner(context, _two_step(context, primary, first), best)
+        tried = _two_step(context, primary, first)
+        wider = _winner(context, tried, best)
+        _trace(sims, current, best, None, tried, wider)
         if wider is not None:
             current, best = _greedy(context, *wider)
+    sims.forget()  # later calls start from other states or intentions
     plan = MotionPlan.of(best, start, achieved) if best.satisfied else None
     if sims.tracer.active:
         sims.tracer.emit(
@@ -164,6 +197,7 @@ def plan_motion(
                 steps=best.steps,
                 utility=best.utility,
                 reached_target=best.satisfied,
+                negative_sources=_negative_json(best),
             )
         )
     return MotionResult(plan, best)
@@ -225,7 +259,7 @@ def _repair(
     for source in _sources(best):
         tried = _extend(context, current, source)
         winner = _winner(context, tried, best)
-        _trace(context.sims, current[0], source, tried, winner)
+        _trace(context.sims, current, best, source, tried, winner)
         if winner is not None:
             return winner
     return None
@@ -245,9 +279,7 @@ def _two_step(context: _Context, primary: Intention, first: Simulation) -> list[
                     found.setdefault(extended, result)
     if limit < 1:
         return []
-    tried = list(found.items())
-    _trace(context.sims, primary, None, tried, None)
-    return tried
+    return list(found.items())
 
 
 def _sources(run: Simulation) -> list[BeliefKey]:
@@ -259,25 +291,45 @@ def _sources(run: Simulation) -> list[BeliefKey]:
     return seen
 
 
+def _negative_json(run: Simulation) -> tuple[dict[str, Any], ...]:
+    return source_summary(e.to_json() for e in run.negative)
+
+
 def _trace(
     sims: Simulations,
-    primary: Intention,
+    base: tuple[Intention, ...],
+    base_run: Simulation,
     source: BeliefKey | None,
     tried: list[tuple[tuple[Intention, ...], Simulation]],
     winner: tuple[tuple[Intention, ...], Simulation] | None,
 ) -> None:
+    """One `MotionCandidate` per set in `tried`, against `base` and its run."""
     if not sims.tracer.active:
         return
+    text = key_text(source) if source else "(two-step search)"
+    repaired = [s for s in _negative_json(base_run) if s["belief"] == text]
+    first = min((s["first_step"] for s in repaired), default=None)
+    lost = sum(s["utility"] for s in repaired) if repaired else None
     for intentions, run in tried:
         sims.tracer.emit(
             MotionCandidate(
-                primary=primary.text(),
+                primary=base[0].text(),
                 intentions=tuple(i.text() for i in intentions),
-                source=key_text(source) if source else "(two-step search)",
+                base=tuple(i.text() for i in base),
+                added=tuple(i.text() for i in intentions if i not in base),
+                source=text,
+                source_step=first,
+                source_utility=lost,
+                base_steps=base_run.steps,
+                base_utility=base_run.utility,
+                base_average_utility=base_run.average_utility,
+                base_reached_target=base_run.satisfied,
                 steps=run.steps,
                 utility=run.utility,
                 average_utility=run.average_utility,
+                ending=run.ending.value,
                 reached_target=run.satisfied,
+                negative_sources=_negative_json(run),
                 chosen=winner is not None and winner[0] == intentions,
             )
         )

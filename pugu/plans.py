@@ -137,6 +137,16 @@ class TaskPlan:
         """Every motion plan in execution order."""
         return self.root.motion_plans()
 
+    def _repr_html_(self) -> str:
+        from pugu.trace.html import task_plan_html
+
+        return task_plan_html(self)
+
+    def _repr_pretty_(self, printer: object, cycle: bool) -> None:
+        from pugu.trace.html import pretty, task_plan_text
+
+        pretty(printer, task_plan_text(self))
+
 
 class PlanStatus(StrEnum):
     """How a task-planning run ended."""
@@ -166,3 +176,13 @@ class PlanResult:
     plans: tuple[TaskPlan, ...]
     stats: SearchStats
     limit: str | None = None  # which limit stopped the search, if one did
+
+    def _repr_html_(self) -> str:
+        from pugu.trace.html import plan_result_html
+
+        return plan_result_html(self)
+
+    def _repr_pretty_(self, printer: object, cycle: bool) -> None:
+        from pugu.trace.html import plan_result_text, pretty
+
+        pretty(printer, plan_result_text(self))

@@ -9,27 +9,43 @@ range; every declared control attribute not driven this cycle is 0. Then
 every matching process gives changes (deltas), summed per entity and
 attribute, and added to the percepts.
 
+Skills and processes run as their generated functions (`pugu.kb.rulebody`);
+``reference=True`` matches them with `pugu.match.match_rule` instead, and
+when generated code fails the step is replayed that way, so errors are
+reported exactly as before. A percept whose values do not change stays the
+same object, and updates say what changed, for the next inference.
+
 Entry points: `initial_percepts`, `compute_controls`, `write_controls`,
-`process_changes`, `apply_changes`.
+`process_changes`, `apply_changes`, and `Processing` (the same, prepared once
+for a problem and a set of intentions, as a simulation uses them).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 from pugu.errors import PugEvaluationError
 from pugu.kb.load import Problem
-from pugu.kb.model import Update
+from pugu.kb.model import Skill, Update
 from pugu.lang.syntax import ControlSpec, Value
 from pugu.match import Env, Scene, ground_ids, match_rule, pattern_veracity
 from pugu.mind.beliefs import Percept
 from pugu.mind.intentions import Intention, bind_skill
-from pugu.mind.state import Percepts, State
+from pugu.mind.state import (
+    Changes,
+    Percepts,
+    Replaced,
+    Row,
+    State,
+    deltas_added,
+    values_written,
+)
+from pugu.mind.state import EntityAttr as EntityAttr  # re-exported: engines use it
 
-EntityAttr = tuple[str, str, str]
-"""An entity attribute: ``(type, id, attribute)``."""
+Found = tuple[float, tuple[tuple[EntityAttr, float], ...]]
+"""A skill's mismatch and control values on one cycle."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -59,70 +75,259 @@ def _caps_by_kind(controls: Iterable[ControlSpec]) -> dict[str, dict[str, Contro
     return table
 
 
+@dataclass(frozen=True, slots=True)
+class Processing:
+    """State processing prepared for one problem and one set of intentions."""
+
+    problem: Problem
+    skills: tuple[tuple[Intention, Skill], ...]  # the intentions whose skill exists
+    caps: tuple[tuple[str, tuple[tuple[str, float, float], ...]], ...]
+
+    @staticmethod
+    def of(problem: Problem, intentions: Sequence[Intention] = ()) -> Processing:
+        """Skills looked up and control caps arranged by entity type, once."""
+        skills: list[tuple[Intention, Skill]] = []
+        for intention in intentions:
+            skill = problem.kb.skill(intention.skill)
+            if skill is not None:
+                skills.append((intention, skill))
+        caps = tuple(
+            (kind, tuple((attr, spec.low, spec.high) for attr, spec in specs.items()))
+            for kind, specs in _caps_by_kind(problem.controls).items()
+        )
+        return Processing(problem, tuple(skills), caps)
+
+    def controls(
+        self, state: State, reference: bool = False
+    ) -> tuple[dict[EntityAttr, float], tuple[ActiveIntention, ...]]:
+        """Summed (uncapped) control values and the intentions that applied."""
+        scene = Scene(
+            state.percepts, state.beliefs, self.problem.settings.satisfaction_threshold
+        )
+        if not reference:
+            try:
+                return self._controls(scene, compiled=True)
+            except Exception:  # the reference path reports what went wrong
+                pass
+        return self._controls(scene, compiled=False)
+
+    def _controls(
+        self, scene: Scene, compiled: bool
+    ) -> tuple[dict[EntityAttr, float], tuple[ActiveIntention, ...]]:
+        sums: dict[EntityAttr, float] = {}
+        active: list[ActiveIntention] = []
+        indexes = _indexes(scene)
+        for intention, skill in self.skills:
+            found: Found | None
+            if compiled and skill.code is not None:
+                found = skill.code(*indexes, *intention.args)
+            else:
+                found = _skill_by_matching(skill, scene, intention)
+            if found is None:
+                continue
+            mismatch, values = found
+            for entity_attr, value in values:
+                sums[entity_attr] = sums.get(entity_attr, 0.0) + value
+            active.append(ActiveIntention(intention, mismatch, values))
+        return sums, tuple(active)
+
+    def write(
+        self, percepts: Percepts, sums: Mapping[EntityAttr, float]
+    ) -> tuple[Percepts, dict[EntityAttr, float], Changes | None]:
+        """Capped controls written in, the values written, and what changed."""
+        written = self.written(percepts, sums)
+        return written.percepts(), written.values, written.changes
+
+    def written(self, percepts: Percepts, sums: Mapping[EntityAttr, float]) -> Written:
+        """Capped controls written in (as `Written`, not yet a percept set)."""
+        values: dict[EntityAttr, float] = {}
+        new: Replaced = {}
+        kinds: set[str] = set()
+        attributes: set[tuple[str, str]] = set()
+        for kind, specs in self.caps:
+            for percept in percepts.of_kind(kind):
+                ident = percept.ident
+                entity: dict[str, float] = {}
+                for attr, low, high in specs:
+                    key = (kind, ident, attr)
+                    values[key] = entity[attr] = min(high, max(low, sums.get(key, 0.0)))
+                found = values_written(percept, entity)
+                if found is not None:
+                    new.setdefault(kind, {})[ident] = found[0]
+                    attributes.update((kind, attr) for attr in found[1])
+                    kinds.update(
+                        [kind] if len(found[0].attrs) != len(percept.attrs) else []
+                    )
+        if any(key not in values for key in sums):
+            for entity_attr, value in sums.items():
+                values.setdefault(entity_attr, value)  # undeclared: no cap
+            return Written(
+                _with_values_checked(percepts, values, add=False), {}, values, None
+            )
+        return Written(percepts, new, values, (frozenset(kinds), frozenset(attributes)))
+
+    def changes_after(self, written: Written, state: State) -> dict[EntityAttr, float]:
+        """`changes` on the percepts of `written`, read through an overlay."""
+        if written.new:
+            try:
+                deltas: dict[EntityAttr, float] = {}
+                beliefs = state.beliefs
+                rows, find = written.rows(), written.finder()
+                indexes = (rows.get, find, beliefs.by_key.get, beliefs.by_predicate.get)
+                threshold = self.problem.settings.satisfaction_threshold
+                for process in self.problem.kb.processes:
+                    if process.code is None:
+                        raise LookupError(process.name)  # take the general path
+                    process.code(*indexes, threshold, deltas, deltas.get)
+                return deltas
+            except Exception:  # the general path reports what went wrong
+                pass
+        return self.changes(written.percepts(), state)
+
+    def changes(
+        self, percepts: Percepts, state: State, reference: bool = False
+    ) -> dict[EntityAttr, float]:
+        """The summed deltas of every matching process instance."""
+        threshold = self.problem.settings.satisfaction_threshold
+        scene = Scene(percepts, state.beliefs, threshold)
+        if not reference:
+            try:
+                return self._changes(scene, compiled=True)
+            except Exception:  # the reference path reports what went wrong
+                pass
+        return self._changes(scene, compiled=False)
+
+    def _changes(self, scene: Scene, compiled: bool) -> dict[EntityAttr, float]:
+        deltas: dict[EntityAttr, float] = {}
+        indexes = _indexes(scene)
+        for process in self.problem.kb.processes:
+            if compiled and process.code is not None:
+                process.code(*indexes, deltas, deltas.get)
+                continue
+            for env in match_rule(process.rule, scene):
+                for entity_attr, value in _evaluate_updates(process.changes, env, 0.0):
+                    deltas[entity_attr] = deltas.get(entity_attr, 0.0) + value
+        return deltas
+
+
 def compute_controls(
-    problem: Problem, state: State, intentions: Sequence[Intention]
+    problem: Problem,
+    state: State,
+    intentions: Sequence[Intention],
+    *,
+    reference: bool = False,
 ) -> tuple[dict[EntityAttr, float], tuple[ActiveIntention, ...]]:
     """Summed (uncapped) control values and the intentions that applied."""
-    scene = Scene(
-        state.percepts, state.beliefs, problem.settings.satisfaction_threshold
-    )
-    sums: dict[EntityAttr, float] = {}
-    active: list[ActiveIntention] = []
-    for intention in intentions:
-        skill = problem.kb.skill(intention.skill)
-        if skill is None:
-            continue
-        env = next(
-            match_rule(skill.rule, scene, bind_skill(skill, intention.args)), None
-        )
-        if env is None:
-            continue
-        ids = ground_ids(skill.target.ids, env)
-        assert ids is not None  # targets are bound by the head (checked at load)
-        veracity = pattern_veracity(
-            (skill.target.predicate, ids), skill.target.negated, state.beliefs
-        )
-        mismatch = 1.0 - veracity
-        values = _evaluate_updates(skill.control, env, mismatch)
-        for entity_attr, value in values:
-            sums[entity_attr] = sums.get(entity_attr, 0.0) + value
-        active.append(ActiveIntention(intention, mismatch, tuple(values)))
-    return sums, tuple(active)
+    return Processing.of(problem, intentions).controls(state, reference)
 
 
 def write_controls(
     problem: Problem, percepts: Percepts, sums: Mapping[EntityAttr, float]
 ) -> tuple[Percepts, dict[EntityAttr, float]]:
     """Percepts with capped controls written in, and the values written."""
-    caps = _caps_by_kind(problem.controls)
-    written: dict[EntityAttr, float] = {}
-    for percept in percepts.items:
-        for attr, spec in caps.get(percept.kind, {}).items():
-            value = sums.get((percept.kind, percept.ident, attr), 0.0)
-            written[(percept.kind, percept.ident, attr)] = min(
-                spec.high, max(spec.low, value)
-            )
-    for entity_attr, value in sums.items():
-        written.setdefault(entity_attr, value)  # an undeclared control: no cap
-    return _with_values(percepts, written, add=False), written
+    updated, written, _ = Processing.of(problem).write(percepts, sums)
+    return updated, written
 
 
 def process_changes(
-    problem: Problem, percepts: Percepts, state: State
+    problem: Problem, percepts: Percepts, state: State, *, reference: bool = False
 ) -> dict[EntityAttr, float]:
     """The summed deltas of every matching process instance."""
-    scene = Scene(percepts, state.beliefs, problem.settings.satisfaction_threshold)
-    deltas: dict[EntityAttr, float] = {}
-    for process in problem.kb.processes:
-        for env in match_rule(process.rule, scene):
-            for entity_attr, value in _evaluate_updates(process.changes, env, 0.0):
-                deltas[entity_attr] = deltas.get(entity_attr, 0.0) + value
-    return deltas
+    return Processing.of(problem).changes(percepts, state, reference)
 
 
 def apply_changes(percepts: Percepts, deltas: Mapping[EntityAttr, float]) -> Percepts:
     """Percepts with each delta added to its attribute."""
-    return _with_values(percepts, deltas, add=True)
+    return apply_changes_noting(percepts, deltas)[0]
+
+
+def apply_changes_noting(
+    percepts: Percepts, deltas: Mapping[EntityAttr, float]
+) -> tuple[Percepts, Changes | None]:
+    """`apply_changes`, and what changed in the percepts (None: not known)."""
+    return Written(percepts, {}, {}, (frozenset(), frozenset())).apply(deltas)
+
+
+@dataclass(frozen=True, slots=True)
+class Written:
+    """Controls written into a state's percepts: the new percepts, not yet indexed.
+
+    `base` with the `new` percepts is the percept set the processes see;
+    `changes` is None when the values were written some other way.
+    """
+
+    base: Percepts
+    new: Replaced
+    values: dict[EntityAttr, float]
+    changes: Changes | None
+
+    def percepts(self) -> Percepts:
+        """The percept set itself."""
+        return self.base.replacing(self.new)
+
+    def rows(self) -> dict[str, tuple[Row, ...]]:
+        """Percept rows by type, as generated rules read them."""
+        rows = dict(self.base.rows)
+        for kind, group in self.new.items():
+            pick = group.get
+            rows[kind] = tuple(
+                [(p.ident, pick(p.ident, p).table) for p in self.base.of_kind(kind)]
+            )
+        return rows
+
+    def finder(self) -> Callable[[tuple[str, str]], Percept | None]:
+        """A percept by ``(type, id)``: a new one, or else the base's."""
+        old = self.base.by_ident.get
+        if not self.new:
+            return old
+        flat = {(k, i): p for k, group in self.new.items() for i, p in group.items()}
+        mine = flat.get
+
+        def find(key: tuple[str, str]) -> Percept | None:
+            found = mine(key)
+            return old(key) if found is None else found
+
+        return find
+
+    def apply(
+        self, deltas: Mapping[EntityAttr, float]
+    ) -> tuple[Percepts, Changes | None]:
+        """The next percepts: deltas added on top, and what changed since `base`."""
+        new = {kind: dict(group) for kind, group in self.new.items()}
+        attributes: set[tuple[str, str]] = set()
+        find = self.finder()
+        if self.changes is None or not deltas_added(find, deltas, new, attributes):
+            percepts = _with_values_checked(self.percepts(), deltas, add=True)
+            return percepts, None
+        kinds, written = self.changes
+        return self.base.replacing(new), (kinds, written | attributes)
+
+
+def _indexes(scene: Scene) -> tuple[object, ...]:
+    """The arguments every generated rule starts with (`pugu.kb.rulegen`)."""
+    percepts, beliefs = scene.percepts, scene.beliefs
+    return (
+        percepts.rows.get,
+        percepts.by_ident.get,
+        beliefs.by_key.get,
+        beliefs.by_predicate.get,
+        scene.threshold,
+    )
+
+
+def _skill_by_matching(
+    skill: Skill, scene: Scene, intention: Intention
+) -> Found | None:
+    env = next(match_rule(skill.rule, scene, bind_skill(skill, intention.args)), None)
+    if env is None:
+        return None
+    ids = ground_ids(skill.target.ids, env)
+    assert ids is not None  # targets are bound by the head (checked at load)
+    veracity = pattern_veracity(
+        (skill.target.predicate, ids), skill.target.negated, scene.beliefs
+    )
+    mismatch = 1.0 - veracity
+    return mismatch, tuple(_evaluate_updates(skill.control, env, mismatch))
 
 
 def _evaluate_updates(
@@ -149,7 +354,7 @@ def _as_number(value: Value | bool, attr: str) -> float:
     return float(value)
 
 
-def _with_values(
+def _with_values_checked(
     percepts: Percepts, values: Mapping[EntityAttr, float], *, add: bool
 ) -> Percepts:
     grouped: dict[tuple[str, str], dict[str, float]] = {}

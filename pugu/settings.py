@@ -5,6 +5,11 @@ files set values with ``:settings ((NAME VALUE) ...)`` and the command line
 with ``--set NAME=VALUE``; both go through `apply_settings`, which also
 accepts the knowledge file's named parameters (such as ``avoid-gain``).
 Every setting has a documented default in `SETTINGS`.
+
+Two settings bound how files are read (`READING_SETTINGS`: ``max-file-bytes``
+and ``max-depth``). A file cannot loosen the limits it is read under, so they
+are taken from the command line only; in a file's ``:settings`` they are an
+error. docs/reliability.md lists every limit.
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 
 from pugu.errors import PugScenarioError
+from pugu.lang.reader import ReaderLimits
 from pugu.lang.span import Span
 from pugu.lang.syntax import Value
 
@@ -33,6 +39,9 @@ class Settings:
     node_limit: int = 10_000
     cpu_limit: float = 120.0
     max_beliefs: int = 1_000_000
+    max_entities: int = 200_000
+    max_file_bytes: int = 10_000_000
+    max_depth: int = 200
     parameters: Mapping[str, Value] = field(
         default_factory=lambda: MappingProxyType({})
     )
@@ -40,6 +49,10 @@ class Settings:
     def parameter(self, name: str) -> Value:
         """The value of the knowledge file's parameter `name`."""
         return self.parameters[name]
+
+    def reader_limits(self) -> ReaderLimits:
+        """The limits files are read under (``max-file-bytes``, ``max-depth``)."""
+        return ReaderLimits(max_bytes=self.max_file_bytes, max_depth=self.max_depth)
 
 
 @dataclass(frozen=True, slots=True)
@@ -106,21 +119,57 @@ SETTINGS: dict[str, SettingSpec] = {
     "max-beliefs": SettingSpec(
         "max_beliefs", int, 1, 1e12, "most beliefs in one state (1000000)"
     ),
+    "max-entities": SettingSpec(
+        "max_entities",
+        int,
+        1,
+        1e7,
+        "most percepts (entities) in one scenario (200000)",
+    ),
+    "max-file-bytes": SettingSpec(
+        "max_file_bytes",
+        int,
+        1,
+        1e8,
+        "largest file read, in bytes (10000000; command line only)",
+    ),
+    "max-depth": SettingSpec(
+        "max_depth",
+        int,
+        1,
+        300,
+        "most levels of nested lists in a file (200; command line only; at "
+        "most 300, which later passes can still walk)",
+    ),
 }
 """Every setting by the name used in problem files and on the command line."""
 
+READING_SETTINGS = frozenset({"max-file-bytes", "max-depth"})
+"""Settings that bound how files are read: given on the command line only."""
+
 
 def apply_settings(
-    base: Settings, pairs: Iterable[tuple[str, Value, Span | None]]
+    base: Settings,
+    pairs: Iterable[tuple[str, Value, Span | None]],
+    *,
+    from_file: bool = False,
 ) -> Settings:
     """`base` with each ``(name, value, span)`` applied, checked by name and range.
 
     A name is either a setting of `SETTINGS` or one of the parameters already
-    present in ``base.parameters`` (declared by the knowledge file).
+    present in ``base.parameters`` (declared by the knowledge file). With
+    `from_file` (a problem file's ``:settings``), the `READING_SETTINGS` are
+    refused.
     """
     changes: dict[str, object] = {}
     parameters = dict(base.parameters)
     for name, value, span in pairs:
+        if from_file and name in READING_SETTINGS:
+            raise PugScenarioError(
+                f"setting {name} bounds how files are read, so a file cannot set "
+                f"it: expected --set {name}=VALUE on the command line",
+                span,
+            )
         if name in SETTINGS:
             spec = SETTINGS[name]
             changes[spec.attribute] = _convert(name, spec, value, span)

@@ -14,31 +14,23 @@ Entry points: `simulate` (the summary the planners keep) and `trajectory`
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator, Sequence, Set
-from dataclasses import dataclass
+from collections.abc import Iterable, Iterator, Sequence, Set
+from dataclasses import dataclass, field
 from enum import StrEnum
-from typing import Any, TypeVar
+from itertools import chain
 
-from pugu.errors import PugEvaluationError
+from pugu.errors import PugError, PugEvaluationError
+from pugu.faults import check_changes, check_controls, check_utility
 from pugu.infer import infer
 from pugu.kb.load import Problem
 from pugu.lang.syntax import MotiveKind
 from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target, ground_goal
 from pugu.mind.state import Percepts, State
-from pugu.processing import (
-    ActiveIntention,
-    EntityAttr,
-    apply_changes,
-    compute_controls,
-    process_changes,
-    write_controls,
-)
+from pugu.processing import ActiveIntention, EntityAttr, Processing
 from pugu.trace.events import SimulationFinished, StateSimulated
 from pugu.trace.tracer import NullTracer, Tracer
 from pugu.utility import UtilityEvent, score_state
-
-T = TypeVar("T")
 
 STILL = 1e-12
 """Deltas below this in absolute value count as no change."""
@@ -101,6 +93,8 @@ class Simulation:
     negative: tuple[UtilityEvent, ...]
     final: State
     achieved: frozenset[BeliefKey]
+    trajectory: tuple[Step, ...] = field(default=(), compare=False, repr=False)
+    """Every step (controls and changes only when it was traced)."""
 
     @property
     def satisfied(self) -> bool:
@@ -137,71 +131,38 @@ def trajectory(
 
     An evaluation error on the way names the step and the intentions.
     """
-    goals = frozenset(g.key for g in problem_goals(problem))
-    done = set(achieved)
-    state: State | None = _at_step(
-        0, intentions, infer, problem.kb, start, problem.settings
-    )
-    index = 0
-    while state is not None:
-        step, state = _at_step(
-            index,
-            intentions,
-            _cycle,
-            problem,
-            state,
-            index,
-            intentions,
-            target,
-            goals,
-            done,
-        )
-        yield step
-        index += 1
+    return _steps(problem, start, intentions, target, achieved, record=True)
 
 
-def _cycle(
+def _steps(
     problem: Problem,
-    state: State,
-    index: int,
+    start: Percepts,
     intentions: Sequence[Intention],
     target: Target,
-    goals: frozenset[BeliefKey],
-    done: set[BeliefKey],
-) -> tuple[Step, State | None]:
-    """One cycle: score, test the target, act, predict; None when it ends."""
-    settings = problem.settings
-    threshold = settings.satisfaction_threshold
-    utilities = tuple(score_state(problem.kb, state, index, threshold, goals, done))
-    if state.satisfied(target.key, threshold, target.negated) or (
-        index + 1 >= settings.step_limit
-    ):
-        return Step(index, state, utilities, (), ()), None
-    sums, active = compute_controls(problem, state, intentions)
-    percepts, written = write_controls(problem, state.percepts, sums)
-    deltas = process_changes(problem, percepts, state)
-    step = Step(
-        index,
-        state,
-        utilities,
-        active,
-        tuple(sorted(written.items())),
-        tuple(sorted(deltas.items())),
-    )
-    if all(abs(delta) < STILL for delta in deltas.values()):
-        return step, None
-    return step, infer(problem.kb, apply_changes(percepts, deltas), settings)
+    achieved: Set[BeliefKey],
+    *,
+    record: bool,
+    resume: tuple[State, int] | None = None,
+) -> Iterator[Step]:
+    """The steps; without `record`, a step's controls and changes are left empty.
 
-
-def _at_step(
-    index: int,
-    intentions: Sequence[Intention],
-    function: Callable[..., T],
-    *args: Any,
-) -> T:
-    """`function(*args)`, with the step named in any evaluation error."""
+    `resume` starts from an inferred state at a step index instead of from
+    `start` (`achieved` then holds what was achieved before that step).
+    """
+    goals = frozenset(g.key for g in problem_goals(problem))
+    done = set(achieved)
+    processing = Processing.of(problem, intentions)
+    index = 0 if resume is None else resume[1]
     try:
-        return function(*args)
+        state: State | None
+        if resume is None:
+            state = infer(problem.kb, start, problem.settings)
+        else:
+            state = resume[0]
+        while state is not None:
+            step, state = _cycle(processing, state, index, target, goals, done, record)
+            yield step
+            index += 1
     except PugEvaluationError as error:
         where = " ".join(i.text() for i in intentions)
         raise PugEvaluationError(
@@ -209,9 +170,85 @@ def _at_step(
         ) from None
 
 
+def _cycle(
+    processing: Processing,
+    state: State,
+    index: int,
+    target: Target,
+    goals: frozenset[BeliefKey],
+    done: set[BeliefKey],
+    record: bool,
+) -> tuple[Step, State | None]:
+    """One cycle: score, test the target, act, predict; None when it ends."""
+    problem = processing.problem
+    settings = problem.settings
+    threshold = settings.satisfaction_threshold
+    utilities = tuple(score_state(problem.kb, state, index, threshold, goals, done))
+    if state.satisfied(target.key, threshold, target.negated) or (
+        index + 1 >= settings.step_limit
+    ):
+        return Step(index, state, utilities, (), ()), None
+    sums, active = processing.controls(state)
+    check_controls(sums, active)
+    written = processing.written(state.percepts, sums)
+    deltas = processing.changes_after(written, state)
+    check_changes(problem, written.percepts(), state, deltas)
+    step = Step(
+        index,
+        state,
+        utilities,
+        active,
+        tuple(sorted(written.values.items())) if record else (),
+        tuple(sorted(deltas.items())) if record else (),
+    )
+    if all(map(STILL.__gt__, map(abs, deltas.values()))):
+        return step, None
+    final, changes = written.apply(deltas)
+    return step, infer(problem.kb, final, settings, since=state, changes=changes)
+
+
 def problem_goals(problem: Problem) -> tuple[Target, ...]:
     """The problem's top-level goals as targets."""
     return tuple(ground_goal(g) for g in problem.goals)
+
+
+@dataclass(frozen=True, slots=True)
+class Shared:
+    """The steps a run shares with an earlier one (see `shared_with`).
+
+    The run's first steps are `steps`; then, unless `resume` is None (the
+    two runs end alike), it goes on from `resume`, the earlier run's state
+    at the first step it does not share.
+    """
+
+    steps: tuple[Step, ...]
+    resume: State | None
+
+
+def shared_with(
+    problem: Problem, base: Simulation, steps: Sequence[Step], added: Intention
+) -> Shared:
+    """What a run of `base`'s intentions plus `added` shares with `base`.
+
+    `steps` are `base`'s steps (its `trajectory`).
+
+    Until `added`'s skill first applies in a state, the intentions that act
+    are the same, in the same order, so every step is the same. A run that
+    ended satisfied or at the step limit ends at the same step whatever
+    `added` would do there. Both runs must be traced alike (a step records
+    its controls and changes only when traced).
+    """
+    processing = Processing.of(problem, (added,))
+    for index, step in enumerate(steps):
+        if index == len(steps) - 1 and base.ending is not Ending.STILL:
+            break
+        try:
+            applies = bool(processing.controls(step.state)[1])
+        except PugError:  # the run itself reports it, at this step
+            applies = True
+        if applies:
+            return Shared(tuple(steps[:index]), step.state)
+    return Shared(tuple(steps), None)
 
 
 def simulate(
@@ -222,14 +259,33 @@ def simulate(
     achieved: Set[BeliefKey] = frozenset(),
     tracer: Tracer | None = None,
     number: int = 0,
+    shared: Shared | None = None,
 ) -> Simulation:
     """Run the simulation and keep what a motion plan needs.
 
     With an active `tracer`, every step is reported as a `StateSimulated`
     event and the end as a `SimulationFinished` event, both carrying
-    `number` to tell simulations apart.
+    `number` to tell simulations apart. With `shared`, the steps another run
+    shares with this one are taken from it instead of simulated again.
     """
-    steps = trajectory(problem, start, intentions, target, achieved)
+    record = tracer is not None and tracer.active
+    steps: Iterable[Step]
+    if shared is None:
+        steps = _steps(problem, start, intentions, target, achieved, record=record)
+    else:
+        steps = shared.steps
+        if shared.resume is not None:
+            done = set(achieved) | {
+                e.key
+                for step in shared.steps
+                for e in step.utilities
+                if e.kind is MotiveKind.ACHIEVEMENT
+            }
+            resume = (shared.resume, len(shared.steps))
+            rest = _steps(
+                problem, start, intentions, target, done, record=record, resume=resume
+            )
+            steps = chain(shared.steps, rest)
     return summarize(
         problem, steps, start, intentions, target, achieved, tracer, number
     )
@@ -247,33 +303,34 @@ def summarize(
 ) -> Simulation:
     """The `Simulation` summary of `steps`, tracing each step on the way."""
     tracer = tracer or NullTracer()
-    count = 0
     utility = 0.0
     negative: list[UtilityEvent] = []
-    last: Step | None = None
     done = set(achieved)
+    kept: list[Step] = []
     for step in steps:
-        count += 1
+        kept.append(step)
         for event in step.utilities:
             utility += event.value
+            check_utility(utility, event)
             if event.kind is MotiveKind.ACHIEVEMENT:
                 done.add(event.key)
             if event.value < 0:
                 negative.append(event)
-        last = step
         if tracer.active:
             tracer.emit(step.event(number))
-    assert last is not None, "a trajectory always holds its start state"
+    assert kept, "a trajectory always holds its start state"
+    last = kept[-1]
     result = Simulation(
         start=start,
         intentions=tuple(intentions),
         target=target,
-        steps=count,
+        steps=len(kept),
         ending=_ending(problem, last, target),
         utility=utility,
         negative=tuple(negative),
         final=last.state,
         achieved=frozenset(done),
+        trajectory=tuple(kept),
     )
     if tracer.active:
         tracer.emit(result.event(number))

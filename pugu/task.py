@@ -21,17 +21,19 @@ from __future__ import annotations
 import time
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 from pugu.infer import infer
 from pugu.kb.load import Problem
 from pugu.kb.model import BeliefPattern, Rule, Skill
-from pugu.lang.syntax import Value
+from pugu.lang.syntax import MotiveKind, Value
 from pugu.match import Scene, ground_ids, match_rule
-from pugu.mind.beliefs import BeliefKey
-from pugu.mind.intentions import Intention, Target
+from pugu.mind.beliefs import BeliefKey, key_text
+from pugu.mind.intentions import Intention, Target, target_of
 from pugu.mind.state import State
 from pugu.motion import Simulations, plan_motion
 from pugu.plans import (
+    MotionPlan,
     PlanNode,
     PlanResult,
     PlanStatus,
@@ -41,7 +43,7 @@ from pugu.plans import (
 )
 from pugu.processing import initial_percepts
 from pugu.simulate import problem_goals
-from pugu.trace.events import PlansRanked, TaskNode
+from pugu.trace.events import PlansRanked, TaskNode, source_summary
 from pugu.trace.tracer import NullTracer, Tracer
 
 
@@ -104,8 +106,10 @@ class _Search:
         status: str,
         intention: Intention | None = None,
         reason: str | None = None,
+        conditions: tuple[Target, ...] = (),
     ) -> None:
         if self.tracer.active:
+            skill = self.problem.kb.skill(intention.skill) if intention else None
             self.tracer.emit(
                 TaskNode(
                     node=focus.node,
@@ -113,10 +117,19 @@ class _Search:
                     role=focus.role.value,
                     status=status,
                     goals=tuple(g.text() for g in focus.goals),
+                    unsatisfied=self.unmet(focus.state, focus.goals),
                     intention=intention.text() if intention else None,
+                    goal=target_of(skill, intention.args).text()
+                    if skill and intention and status == "candidate"
+                    else None,
+                    conditions=tuple(c.text() for c in conditions),
+                    unmet=self.unmet(focus.state, conditions),
                     reason=reason,
                 )
             )
+
+    def unmet(self, state: State, goals: tuple[Target, ...]) -> tuple[str, ...]:
+        return tuple(g.text() for g in goals if not self.satisfied(state, g))
 
     def satisfied(self, state: State, goal: Target) -> bool:
         threshold = self.problem.settings.satisfaction_threshold
@@ -205,11 +218,15 @@ def _rank(search: _Search, solutions: list[_Solution]) -> tuple[TaskPlan, ...]:
                 plans=tuple(
                     {
                         "rank": rank,
+                        "complete": p.complete,
                         "average_utility": p.average_utility,
                         "utility": p.utility,
                         "steps": p.steps,
                         "motion_plans": [
                             [i.text() for i in m.intentions] for m in p.motion_plans
+                        ],
+                        "motion_details": [
+                            _motion_json(search, m) for m in p.motion_plans
                         ],
                     }
                     for rank, p in enumerate(plans, 1)
@@ -217,6 +234,25 @@ def _rank(search: _Search, solutions: list[_Solution]) -> tuple[TaskPlan, ...]:
             )
         )
     return tuple(plans)
+
+
+def _motion_json(search: _Search, motion: MotionPlan) -> dict[str, Any]:
+    """A ranked motion plan's outcome: what it achieved and what it cost."""
+    achieved = sorted(motion.achieved_after - motion.achieved_before)
+    motives = [m for m in search.problem.kb.motives if m.kind is MotiveKind.ACHIEVEMENT]
+    return {
+        "target": motion.target.text(),
+        "steps": motion.steps,
+        "utility": motion.utility,
+        "achieved": [
+            {
+                "goal": key_text(key),
+                "motives": [m.name for m in motives if m.head.predicate == key[0]],
+            }
+            for key in achieved
+        ],
+        "negative_sources": source_summary(e.to_json() for e in motion.negative),
+    }
 
 
 def _intention_order(
@@ -355,7 +391,7 @@ def _try(
     search: _Search, focus: _Focus, intention: Intention, conditions: tuple[Target, ...]
 ) -> Iterator[_Solution]:
     """Solutions that use `intention` as the focus problem's motion plan."""
-    search.report(focus, "candidate", intention)
+    search.report(focus, "candidate", intention, conditions=conditions)
     if all(search.satisfied(focus.state, c) for c in conditions):
         yield from _after_down(search, focus, intention, None)
         return

@@ -7,6 +7,10 @@ first state where its conditions match and its function is non-zero, and
 only for beliefs that are top-level goals; the set of beliefs already
 achieved travels along the plan (rover-domain.md, section 0, item 3).
 
+Each motive runs as its generated function (`pugu.kb.rulebody`);
+``reference=True`` matches it with `pugu.match.match_rule` instead, and when
+generated code fails the state is scored that way, which reports the error.
+
 Entry point: `score_state`.
 """
 
@@ -52,24 +56,55 @@ def score_state(
     threshold: float,
     goals: Set[BeliefKey],
     achieved: set[BeliefKey],
+    *,
+    reference: bool = False,
 ) -> list[UtilityEvent]:
     """The non-zero utilities of `state`; adds newly achieved goals to `achieved`."""
     scene = Scene(state.percepts, state.beliefs, threshold)
+    scored: list[tuple[Motive, list[tuple[tuple[str, ...], float]]]] | None = None
+    if not reference:
+        try:
+            scored = [(m, _values(m, scene, compiled=True)) for m in kb.motives]
+        except Exception:  # the reference path reports what went wrong
+            scored = None
+    if scored is None:
+        scored = [(m, _values(m, scene, compiled=False)) for m in kb.motives]
     events: list[UtilityEvent] = []
-    for motive in kb.motives:
-        for env in match_rule(motive.rule, scene):
-            key = _head_key(motive, env)
-            if key is None:
-                continue
-            value = _number(motive, env)
-            if value == 0.0:
-                continue
+    for motive, values in scored:
+        for ids, value in values:
+            key = (motive.head.predicate, ids)
             if motive.kind is MotiveKind.ACHIEVEMENT:
                 if key not in goals or key in achieved:
                     continue
                 achieved.add(key)
             events.append(UtilityEvent(step, motive.name, key, value, motive.kind))
     return events
+
+
+def _values(
+    motive: Motive, scene: Scene, compiled: bool
+) -> list[tuple[tuple[str, ...], float]]:
+    """Each match's head ids and non-zero value, in match order."""
+    found: list[tuple[tuple[str, ...], float]] = []
+    if compiled and motive.code is not None:
+        percepts, beliefs = scene.percepts, scene.beliefs
+        motive.code(
+            percepts.rows.get,
+            percepts.by_ident.get,
+            beliefs.by_key.get,
+            beliefs.by_predicate.get,
+            scene.threshold,
+            found.append,
+        )
+        return found
+    for env in match_rule(motive.rule, scene):
+        key = _head_key(motive, env)
+        if key is None:
+            continue
+        value = _number(motive, env)
+        if value != 0.0:
+            found.append((key[1], value))
+    return found
 
 
 def _head_key(motive: Motive, env: Env) -> BeliefKey | None:

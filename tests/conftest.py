@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import hashlib
+import os
+from collections.abc import Iterator
+from pathlib import Path
+
 import pytest
 
 
@@ -12,9 +17,65 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         default=False,
         help="Rewrite golden files (tests/**/*.expected, golden/*.txt) from output.",
     )
+    parser.addoption(
+        "--runslow",
+        action="store_true",
+        default=False,
+        help="Also run tests marked slow (as does PUGU_SLOW=1).",
+    )
+
+
+def pytest_collection_modifyitems(
+    config: pytest.Config, items: list[pytest.Item]
+) -> None:
+    """Skip ``@pytest.mark.slow`` tests unless ``--runslow`` or ``PUGU_SLOW=1``."""
+    if config.getoption("--runslow") or os.environ.get("PUGU_SLOW") == "1":
+        return
+    skip = pytest.mark.skip(reason="slow: run with --runslow or PUGU_SLOW=1")
+    for item in items:
+        if "slow" in item.keywords:
+            item.add_marker(skip)
 
 
 @pytest.fixture
 def update_golden(request: pytest.FixtureRequest) -> bool:
     """Whether this run rewrites golden files instead of comparing with them."""
     return bool(request.config.getoption("--update-golden"))
+
+
+@pytest.fixture(scope="session")
+def valid_traces() -> set[str]:
+    """Content hashes of the trace files already found valid in this session."""
+    return set()
+
+
+@pytest.fixture(autouse=True)
+def traces_follow_the_schema(
+    request: pytest.FixtureRequest, valid_traces: set[str]
+) -> Iterator[None]:
+    """Every ``*.jsonl`` file a test leaves in its ``tmp_path`` is a valid trace.
+
+    Each line must validate against the shipped trace schema
+    (``pugu/trace/schema.json``); a test that writes a broken trace on
+    purpose names it otherwise. Only tests that use ``tmp_path`` are checked,
+    and a file with the same bytes as one already checked is not checked again.
+    """
+    if "tmp_path" not in request.fixturenames:
+        yield
+        return
+    folder: Path = request.getfixturevalue("tmp_path")
+    yield
+    from pugu.trace.schema import check_trace_file
+
+    problems: list[str] = []
+    for path in sorted(folder.rglob("*.jsonl")):
+        digest = hashlib.sha256(path.read_bytes()).hexdigest()
+        if digest in valid_traces:
+            continue
+        found = [f"{path.name}:{n}: {p}" for n, p in check_trace_file(path)]
+        problems += found
+        if not found:
+            valid_traces.add(digest)
+    assert not problems, "traces that do not follow the schema:\n" + "\n".join(
+        problems[:20]
+    )

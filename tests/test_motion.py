@@ -5,8 +5,8 @@ from typing import Any
 import pytest
 from rover import intention, rover, start_state
 
-import pugu.simulate
 from pugu.motion import Simulations, candidates, plan_motion
+from pugu.simulate import simulate as engine_simulate
 from pugu.task import plan_task
 
 
@@ -14,7 +14,7 @@ def test_no_simulation_runs_twice_in_one_planning_call(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     seen: list[Any] = []
-    real = pugu.simulate.simulate
+    real = engine_simulate
 
     def counting(
         problem: Any,

@@ -5,10 +5,15 @@ from __future__ import annotations
 import click
 
 from pugu.cli.check import check_command
+from pugu.cli.demo import demo_command
+from pugu.cli.explain import explain_command
 from pugu.cli.fmt import fmt_command
 from pugu.cli.infer import infer_command
+from pugu.cli.listing import list_command
 from pugu.cli.plan import plan_command
+from pugu.cli.plot import plot_command
 from pugu.cli.simulate import simulate_command
+from pugu.cli.sweep import sweep_command
 
 COMMANDS: list[click.Command] = [
     check_command,
@@ -16,4 +21,9 @@ COMMANDS: list[click.Command] = [
     infer_command,
     simulate_command,
     plan_command,
+    explain_command,
+    plot_command,
+    demo_command,
+    list_command,
+    sweep_command,
 ]

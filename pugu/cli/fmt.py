@@ -9,14 +9,12 @@ written back in place with ``--write``, or compared with the file with
 
 from __future__ import annotations
 
-import os
-import stat
-import tempfile
 from pathlib import Path
 
 import click
 
 from pugu.cli import EXIT_OK, EXIT_PROBLEMS
+from pugu.cli.files import write_atomic
 from pugu.domains import resolve
 from pugu.errors import PugScenarioError
 from pugu.lang.build import build_document
@@ -51,7 +49,7 @@ def fmt_command(files: tuple[str, ...], write: bool, check: bool) -> int:
                 status = EXIT_PROBLEMS
         elif write:
             if not unchanged:
-                write_atomically(path, text)
+                write_atomic(path, text)
                 click.echo(f"reformatted {path}", err=True)
         else:
             click.echo(text, nl=False)
@@ -71,33 +69,3 @@ def _format(path: Path) -> tuple[Path, bytes, str]:
     except OSError as exc:
         raise PugScenarioError(f"cannot read {path}: {exc.strerror}") from None
     return path, original, format_file(sfile)
-
-
-def write_atomically(path: Path, text: str) -> None:
-    """Replace the file at `path` by `text`, keeping its mode.
-
-    The text goes to a temporary file in the same directory, which then
-    replaces the original in one `os.replace`, so a reader never sees half a
-    file. A symbolic link is followed and its target rewritten.
-
-    Raises:
-        PugScenarioError: the file or its directory cannot be written.
-    """
-    target = Path(os.path.realpath(path))
-    try:
-        mode = stat.S_IMODE(target.stat().st_mode)
-        handle, temp = tempfile.mkstemp(
-            dir=target.parent, prefix=f".{target.name}.", suffix=".tmp"
-        )
-    except OSError as exc:
-        raise PugScenarioError(f"cannot write {path}: {exc.strerror}") from None
-    try:
-        with os.fdopen(handle, "wb") as stream:
-            stream.write(text.encode("utf-8"))
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.chmod(temp, mode)
-        os.replace(temp, target)
-    except OSError as exc:
-        Path(temp).unlink(missing_ok=True)
-        raise PugScenarioError(f"cannot write {path}: {exc.strerror}") from None

@@ -27,7 +27,8 @@ def infer_command(scenario: str, sets: tuple[str, ...], as_json: bool) -> int:
                 "inputs": inputs(problem),
                 "percepts": [p.to_json() for p in state.percepts.items],
                 "beliefs": [b.to_json() for b in state.beliefs],
-            }
+            },
+            problem,
         )
     else:
         _print_beliefs(state, problem.settings.satisfaction_threshold)

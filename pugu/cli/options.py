@@ -1,14 +1,21 @@
-"""Options and output shared by the commands: ``--set``, ``--json``, loading."""
+"""Options and output shared by the commands: ``--set``, ``--json``, loading.
+
+Every ``--json`` object carries ``schema_version`` and ``pugu_version``, and,
+for a command that ran on a problem, the problem's ``inputs`` (files with
+their content hashes) and ``settings`` (`emit_json`).
+"""
 
 from __future__ import annotations
 
 import json
 from collections.abc import Callable, Sequence
+from dataclasses import fields
 from typing import Any, TypeVar
 
 import click
 
 from pugu import __version__
+from pugu.cli import arm_cpu_limit
 from pugu.domains import resolve
 from pugu.kb.load import Problem, load_problem
 from pugu.settings import parse_assignment
@@ -16,6 +23,7 @@ from pugu.settings import parse_assignment
 F = TypeVar("F", bound=Callable[..., Any])
 
 SCHEMA_VERSION = 1
+"""The version of every ``--json`` object and of the trace schema."""
 
 
 def set_option(function: F) -> F:
@@ -39,7 +47,9 @@ def json_option(function: F) -> F:
 def load(scenario: str, sets: Sequence[str]) -> Problem:
     """The problem a command-line argument names, with ``--set`` applied."""
     overrides = [parse_assignment(text) for text in sets]
-    return load_problem(resolve(scenario), overrides)
+    problem = load_problem(resolve(scenario), overrides)
+    arm_cpu_limit(problem.settings.cpu_limit)
+    return problem
 
 
 def inputs(problem: Problem) -> list[dict[str, str]]:
@@ -47,7 +57,25 @@ def inputs(problem: Problem) -> list[dict[str, str]]:
     return [{"file": f.path.name, "sha256": f.sha256} for f in problem.files]
 
 
-def emit_json(payload: dict[str, Any]) -> None:
-    """Print `payload` as JSON: sorted keys, no NaN, with a schema version."""
-    body = {"schema_version": SCHEMA_VERSION, "pugu_version": __version__, **payload}
+def settings_json(problem: Problem) -> dict[str, Any]:
+    """The settings in force, parameters included, as JSON values."""
+    settings = problem.settings
+    values: dict[str, Any] = {
+        f.name: getattr(settings, f.name) for f in fields(settings)
+    }
+    values["parameters"] = dict(sorted(settings.parameters.items()))
+    return values
+
+
+def emit_json(payload: dict[str, Any], problem: Problem | None = None) -> None:
+    """Print `payload` as JSON: sorted keys, no NaN, with a schema version.
+
+    With `problem`, the object also carries its ``inputs`` and ``settings``.
+    """
+    body: dict[str, Any] = {"schema_version": SCHEMA_VERSION}
+    body["pugu_version"] = __version__
+    if problem is not None:
+        body["inputs"] = inputs(problem)
+        body["settings"] = settings_json(problem)
+    body.update(payload)
     click.echo(json.dumps(body, sort_keys=True, allow_nan=False, indent=2))

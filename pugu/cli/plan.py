@@ -43,7 +43,7 @@ def plan_command(
     problem = load(scenario, sets)
     with run_trace(trace_path, "plan", problem) as tracer:
         result = plan_task(problem, tracer)
-        finish(tracer, result.status.value, _stats(result, timed=False))
+        finish(tracer, result.status.value, _stats(result, timed=False, limit=True))
     threshold = problem.settings.satisfaction_threshold
     if as_json:
         emit_json(
@@ -58,14 +58,15 @@ def plan_command(
                     for rank, plan in enumerate(result.plans, 1)
                 ],
                 "stats": _stats(result, timed=True),
-            }
+            },
+            problem,
         )
     else:
         _print(result, threshold, detail)
     return EXIT_CODES[result.status]
 
 
-def _stats(result: PlanResult, timed: bool) -> dict[str, Any]:
+def _stats(result: PlanResult, timed: bool, limit: bool = False) -> dict[str, Any]:
     stats: dict[str, Any] = {
         "nodes": result.stats.nodes,
         "simulations": result.stats.simulations,
@@ -73,6 +74,8 @@ def _stats(result: PlanResult, timed: bool) -> dict[str, Any]:
     }
     if timed:
         stats["seconds"] = result.stats.seconds
+    if limit:
+        stats["limit"] = result.limit
     return stats
 
 

@@ -1,7 +1,13 @@
-"""``pugu simulate SCENARIO --intention ...``: one mental simulation, step by step."""
+"""``pugu simulate SCENARIO --intention ...``: one mental simulation, step by step.
+
+``--plan PLAN.json`` replays a saved plan instead: its motion plans are
+simulated in order, each from the previous one's final state
+(`pugu.cli.replay`).
+"""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -9,9 +15,18 @@ import click
 from rich.console import Console
 
 from pugu.cli.options import emit_json, inputs, json_option, load, set_option
+from pugu.cli.replay import (
+    Replayed,
+    SavedPlan,
+    check_replay,
+    plan_options,
+    read_plan,
+    replay,
+)
 from pugu.cli.tracing import finish, run_trace, trace_option
 from pugu.errors import PugScenarioError
 from pugu.kb.knowledge_base import KnowledgeBase
+from pugu.kb.load import Problem
 from pugu.mind.intentions import (
     Intention,
     Target,
@@ -29,7 +44,6 @@ from pugu.simulate import Simulation, Step, problem_goals, summarize, trajectory
     "--intention",
     "intentions",
     multiple=True,
-    required=True,
     metavar="'(SKILL ENTITY ...)'",
     help="An intention; the first is primary (repeatable).",
 )
@@ -40,6 +54,7 @@ from pugu.simulate import Simulation, Step, problem_goals, summarize, trajectory
     help="Stop when this belief is satisfied (default: the primary "
     "intention's target).",
 )
+@plan_options
 @set_option
 @trace_option
 @json_option
@@ -47,16 +62,27 @@ def simulate_command(
     scenario: str,
     intentions: tuple[str, ...],
     target: str | None,
+    plan_path: Path | None,
+    rank: int,
     sets: tuple[str, ...],
     trace_path: Path | None,
     as_json: bool,
 ) -> int:
-    """Simulate INTENTIONS from SCENARIO's initial state.
+    """Simulate INTENTIONS (or a saved --plan) from SCENARIO's initial state.
 
-    Exit 0 when the target is satisfied, 1 when the run stops without it,
-    2 on bad input.
+    Exit 0 when the target (every target, for a plan) is satisfied, 1 when
+    the run stops without it, 2 on bad input.
     """
+    if plan_path is not None and (intentions or target):
+        raise click.UsageError(
+            "--plan replays a saved plan: give no --intention or --target with it"
+        )
+    if plan_path is None and not intentions:
+        raise click.UsageError("expected an --intention (repeatable) or --plan")
     problem = load(scenario, sets)
+    if plan_path is not None:
+        plan = read_plan(plan_path, problem, rank)
+        return _replay_plan(problem, plan, trace_path, as_json)
     parsed = [parse_intention(text, problem.kb) for text in intentions]
     goal = parse_target(target) if target else _primary_target(problem.kb, parsed[0])
     start = initial_percepts(problem)
@@ -72,11 +98,61 @@ def simulate_command(
                 result,
                 steps,
                 [g.text() for g in problem_goals(problem)],
-            )
+            ),
+            problem,
         )
     else:
         _print_summary(result)
     return 0 if result.satisfied else 1
+
+
+def _replay_plan(
+    problem: Problem, plan: SavedPlan, trace_path: Path | None, as_json: bool
+) -> int:
+    with run_trace(trace_path, "simulate", problem) as tracer:
+        replayed = replay(problem, plan.motions, tracer)
+        unmet = [r.result.ending.value for r in replayed if not r.result.satisfied]
+        total = sum(r.result.steps for r in replayed)
+        finish(tracer, unmet[0] if unmet else "satisfied", {"steps": total})
+    for note in (*plan.notes, *check_replay(plan, replayed, strict=False)):
+        click.echo(note, err=True)
+    utility = sum(r.result.utility for r in replayed)
+    if as_json:
+        emit_json(
+            {
+                "scenario": problem.name,
+                "plan": plan.source,
+                "goals": [g.text() for g in problem_goals(problem)],
+                "motion_plans": [_run_json(r.result, r.steps) for r in replayed],
+                "steps": total,
+                "utility": utility,
+                "average_utility": utility / total,
+                "satisfied": not unmet,
+            },
+            problem,
+        )
+    else:
+        _print_replay(replayed, total, utility)
+    return 1 if unmet else 0
+
+
+def _print_replay(replayed: Sequence[Replayed], total: int, utility: float) -> None:
+    for number, again in enumerate(replayed, 1):
+        result = again.result
+        click.echo(
+            f"{number}. {''.join(i.text() for i in result.intentions)}: "
+            f"{result.steps} states, {result.ending.value}, utility {result.utility:g}"
+        )
+    reached = all(r.result.satisfied for r in replayed)
+    click.echo(
+        f"plan: {len(replayed)} motion plan{'' if len(replayed) == 1 else 's'}, "
+        f"{total} states, utility {utility:g}, "
+        f"average {utility / total:.4f}; "
+        + ("every target reached" if reached else "a target was not reached")
+    )
+    click.echo("final beliefs:")
+    for belief in replayed[-1].result.final.beliefs:
+        click.echo(f"  {belief.text()}  {belief.veracity:.4f}")
 
 
 def _primary_target(kb: KnowledgeBase, intention: Intention) -> Target:
@@ -96,9 +172,15 @@ def _json(
     return {
         "scenario": name,
         "inputs": files,
+        "goals": goals,
+        **_run_json(result, steps),
+    }
+
+
+def _run_json(result: Simulation, steps: Sequence[Step]) -> dict[str, Any]:
+    return {
         "intentions": [i.text() for i in result.intentions],
         "target": result.target.text(),
-        "goals": goals,
         "steps": result.steps,
         "satisfied": result.satisfied,
         "ending": result.ending.value,

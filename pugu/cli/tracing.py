@@ -1,24 +1,48 @@
-"""``--trace FILE.jsonl``: a run's events, bracketed by start and finish events."""
+"""``--trace FILE.jsonl`` and ``--trace-level``: a run's events, bracketed.
+
+Every trace opens with a ``run_started`` event (command, schema and pugu
+versions, trace level, inputs with content hashes, settings) and closes
+with ``run_finished``. ``--trace-level plan|sim|all`` chooses how much is
+kept (`pugu.trace.events.TraceLevel`); the tracer filters, so the engines
+never know the level.
+"""
 
 from __future__ import annotations
 
 import contextlib
 import os
 from collections.abc import Iterator
-from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
 import click
 
 from pugu import __version__
+from pugu.cli.options import SCHEMA_VERSION, inputs
+from pugu.cli.options import settings_json as settings_json  # re-exported
 from pugu.kb.load import Problem
-from pugu.trace.events import RunFinished, RunStarted
+from pugu.trace.events import RunFinished, RunStarted, TraceLevel
 from pugu.trace.tracer import JsonlTracer, NullTracer, Tracer
+
+_LEVEL_KEY = "pugu.trace_level"
 
 
 def trace_option(function: Any) -> Any:
-    """``--trace FILE``: write every trace event as one JSON line."""
+    """``--trace FILE`` and ``--trace-level LEVEL``.
+
+    The level is not passed to the command: it is kept on the click context,
+    where `run_trace` finds it.
+    """
+    function = click.option(
+        "--trace-level",
+        type=click.Choice([level.value for level in TraceLevel]),
+        default=TraceLevel.ALL.value,
+        show_default=True,
+        expose_value=False,
+        callback=_remember_level,
+        help="plan: planner decisions only; sim: plus one summary per "
+        "simulation; all: plus every simulated state.",
+    )(function)
     return click.option(
         "--trace",
         "trace_path",
@@ -28,44 +52,54 @@ def trace_option(function: Any) -> Any:
     )(function)
 
 
-def settings_json(problem: Problem) -> dict[str, Any]:
-    """The settings in force, parameters included, as JSON values."""
-    settings = problem.settings
-    values: dict[str, Any] = {
-        f.name: getattr(settings, f.name) for f in fields(settings)
-    }
-    values["parameters"] = dict(sorted(settings.parameters.items()))
-    return values
+def _remember_level(ctx: click.Context, param: click.Parameter, value: str) -> str:
+    del param
+    ctx.meta[_LEVEL_KEY] = TraceLevel(value)
+    return value
+
+
+def _current_level() -> TraceLevel:
+    ctx = click.get_current_context(silent=True)
+    level = ctx.meta.get(_LEVEL_KEY) if ctx is not None else None
+    return level if isinstance(level, TraceLevel) else TraceLevel.ALL
 
 
 @contextlib.contextmanager
-def run_trace(path: Path | None, command: str, problem: Problem) -> Iterator[Tracer]:
+def run_trace(
+    path: Path | None,
+    command: str,
+    problem: Problem,
+    level: TraceLevel | None = None,
+) -> Iterator[Tracer]:
     """A tracer for one run; the file always ends with a ``run_finished`` event.
 
     Events go to ``FILE.part``, renamed to FILE when the run ends, so FILE is
     never a trace cut off in the middle. The body reports the final status
     with `finish`; an exception is recorded as status ``error`` and re-raised.
+    `level` defaults to the command line's ``--trace-level`` (else ``all``).
     """
     if path is None:
         yield NullTracer()
         return
+    level = level or _current_level()
     partial = path.with_name(path.name + ".part")
     with partial.open("w", encoding="utf-8") as stream:
-        tracer = _RunTracer(stream)
+        tracer = _RunTracer(stream, level)
         tracer.emit(
             RunStarted(
                 command=command,
+                schema_version=SCHEMA_VERSION,
                 pugu_version=__version__,
-                inputs=tuple(
-                    {"file": f.path.name, "sha256": f.sha256} for f in problem.files
-                ),
+                trace_level=level.value,
+                inputs=tuple(inputs(problem)),
                 settings=settings_json(problem),
             )
         )
         try:
             yield tracer
         except BaseException as error:
-            tracer.emit(RunFinished(status="error", stats={"error": str(error)}))
+            status = "interrupted" if isinstance(error, KeyboardInterrupt) else "error"
+            tracer.emit(RunFinished(status=status, stats={"error": str(error)}))
             stream.close()
             os.replace(partial, path)
             raise
@@ -76,8 +110,8 @@ def run_trace(path: Path | None, command: str, problem: Problem) -> Iterator[Tra
 class _RunTracer(JsonlTracer):
     """A JSONL tracer that also carries the run's final status and stats."""
 
-    def __init__(self, stream: Any) -> None:
-        super().__init__(stream)
+    def __init__(self, stream: Any, level: TraceLevel) -> None:
+        super().__init__(stream, level)
         self.status = "done"
         self.stats: dict[str, Any] = {}
 

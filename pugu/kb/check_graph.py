@@ -7,13 +7,15 @@ but a cycle that passes through a ``(not ...)`` condition has no stratified
 meaning: the negated concept would have to be complete before the concept
 that needs it, which needs it back.
 
-Both checks use plain reachability over small graphs (a knowledge file has
-tens or hundreds of definitions), iteratively, so deep chains cannot exhaust
-the Python stack.
+Both checks first find the strongly connected components of the graph
+(`components`), so only definitions that lie on some cycle are searched for
+one: a file of thousands of definitions is checked in linear time. Both
+work iteratively, so deep chains cannot exhaust the Python stack.
 """
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Iterable, Mapping
 
 from pugu.kb.check_index import Index, error, name_span, rule_expressions, walk
@@ -45,6 +47,56 @@ def path_between(graph: Graph, start: str, goal: str) -> list[str] | None:
     return None
 
 
+def components(graph: Graph) -> dict[str, int]:
+    """Each node's strongly connected component, as a number (iterative Tarjan).
+
+    Two nodes lie on a common cycle exactly when they share a number; a node
+    alone in its component is on a cycle only if it has an edge to itself.
+    """
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    found: dict[str, int] = {}
+    stack: list[str] = []
+    for root in graph:
+        if root not in index:
+            _strongconnect(graph, root, index, low, found, stack)
+    return found
+
+
+def _strongconnect(
+    graph: Graph,
+    root: str,
+    index: dict[str, int],
+    low: dict[str, int],
+    found: dict[str, int],
+    stack: list[str],
+) -> None:
+    index[root] = low[root] = len(index)
+    stack.append(root)
+    work = [(root, iter(sorted(graph.get(root, ()))))]
+    while work:
+        node, children = work[-1]
+        child = next(children, None)
+        if child is not None:
+            if child not in index:
+                index[child] = low[child] = len(index)
+                stack.append(child)
+                work.append((child, iter(sorted(graph.get(child, ())))))
+            elif child not in found:
+                low[node] = min(low[node], index[child])
+            continue
+        work.pop()
+        if work:
+            parent = work[-1][0]
+            low[parent] = min(low[parent], low[node])
+        if low[node] == index[node]:
+            while True:  # the component is numbered by its root's index
+                member = stack.pop()
+                found[member] = index[node]
+                if member == node:
+                    break
+
+
 def _unwind(parents: Mapping[str, str], start: str, goal: str) -> list[str]:
     path = [goal]
     node = parents[goal]
@@ -71,11 +123,15 @@ def call_graph(index: Index) -> dict[str, set[str]]:
 def check_recursion(index: Index) -> list[Diagnostic]:
     """One error per group of functions that call each other in a cycle."""
     graph = call_graph(index)
+    groups = components(graph)
+    sizes = Counter(groups.values())
     reported: set[str] = set()
     out: list[Diagnostic] = []
     for name, function in index.functions.items():
         if name in reported:
             continue
+        if sizes[groups[name]] == 1 and name not in graph[name]:
+            continue  # on no cycle: no search needed
         cycle = path_between(graph, name, name)
         if cycle is None:
             continue
@@ -110,11 +166,14 @@ def check_negation_cycles(index: Index) -> list[Diagnostic]:
     """An error at every ``(not X)`` condition that lies on a cycle back to itself."""
     edges = concept_graph(index)
     graph = {name: {child for child, _ in deps} for name, deps in edges.items()}
+    groups = components(graph)
     out: list[Diagnostic] = []
     for name, deps in edges.items():
         for child, pattern in deps:
             if not pattern.negated:
                 continue
+            if child != name and groups[child] != groups[name]:
+                continue  # the negated concept never leads back
             back = [child] if child == name else path_between(graph, child, name)
             if back is None:
                 continue

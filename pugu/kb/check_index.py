@@ -11,7 +11,7 @@ levels, past Python's own stack) and suggest near misses.
 from __future__ import annotations
 
 import difflib
-import re
+import itertools
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
@@ -195,18 +195,50 @@ def name_span(span: Span, name: str) -> Span:
     Forms keep only their whole span; this points a caret at the name a
     message is about (the ``move-to`` of ``((move-to ?r ?o) ...``).
     """
-    token = re.compile(rf"(?<![^\s(]){re.escape(name)}(?=[\s()]|$)")
     start = span.col - 1
     for number in range(span.line, span.end_line + 1):
-        found = token.search(span.source.line(number), start)
-        if found is not None:
-            col = found.start() + 1
+        found = _token_at(span.source.line(number), name, start)
+        if found >= 0:
+            col = found + 1
             return Span(span.source, number, col, number, col + len(name))
         start = 0
     return span
 
 
+def _token_at(line: str, name: str, start: int) -> int:
+    """Where `name` first stands as a whole token in `line` from `start`, or -1.
+
+    A token starts the line or follows a space or ``(``, and ends the line or
+    precedes a space or a parenthesis. A string search, not a regular
+    expression per name: a scenario with many percepts asks this per percept.
+    """
+    if not name:
+        return -1
+    found = line.find(name, start)
+    while found >= 0:
+        before = line[found - 1] if found else " "
+        end = found + len(name)
+        after = line[end] if end < len(line) else " "
+        if (before.isspace() or before == "(") and (after.isspace() or after in "()"):
+            return found
+        found = line.find(name, found + 1)
+    return -1
+
+
+MAX_SUGGESTION_CANDIDATES = 300
+"""Past this many candidates, no near miss is suggested."""
+
+
 def suggest(name: str, candidates: Iterable[str]) -> str:
-    """`` (did you mean X?)`` for a close candidate, else the empty string."""
-    close = difflib.get_close_matches(name, sorted(set(candidates)), n=1)
+    """`` (did you mean X?)`` for a close candidate, else the empty string.
+
+    Comparing a name with every candidate costs time in proportion to their
+    number, once per diagnostic; with more than `MAX_SUGGESTION_CANDIDATES`
+    candidates nothing is suggested, so a file with many thousands of names
+    and errors is still checked in linear time.
+    """
+    pool = set(itertools.islice(candidates, 4 * MAX_SUGGESTION_CANDIDATES + 1))
+    if len(pool) > MAX_SUGGESTION_CANDIDATES:
+        return ""
+    close = difflib.get_close_matches(name, sorted(pool), n=1)
     return f" (did you mean {close[0]}?)" if close else ""

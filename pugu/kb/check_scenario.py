@@ -79,7 +79,9 @@ def _check_settings(index: Index, scenario: ScenarioDef) -> list[Diagnostic]:
             )
             continue
         try:
-            apply_settings(base, [(setting.name, setting.value, setting.span)])
+            apply_settings(
+                base, [(setting.name, setting.value, setting.span)], from_file=True
+            )
         except PugScenarioError as problem:
             out.append(error("E114", problem.message, setting.span))
     return out

@@ -2,8 +2,9 @@
 
 `compile_knowledge` turns the syntax of one or more knowledge modules into a
 `KnowledgeBase`: every pattern split into slots, every expression compiled
-once (with the parameter values in force), and indexes by concept name and
-by the predicate a skill targets, which inference, the motion planner and the
+once (with the parameter values in force), each whole rule compiled to one
+generated function (`pugu.kb.rulebody`), and indexes by concept name and by
+the predicate a skill targets, which inference, the motion planner and the
 task planner use.
 """
 
@@ -28,7 +29,8 @@ from pugu.kb.model import (
     Slot,
     Update,
 )
-from pugu.kb.strata import Stratum, stratify
+from pugu.kb.rulebody import concept_code, motive_code, process_code, skill_code
+from pugu.kb.strata import Stratum, in_key_order, stratify
 from pugu.lang import syntax as syn
 from pugu.lang.syntax import Value
 
@@ -47,6 +49,9 @@ class KnowledgeBase:
     by_concept: Mapping[str, tuple[Concept, ...]] = field(repr=False)
     by_target: Mapping[str, tuple[Skill, ...]] = field(repr=False)
     strata: tuple[Stratum, ...] = field(repr=False)
+    by_skill: Mapping[str, Skill] = field(default_factory=dict, repr=False)
+    ordered: frozenset[str] = field(default=frozenset(), repr=False)
+    """Concepts whose generated rule derives beliefs in key order (strata)."""
 
     def concept_names(self) -> frozenset[str]:
         """The predicates some concept defines."""
@@ -58,7 +63,7 @@ class KnowledgeBase:
 
     def skill(self, name: str) -> Skill | None:
         """The skill called `name`, if any."""
-        return next((s for s in self.skills if s.name == name), None)
+        return self.by_skill.get(name)
 
 
 def declared_parameters(modules: Sequence[syn.Module]) -> dict[str, Value]:
@@ -72,8 +77,9 @@ def compile_knowledge(
     """Compile checked knowledge modules with the given parameter values."""
     functions = [f for m in modules for f in m.functions]
     library = build_library(functions, parameters)
-    names = frozenset(c.head.name for m in modules for c in m.concepts)
-    unit = _Unit(library, parameters, names)
+    heads = [c.head.name for m in modules for c in m.concepts]
+    single = frozenset(name for name in heads if heads.count(name) == 1)
+    unit = _Unit(library, parameters, frozenset(heads), single)
     concepts = tuple(
         unit.concept(c, i) for i, c in enumerate(c for m in modules for c in m.concepts)
     )
@@ -87,6 +93,7 @@ def compile_knowledge(
         unit.process(p, i)
         for i, p in enumerate(p for m in modules for p in m.processes)
     )
+    strata = stratify(concepts)
     return KnowledgeBase(
         concepts=concepts,
         skills=skills,
@@ -95,7 +102,9 @@ def compile_knowledge(
         parameters=MappingProxyType(dict(parameters)),
         by_concept=_index(concepts, lambda c: c.name),
         by_target=_index(skills, lambda s: s.target.predicate),
-        strata=stratify(concepts),
+        strata=strata,
+        by_skill=MappingProxyType({s.name: s for s in reversed(skills)}),
+        ordered=frozenset().union(*(s.ordered for s in strata)),
     )
 
 
@@ -157,6 +166,7 @@ class _Unit:
     library: FunctionLibrary
     parameters: Mapping[str, Value]
     concepts: frozenset[str]
+    single: frozenset[str]  # concepts defined by one rule
 
     def expr(self, expr: syn.Expr, label: str) -> Evaluator:
         return compile_expr(expr, self.library, self.parameters, label)
@@ -190,34 +200,32 @@ class _Unit:
         veracity = (
             None if c.veracity is None else self.expr(c.veracity, f"{label} :veracity")
         )
-        return Concept(
-            c.name, self.belief(c.head), self.rule(label, order, c), veracity
-        )
+        head, rule = self.belief(c.head), self.rule(label, order, c)
+        fresh = c.name in self.single and in_key_order(head, rule)
+        code = concept_code(head, rule, c, self.library, self.parameters, fresh)
+        return Concept(c.name, head, rule, veracity, code)
 
     def skill(self, s: syn.SkillDef, order: int) -> Skill:
         label = f"skill {s.name}"
         control = tuple(self.update(u, f"{label} :control") for u in s.control)
-        return Skill(
-            s.name,
-            tuple(p.name for p in s.params),
-            self.rule(label, order, s),
-            control,
-            self.belief(s.target),
-        )
+        params = tuple(p.name for p in s.params)
+        rule, target = self.rule(label, order, s), self.belief(s.target)
+        code = skill_code(target, params, rule, s, self.library, self.parameters)
+        return Skill(s.name, params, rule, control, target, code)
 
     def motive(self, m: syn.MotiveDef, order: int) -> Motive:
         label = f"motive {m.name}"
         function = self.expr(m.function, f"{label} :function")
-        return Motive(
-            m.name, self.belief(m.head), self.rule(label, order, m), function, m.kind
-        )
+        head, rule = self.belief(m.head), self.rule(label, order, m)
+        code = motive_code(head, rule, m, self.library, self.parameters)
+        return Motive(m.name, head, rule, function, m.kind, code)
 
     def process(self, p: syn.ProcessDef, order: int) -> Process:
         label = f"process {p.name}"
         changes = tuple(self.update(u, f"{label} :changes") for u in p.changes)
-        return Process(
-            p.name, tuple(v.name for v in p.params), self.rule(label, order, p), changes
-        )
+        rule = self.rule(label, order, p)
+        code = process_code(rule, p, self.library, self.parameters)
+        return Process(p.name, tuple(v.name for v in p.params), rule, changes, code)
 
 
 _RuleForm = syn.ConceptDef | syn.SkillDef | syn.MotiveDef | syn.ProcessDef

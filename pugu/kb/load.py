@@ -5,6 +5,10 @@ load in order, then the problem file's own sections. Every file is read with
 the reader's limits, built, checked as a whole (`pugu.kb.check`), and only
 then compiled, so a file with errors never reaches an engine. Loading never
 executes code a file names: expressions compile from the validated tree.
+
+Limits: files are read under the ``max-file-bytes`` and ``max-depth``
+settings given as overrides (the command line's ``--set``), and a scenario
+may hold at most ``max-entities`` percepts (docs/reliability.md).
 """
 
 from __future__ import annotations
@@ -14,7 +18,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from pugu.errors import PugDefinitionError, PugScenarioError
+from pugu.errors import PugDefinitionError, PugResourceError, PugScenarioError
 from pugu.kb.check import check_documents
 from pugu.kb.diagnostics import Diagnostic, Severity
 from pugu.kb.knowledge_base import (
@@ -27,7 +31,7 @@ from pugu.kb.model import BeliefPattern
 from pugu.lang.build import Document, build_document
 from pugu.lang.reader import ReaderLimits, read_file
 from pugu.lang.syntax import ControlSpec, Percept, ScenarioDef, Value
-from pugu.settings import Settings, apply_settings
+from pugu.settings import SETTINGS, Settings, apply_settings
 
 
 @dataclass(frozen=True, slots=True)
@@ -102,8 +106,26 @@ def load_problem(
     overrides: Iterable[tuple[str, Value]] = (),
     limits: ReaderLimits | None = None,
 ) -> Problem:
-    """Read, check and compile a problem file with optional setting overrides."""
-    files = read_documents(path, limits)
+    """Read, check and compile a problem file with optional setting overrides.
+
+    Without explicit `limits`, the files are read under the reading limits of
+    the overrides (``max-file-bytes``, ``max-depth``) or their defaults.
+    """
+    overrides = list(overrides)
+    files = read_documents(path, limits or reader_limits(overrides))
+    return problem_of(files, overrides)
+
+
+def reader_limits(overrides: Iterable[tuple[str, Value]]) -> ReaderLimits:
+    """The reader's limits under the setting overrides (other names ignored)."""
+    pairs = [(n, v, None) for n, v in overrides if n in SETTINGS]
+    return apply_settings(Settings(), pairs).reader_limits()
+
+
+def problem_of(
+    files: Sequence[LoadedFile], overrides: Iterable[tuple[str, Value]] = ()
+) -> Problem:
+    """Check and compile files already read (knowledge first, problem file last)."""
     raise_first_error(check_documents(files_documents(files)))
     scenario = files[-1].document.scenario
     if scenario is None:
@@ -111,12 +133,29 @@ def load_problem(
             f"{files[-1].path} holds no (scenario ...) form: expected a problem file"
         )
     settings = problem_settings(files, scenario, overrides)
+    _check_entities(scenario, settings)
     modules = [f.document.module for f in files]
     kb = compile_knowledge(modules, settings.parameters)
     goals = tuple(belief_pattern(g) for g in scenario.goals)
     return Problem(
-        scenario.name, kb, scenario.percepts, scenario.controls, goals, settings, files
+        scenario.name,
+        kb,
+        scenario.percepts,
+        scenario.controls,
+        goals,
+        settings,
+        tuple(files),
     )
+
+
+def _check_entities(scenario: ScenarioDef, settings: Settings) -> None:
+    if len(scenario.percepts) > settings.max_entities:
+        extra = scenario.percepts[settings.max_entities]
+        raise PugResourceError(
+            f"scenario {scenario.name} has {len(scenario.percepts)} percepts: "
+            f"expected at most {settings.max_entities} (setting max-entities)",
+            extra.span,
+        )
 
 
 def files_documents(files: Sequence[LoadedFile]) -> list[Document]:
@@ -133,5 +172,5 @@ def problem_settings(
     modules = [f.document.module for f in files]
     base = Settings(parameters=declared_parameters(modules))
     in_file = [(s.name, s.value, s.span) for s in scenario.settings]
-    settings = apply_settings(base, in_file)
+    settings = apply_settings(base, in_file, from_file=True)
     return apply_settings(settings, [(n, v, None) for n, v in overrides])

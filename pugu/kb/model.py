@@ -3,12 +3,17 @@
 Each record is frozen. Patterns are turned into `EntityPattern` (matches a
 percept) and `BeliefPattern` (matches a belief) with their slots split into
 constants to filter on and variables to bind, so matching never inspects
-syntax. Every expression is an `Evaluator` compiled once at load time.
+syntax. Every expression is an `Evaluator` compiled once at load time, and
+each concept, skill, motive and process also carries its whole rule as one
+generated function (`pugu.kb.rulegen`), or None where the reference matcher
+`pugu.match.match_rule` is used.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 from pugu.expr.compile import Evaluator
 from pugu.lang.span import Span
@@ -51,6 +56,9 @@ class BeliefPattern:
 
 Condition = EntityPattern | BeliefPattern
 
+GeneratedRule = Callable[..., Any]
+"""A whole rule as one generated function (see `pugu.kb.rulebody`)."""
+
 
 @dataclass(frozen=True, slots=True)
 class Rule:
@@ -82,6 +90,7 @@ class Concept:
     head: BeliefPattern
     rule: Rule
     veracity: Evaluator | None  # None: crisp, veracity 1
+    code: GeneratedRule | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -93,6 +102,7 @@ class Skill:
     rule: Rule
     control: tuple[Update, ...]
     target: BeliefPattern
+    code: GeneratedRule | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -104,6 +114,7 @@ class Motive:
     rule: Rule
     function: Evaluator
     kind: MotiveKind
+    code: GeneratedRule | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -114,3 +125,4 @@ class Process:
     params: tuple[str, ...]
     rule: Rule
     changes: tuple[Update, ...]
+    code: GeneratedRule | None = field(default=None, compare=False, repr=False)

@@ -6,6 +6,11 @@ inferred together to a fixpoint; components are visited dependencies first,
 so a ``(not X)`` condition is only tested once every rule for ``X`` has run.
 The checker rejects a cycle that passes through ``not``, which would make
 this order meaningless. Among independent components, file order decides.
+
+Each stratum also records what its rules read (percept types and
+``(type, attribute)`` pairs, and the predicates of their belief patterns),
+so that inference can reuse a stratum's beliefs from the previous state when
+none of its inputs changed.
 """
 
 from __future__ import annotations
@@ -13,15 +18,84 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from pugu.kb.model import BeliefPattern, Concept
+from pugu.kb.model import BeliefPattern, Concept, EntityPattern, Rule
 
 
 @dataclass(frozen=True, slots=True)
 class Stratum:
-    """Concepts inferred together; `recursive` when they depend on each other."""
+    """Concepts inferred together; `recursive` when they depend on each other.
+
+    `names` are the predicates it defines; `kinds`, `attributes` and
+    `predicates` what its rules' patterns read (`attributes` as ``(type,
+    attribute)`` pairs, `predicates` those of belief patterns, negated or not).
+    `simple`: not recursive, no belief patterns, and every rule generated, so
+    inference can run its rules one after the other with no snapshot.
+    `ordered`: the predicates whose one rule derives keys in sorted order (see
+    `_in_key_order`), whose beliefs need no sorting.
+    """
 
     concepts: tuple[Concept, ...]
     recursive: bool
+    names: frozenset[str] = frozenset()
+    kinds: frozenset[str] = frozenset()
+    attributes: frozenset[tuple[str, str]] = frozenset()
+    predicates: frozenset[str] = frozenset()
+    simple: bool = False
+    ordered: frozenset[str] = frozenset()
+
+
+def in_key_order(head: BeliefPattern, rule: Rule) -> bool:
+    """Whether the rule's generated loops visit its head keys in sorted order.
+
+    True when the rule reads no beliefs and its head's variable ids are
+    exactly the ids of the entity patterns it loops over (those whose id is
+    not bound earlier), in that order: percepts are visited sorted by id, so
+    nested loops give each key once, in order.
+    """
+    bound: set[str] = set()
+    loops: list[str] = []
+    for pattern in (*rule.elements, *rule.conditions):
+        if not isinstance(pattern, EntityPattern):
+            return False
+        var = pattern.ident.var
+        if var is None:
+            continue
+        if var not in bound:
+            loops.append(var)
+        bound.add(var)
+        bound.update(s.var for s in pattern.slots if s.var is not None)
+    ids = [s.var for s in head.ids if s.var is not None]
+    return ids == loops and len(set(ids)) == len(ids)
+
+
+def _stratum(concepts: tuple[Concept, ...], recursive: bool) -> Stratum:
+    """A stratum of `concepts` with what their patterns read."""
+    kinds: set[str] = set()
+    attributes: set[tuple[str, str]] = set()
+    predicates: set[str] = set()
+    for concept in concepts:
+        for pattern in (*concept.rule.elements, *concept.rule.conditions):
+            if isinstance(pattern, EntityPattern):
+                kinds.add(pattern.kind)
+                attributes.update((pattern.kind, s.attr) for s in pattern.slots)
+            else:
+                predicates.add(pattern.predicate)
+    names = [c.name for c in concepts]
+    ordered = frozenset(
+        c.name
+        for c in concepts
+        if not recursive and names.count(c.name) == 1 and in_key_order(c.head, c.rule)
+    )
+    return Stratum(
+        concepts,
+        recursive,
+        frozenset(names),
+        frozenset(kinds),
+        frozenset(attributes),
+        frozenset(predicates),
+        not recursive and not predicates and all(c.code for c in concepts),
+        ordered,
+    )
 
 
 def dependencies(concepts: Sequence[Concept]) -> dict[str, set[str]]:
@@ -95,6 +169,6 @@ def stratify(concepts: Sequence[Concept]) -> tuple[Stratum, ...]:
         members = set(ready)
         recursive = len(ready) > 1 or any(n in graph[n] for n in ready)
         chosen = tuple(c for c in concepts if c.name in members)
-        strata.append(Stratum(chosen, recursive))
+        strata.append(_stratum(chosen, recursive))
         done |= members
     return tuple(strata)

@@ -67,7 +67,7 @@ def read_file(path: Path | str, limits: ReaderLimits | None = None) -> SFile:
     if size > limits.max_bytes:
         raise PugResourceError(
             f"file of {size} bytes is too big: expected at most {limits.max_bytes} "
-            "bytes",
+            "bytes (setting max-file-bytes)",
             _first_line(file),
         )
     try:
@@ -96,7 +96,8 @@ def read(source: Source, limits: ReaderLimits | None = None) -> SFile:
     limits = limits or ReaderLimits()
     if len(source.text.encode("utf-8", "surrogatepass")) > limits.max_bytes:
         raise PugResourceError(
-            f"text is too big: expected at most {limits.max_bytes} bytes",
+            f"text is too big: expected at most {limits.max_bytes} bytes (setting "
+            "max-file-bytes)",
             Span(source, 1, 1, 1, 2),
         )
     return _Reader(source, limits).run()
@@ -166,7 +167,7 @@ class _Reader:
         if len(self.stack) > self.limits.max_depth:
             raise PugResourceError(
                 f"lists nested too deeply: expected at most {self.limits.max_depth} "
-                "levels",
+                "levels (setting max-depth)",
                 span,
             )
         self.stack.append(_Frame(span))

@@ -7,7 +7,7 @@ caret under the offending text.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 EXCERPT_WIDTH = 100
 """The most characters of a source line an excerpt shows."""
@@ -19,10 +19,20 @@ class Source:
 
     name: str
     text: str
+    _lines: tuple[str, ...] | None = field(
+        default=None, init=False, compare=False, repr=False
+    )
 
     def line(self, number: int) -> str:
-        """The 1-based line `number` of the text, without its newline."""
-        lines = self.text.split("\n")
+        """The 1-based line `number` of the text, without its newline.
+
+        The text is split once, on the first call: a file with many
+        diagnostics must not be split once per message.
+        """
+        lines = self._lines
+        if lines is None:
+            lines = tuple(self.text.split("\n"))
+            object.__setattr__(self, "_lines", lines)
         if 1 <= number <= len(lines):
             return lines[number - 1]
         return ""

@@ -9,6 +9,7 @@ pairs sorted by name, with a dictionary view built once for lookups.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -16,6 +17,19 @@ from pugu.lang.syntax import Value
 
 BeliefKey = tuple[str, tuple[str, ...]]
 """A belief's identity: its predicate and its entity ids."""
+
+
+def same_value(a: Value, b: Value) -> bool:
+    """Whether two values are the same: equal, of one type, zeros of one sign.
+
+    ``0.0 == -0.0`` in Python, but a rule may carry either into a belief or a
+    trace, so a state is only unchanged when its values are the same.
+    """
+    if type(a) is not type(b) or a != b:
+        return False
+    if isinstance(a, str) or isinstance(b, str) or a != 0.0:
+        return True
+    return math.copysign(1.0, a) == math.copysign(1.0, b)
 
 
 def _format_value(value: Value) -> str:
@@ -35,7 +49,7 @@ class Percept:
     def make(kind: str, ident: str, attrs: Mapping[str, Value]) -> Percept:
         """A percept with its attributes sorted by name."""
         items = tuple(sorted(attrs.items()))
-        return Percept(kind, ident, items, dict(items))
+        return new_percept(kind, ident, items, dict(items))
 
     def attr(self, name: str) -> Value | None:
         """The value of attribute `name`, or None when the entity lacks it."""
@@ -78,7 +92,7 @@ class Belief:
     ) -> Belief:
         """A belief with its attributes sorted by name."""
         items = tuple(sorted(attrs.items()))
-        return Belief(predicate, ids, items, veracity, dict(items))
+        return new_belief(predicate, ids, items, veracity, dict(items))
 
     @property
     def key(self) -> BeliefKey:
@@ -110,3 +124,67 @@ def key_text(key: BeliefKey) -> str:
     if len(ids) == 1:
         return f"({predicate} ^id {ids[0]})"
     return f"({predicate} ^id ({' '.join(ids)}))"
+
+
+# Records the engines build on every cycle skip the frozen dataclass's
+# ``__init__`` (one ``object.__setattr__`` lookup and call per field) and
+# write their slots directly, which is what that ``__init__`` does.
+_NEW = object.__new__
+_SET_KIND, _SET_IDENT, _SET_PATTRS, _SET_PTABLE = (
+    Percept.__dict__[name].__set__ for name in ("kind", "ident", "attrs", "table")
+)
+_SET_PREDICATE, _SET_IDS, _SET_BATTRS, _SET_VERACITY, _SET_BTABLE = (
+    Belief.__dict__[name].__set__
+    for name in ("predicate", "ids", "attrs", "veracity", "table")
+)
+
+
+def new_percept(
+    kind: str,
+    ident: str,
+    attrs: tuple[tuple[str, Value], ...],
+    table: Mapping[str, Value],
+) -> Percept:
+    """The `Percept` that `Percept.make` gives, from fields in canonical form.
+
+    `attrs` must be sorted by name and `table` be their dictionary.
+    """
+    percept: Percept = _NEW(Percept)
+    _SET_KIND(percept, kind)
+    _SET_IDENT(percept, ident)
+    _SET_PATTRS(percept, attrs)
+    _SET_PTABLE(percept, table)
+    return percept
+
+
+def new_belief(
+    predicate: str,
+    ids: tuple[str, ...],
+    attrs: tuple[tuple[str, Value], ...],
+    veracity: float,
+    table: Mapping[str, Value],
+) -> Belief:
+    """The `Belief` that `Belief.make` gives, from fields in canonical form.
+
+    `attrs` must be sorted by name and `table` be their dictionary.
+    """
+    belief: Belief = _NEW(Belief)
+    _SET_PREDICATE(belief, predicate)
+    _SET_IDS(belief, ids)
+    _SET_BATTRS(belief, attrs)
+    _SET_VERACITY(belief, veracity)
+    _SET_BTABLE(belief, table)
+    return belief
+
+
+BELIEF_KIT = (
+    _NEW,
+    Belief,
+    _SET_PREDICATE,
+    _SET_IDS,
+    _SET_BATTRS,
+    _SET_VERACITY,
+    _SET_BTABLE,
+)
+"""What generated concept code builds beliefs with: ``object.__new__``, the
+class and the setters of its fields in order (as `new_belief` uses them)."""

@@ -3,7 +3,9 @@
 `NullTracer` drops everything (and tells engines not to build events),
 `ListTracer` keeps them for tests, and `JsonlTracer` writes one JSON object
 per line, each line written whole and flushed, so a trace read while a run
-is still going never holds half an event.
+is still going never holds half an event. The last two take a
+`TraceLevel` and keep only the events at or below it (`keeps`): the engines
+emit everything and never know the level.
 """
 
 from __future__ import annotations
@@ -11,7 +13,7 @@ from __future__ import annotations
 import json
 from typing import Protocol, TextIO
 
-from pugu.trace.events import Event
+from pugu.trace.events import Event, TraceLevel
 
 
 class Tracer(Protocol):
@@ -25,6 +27,11 @@ class Tracer(Protocol):
     def emit(self, event: Event) -> None:
         """Record one event."""
         ...
+
+
+def keeps(level: TraceLevel, event: Event) -> bool:
+    """Whether a trace at `level` records `event`."""
+    return event.level.rank <= level.rank
 
 
 class NullTracer:
@@ -41,10 +48,11 @@ class NullTracer:
 
 
 class ListTracer:
-    """Keeps every event in a list, in order."""
+    """Keeps every event at or below `level` in a list, in order."""
 
-    def __init__(self) -> None:
+    def __init__(self, level: TraceLevel = TraceLevel.ALL) -> None:
         self.events: list[Event] = []
+        self.level = level
 
     @property
     def active(self) -> bool:
@@ -52,15 +60,17 @@ class ListTracer:
         return True
 
     def emit(self, event: Event) -> None:
-        """Append `event`."""
-        self.events.append(event)
+        """Append `event` if the level keeps it."""
+        if keeps(self.level, event):
+            self.events.append(event)
 
 
 class JsonlTracer:
-    """Writes each event as one JSON line to a text stream."""
+    """Writes each event at or below `level` as one JSON line to a text stream."""
 
-    def __init__(self, stream: TextIO) -> None:
+    def __init__(self, stream: TextIO, level: TraceLevel = TraceLevel.ALL) -> None:
         self.stream = stream
+        self.level = level
 
     @property
     def active(self) -> bool:
@@ -69,6 +79,8 @@ class JsonlTracer:
 
     def emit(self, event: Event) -> None:
         """Write `event` as one line (sorted keys, no NaN) and flush."""
+        if not keeps(self.level, event):
+            return
         line = json.dumps(event.to_json(), sort_keys=True, allow_nan=False)
         self.stream.write(line + "\n")
         self.stream.flush()

@@ -1,0 +1,283 @@
+"""``pugu plot SCENARIO|TRACE -o out.png``: a run drawn in the world frame.
+
+A SCENARIO is planned and its best plan drawn, or, with ``--plan
+PLAN.json``, a saved plan is replayed. A TRACE (a path ending in
+``.jsonl``, written by ``--trace``) is replayed from the problem file it
+names, found by name and checked by content hash, with the settings it
+recorded (`pugu.cli.replay`): a trace keeps beliefs and controls but not the
+percepts, so reloading the scenario is what gives the positions and radii.
+
+``--compare '(SKILL ENTITY ...) ...'`` (repeatable) overlays other
+intention sets simulated from the initial state, as the paper's Figure 1
+sets the planned motion plan against ``(move-to R1 O3)`` alone. ``--series``
+draws veracities, controls and utility over time instead of the world
+picture; ``--animate OUT.gif`` also writes an animation of the run. The
+output format follows the extension (.png, .svg, .pdf). Matplotlib is
+imported only when a picture is drawn, so other commands start fast.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import click
+
+from pugu.cli.options import emit_json, json_option, load, set_option
+from pugu.cli.replay import (
+    check_replay,
+    plan_options,
+    primary_target,
+    read_plan,
+    read_trace,
+    replay,
+)
+from pugu.errors import PugError, PugScenarioError
+from pugu.kb.load import Problem
+from pugu.lang.reader import read_text
+from pugu.lang.sexpr import SAtom, SList
+from pugu.mind.intentions import Intention, parse_intention
+from pugu.plots.world import (
+    Motion,
+    Run,
+    World,
+    intentions_label,
+    motions_of,
+    place_run,
+    world_of,
+)
+from pugu.processing import initial_percepts
+from pugu.simulate import trajectory
+from pugu.task import plan_task
+
+
+class NothingToDraw(PugError):
+    """The scenario has no plan to draw (exit 1, as for ``pugu plan``)."""
+
+    exit_code = 1
+
+
+@dataclass(frozen=True, slots=True)
+class Drawing:
+    """What a picture shows: the problem, the run's label and its motion plans."""
+
+    problem: Problem
+    label: str
+    motions: tuple[Motion, ...]
+
+
+@click.command("plot")
+@click.argument("source", metavar="SCENARIO|TRACE")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="The picture to write (.png, .svg or .pdf); default NAME.png, or "
+    "NAME-series.png with --series.",
+)
+@plan_options
+@click.option(
+    "--compare",
+    multiple=True,
+    metavar="'(SKILL ENTITY ...) ...'",
+    help="Also draw this intention set (the first is primary), simulated from "
+    "the initial state (repeatable).",
+)
+@click.option(
+    "--series",
+    is_flag=True,
+    help="Draw veracities, controls and utility over time instead.",
+)
+@click.option(
+    "--animate",
+    "animation",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    metavar="OUT.gif",
+    help="Also write an animated GIF of the run.",
+)
+@set_option
+@json_option
+def plot_command(
+    source: str,
+    output: Path | None,
+    plan_path: Path | None,
+    rank: int,
+    compare: tuple[str, ...],
+    series: bool,
+    animation: Path | None,
+    sets: tuple[str, ...],
+    as_json: bool,
+) -> int:
+    """Draw SCENARIO's best plan, a saved --plan, or a TRACE, in the world frame.
+
+    Exit 0 when the pictures are written, 1 when there is no plan to draw,
+    2 on bad input.
+    """
+    if series and compare:
+        raise click.UsageError("--series draws one run: leave out --compare")
+    _check_destinations(output, animation)  # before any work
+    drawing = _drawing(source, sets, plan_path, rank)
+    name = drawing.problem.name
+    output = output or Path(f"{name}-series.png" if series else f"{name}.png")
+    world = world_of(drawing.motions[0].steps[0].state.percepts, scene=not series)
+    runs = [place_run(world, drawing.label, drawing.motions)]
+    runs += [_compare_run(drawing.problem, world, text) for text in compare]
+    if animation is not None:
+        world_of(drawing.motions[0].steps[0].state.percepts)  # a scene to animate
+    files = draw_files(drawing, world, runs, output, series, animation)
+    if as_json:
+        emit_json(
+            {
+                "scenario": name,
+                "source": source,
+                "runs": [run_json(run) for run in runs],
+                "files": files,
+            },
+            drawing.problem,
+        )
+    else:
+        for run in runs:
+            click.echo(run_summary(run))
+        for item in files:
+            click.echo(f"wrote {item['path']} ({item['kind']})")
+    return 0
+
+
+def _check_destinations(output: Path | None, animation: Path | None) -> None:
+    from pugu.plots.save import picture_format
+
+    if output is not None:
+        picture_format(output)
+    if animation is not None and animation.suffix.lower() != ".gif":
+        raise PugError(f"cannot animate to {animation}: expected a name ending in .gif")
+    for path in (output, animation):
+        if path is not None and not path.parent.is_dir():
+            raise PugError(f"cannot write {path}: no such folder {str(path.parent)!r}")
+
+
+def _drawing(
+    source: str, sets: tuple[str, ...], plan_path: Path | None, rank: int
+) -> Drawing:
+    if source.endswith(".jsonl"):
+        if sets or plan_path is not None:
+            raise click.UsageError(
+                "a TRACE carries its own settings and run: leave out --set and --plan"
+            )
+        problem, saved = read_trace(Path(source))
+        replayed = replay(problem, saved.motions)
+        check_replay(saved, replayed, strict=True)
+        label = Path(source).name
+    elif plan_path is not None:
+        problem = load(source, sets)
+        saved = read_plan(plan_path, problem, rank)
+        replayed = replay(problem, saved.motions)
+        for note in (*saved.notes, *check_replay(saved, replayed, strict=False)):
+            click.echo(note, err=True)
+        label = f"{plan_path.name} plan {rank}"
+    else:
+        problem = load(source, sets)
+        result = plan_task(problem)
+        if not result.plans:
+            raise NothingToDraw(
+                f"no plan to draw: planning {problem.name} ended with status "
+                f"{result.status.value}"
+            )
+        motions = motions_of(problem, result.plans[0])
+        return Drawing(problem, _plan_label("plan 1", motions), motions)
+    motions = tuple(
+        Motion(intentions_label(r.motion.intentions), r.motion.target, r.steps)
+        for r in replayed
+    )
+    return Drawing(problem, _plan_label(label, motions), motions)
+
+
+def _plan_label(label: str, motions: tuple[Motion, ...]) -> str:
+    return f"{label} {motions[0].label}" if len(motions) == 1 else label
+
+
+def _compare_run(problem: Problem, world: World, text: str) -> Run:
+    intentions = parse_intention_set(text, problem)
+    target = primary_target(problem, intentions[0])
+    steps = tuple(trajectory(problem, initial_percepts(problem), intentions, target))
+    label = intentions_label(intentions)
+    return place_run(world, label, [Motion(label, target, steps)])
+
+
+def parse_intention_set(text: str, problem: Problem) -> tuple[Intention, ...]:
+    """``"(move-to R1 O3)(avoid-on-left R1 O1)"`` as intentions, the first primary."""
+    forms = read_text(text, "<intentions>").forms
+    if not forms:
+        raise PugScenarioError(
+            f"bad intention set {text!r}: expected (SKILL ENTITY ...) forms"
+        )
+    intentions: list[Intention] = []
+    for form in forms:
+        if not isinstance(form, SList) or not all(
+            isinstance(item, SAtom) for item in form.items
+        ):
+            raise PugScenarioError(
+                f"bad intention set {text!r}: expected (SKILL ENTITY ...) forms "
+                "such as (move-to R1 O3)(avoid-on-left R1 O1)"
+            )
+        words = " ".join(item.text for item in form.items if isinstance(item, SAtom))
+        intentions.append(parse_intention(f"({words})", problem.kb))
+    return tuple(intentions)
+
+
+def draw_files(
+    drawing: Drawing,
+    world: World,
+    runs: list[Run],
+    output: Path,
+    series: bool,
+    animation: Path | None,
+) -> list[dict[str, Any]]:
+    """Draw and write the pictures; what was written, for the report."""
+    from pugu.plots.animate import animate_run
+    from pugu.plots.figure import draw_trajectory
+    from pugu.plots.save import save_figure
+    from pugu.plots.series import draw_series
+    from pugu.plots.world import series_beliefs
+
+    problem = drawing.problem
+    title = f"{problem.name}: {drawing.label}"
+    if series:
+        beliefs = series_beliefs(problem, drawing.motions)
+        save_figure(draw_series(runs[0], beliefs, title), output)
+    else:
+        save_figure(draw_trajectory(world, runs, title), output)
+    files: list[dict[str, Any]] = [
+        {"path": str(output), "kind": "series" if series else "trajectory"}
+    ]
+    if animation is not None:
+        frames = animate_run(world, runs[0], animation, title)
+        files.append({"path": str(animation), "kind": "animation", "frames": frames})
+    return files
+
+
+def run_json(run: Run) -> dict[str, Any]:
+    """A drawn run: its motion plans, states, utility and collisions."""
+    return {
+        "label": run.label,
+        "motion_plans": [s.label for s in run.segments],
+        "states": run.states,
+        "utility": run.utility,
+        "collisions": list(run.collisions),
+    }
+
+
+def count(number: int, noun: str) -> str:
+    """``1 plan``, ``2 plans``."""
+    return f"{number} {noun}" if number == 1 else f"{number} {noun}s"
+
+
+def run_summary(run: Run) -> str:
+    """One line on a drawn run."""
+    hits = ", ".join(run.collisions)
+    return (
+        f"{run.label}: {count(len(run.segments), 'motion plan')}, {run.states} states, "
+        f"utility {run.utility:g}, " + (f"hits {hits}" if hits else "no collision")
+    )

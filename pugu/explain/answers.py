@@ -1,0 +1,379 @@
+"""The answers ``pugu explain`` gives, put together from a trace alone.
+
+`explain` answers every question at once: why the top plan beat the others
+(`Comparison`, from the ranking: average utility, then fewer states, then
+skill order; with what each plan's utility is made of), why each supporting
+intention of its motion plans was added (`pugu.explain.motions`), why each
+subproblem exists and why each skill was chosen for a goal
+(`pugu.explain.tasks`), and, when there is no plan, why not (`Failure`).
+`about` narrows an explanation to the parts that mention one structure
+(an intention or a belief), for ``--why``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, replace
+from typing import Any
+
+from pugu.explain.motions import MotionSearch, Source, motion_searches, sources
+from pugu.explain.reading import Trace
+from pugu.explain.tasks import Node, task_nodes
+from pugu.trace.events import PlansRanked, SimulationFinished, source_summary
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class RankedMotion:
+    """A motion plan of a ranked task plan, and the search that built it."""
+
+    intentions: tuple[str, ...]
+    target: str
+    steps: int
+    utility: float
+    achieved: tuple[str, ...]  # top-level goals it achieved
+    motives: tuple[str, ...]  # achievement motives that can reward them
+    negative: tuple[Source, ...]
+    search: int | None  # the `MotionSearch` number, when the trace has it
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class RankedPlan:
+    """A task plan as ranked, with the parts of its utility."""
+
+    rank: int
+    complete: bool
+    average_utility: float
+    utility: float
+    steps: int
+    motions: tuple[RankedMotion, ...]
+
+    @property
+    def negative_utility(self) -> float:
+        """The sum of every negative utility its motion plans met."""
+        return sum(s.utility for m in self.motions for s in m.negative)
+
+    @property
+    def positive_utility(self) -> float:
+        """Utility not explained by negative events: achievements and rewards."""
+        return self.utility - self.negative_utility
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Comparison:
+    """Why the top plan ranks above another plan: the first criterion that differs."""
+
+    winner: int
+    loser: int
+    criterion: str  # average utility, states, skill order
+    winner_value: float | None
+    loser_value: float | None
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Failure:
+    """One reason the search found no (complete) plan."""
+
+    kind: str  # limit, no_skill, condition, motion, loop, motion_limit, ...
+    node: int | None
+    intention: str | None
+    beliefs: tuple[str, ...]
+    detail: str
+    search: int | None = None  # the motion search that failed, for kind motion
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class SimulationRun:
+    """One mental simulation a trace summarises (shown for ``pugu simulate``)."""
+
+    intentions: tuple[str, ...]
+    target: str
+    steps: int
+    ending: str
+    utility: float
+    average_utility: float
+    negative: tuple[Source, ...]
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Explanation:
+    """Everything a trace says about why its run ended as it did."""
+
+    trace: str
+    command: str
+    status: str | None  # None for an incomplete trace
+    complete: bool
+    cut: bool
+    trace_level: str
+    trace_pugu_version: str
+    inputs: tuple[dict[str, str], ...]
+    settings: dict[str, Any]
+    stats: dict[str, Any]
+    plans: tuple[RankedPlan, ...]
+    comparisons: tuple[Comparison, ...]
+    searches: tuple[MotionSearch, ...]
+    nodes: tuple[Node, ...]
+    failures: tuple[Failure, ...]
+    simulations: tuple[SimulationRun, ...]  # only for runs that are not planning
+    subject: str | None = None  # the structure ``--why`` asked about
+
+
+def explain(trace: Trace) -> Explanation:
+    """Every answer the trace supports."""
+    searches = motion_searches(trace.events)
+    nodes = task_nodes(trace.events)
+    ranking = trace.of(PlansRanked)
+    plans = _plans(ranking[-1], searches) if ranking else ()
+    finished = trace.finished
+    status = finished.status if finished else None
+    stats = dict(finished.stats) if finished else {}
+    return Explanation(
+        trace=trace.path,
+        command=trace.started.command,
+        status=status,
+        complete=trace.complete,
+        cut=trace.cut,
+        trace_level=trace.started.trace_level,
+        trace_pugu_version=trace.started.pugu_version,
+        inputs=trace.started.inputs,
+        settings=trace.started.settings,
+        stats=stats,
+        plans=plans,
+        comparisons=tuple(_compare(plans[0], p) for p in plans[1:]),
+        searches=searches,
+        nodes=nodes,
+        failures=_failures(status, stats, plans, nodes, searches, trace),
+        simulations=() if trace.started.command == "plan" else _simulations(trace),
+    )
+
+
+def _simulations(trace: Trace) -> tuple[SimulationRun, ...]:
+    return tuple(
+        SimulationRun(
+            intentions=s.intentions,
+            target=s.target,
+            steps=s.steps,
+            ending=s.ending,
+            utility=s.utility,
+            average_utility=s.average_utility,
+            negative=sources(source_summary(s.negative_utility)),
+        )
+        for s in trace.of(SimulationFinished)
+    )
+
+
+def _plans(
+    ranking: PlansRanked, searches: tuple[MotionSearch, ...]
+) -> tuple[RankedPlan, ...]:
+    return tuple(
+        RankedPlan(
+            rank=plan["rank"],
+            complete=plan["complete"],
+            average_utility=plan["average_utility"],
+            utility=plan["utility"],
+            steps=plan["steps"],
+            motions=_motions(plan, searches),
+        )
+        for plan in ranking.plans
+    )
+
+
+def _motions(
+    plan: dict[str, Any], searches: tuple[MotionSearch, ...]
+) -> tuple[RankedMotion, ...]:
+    """The plan's motion plans, each matched to the search that built it.
+
+    A plan's motion plans were built in execution order, so they are matched
+    to the searches in order, each to the first later search with the same
+    intentions, target, steps and utility.
+    """
+    motions: list[RankedMotion] = []
+    after = 0
+    for intentions, detail in zip(
+        plan["motion_plans"], plan["motion_details"], strict=True
+    ):
+        key = (tuple(intentions), detail["target"], detail["steps"], detail["utility"])
+        found = next(
+            (s.number for s in searches[after:] if _key(s) == key),
+            next((s.number for s in searches if _key(s) == key), None),
+        )
+        after = found if found is not None else after
+        motions.append(
+            RankedMotion(
+                intentions=tuple(intentions),
+                target=detail["target"],
+                steps=detail["steps"],
+                utility=detail["utility"],
+                achieved=tuple(a["goal"] for a in detail["achieved"]),
+                motives=tuple(
+                    sorted({m for a in detail["achieved"] for m in a["motives"]})
+                ),
+                negative=sources(detail["negative_sources"]),
+                search=found,
+            )
+        )
+    return tuple(motions)
+
+
+def _key(search: MotionSearch) -> tuple[object, ...]:
+    return (search.intentions, search.target, search.steps, search.utility)
+
+
+def _compare(winner: RankedPlan, loser: RankedPlan) -> Comparison:
+    """The first ranking criterion on which `winner` beats `loser`."""
+    if winner.average_utility != loser.average_utility:
+        return Comparison(
+            winner=winner.rank,
+            loser=loser.rank,
+            criterion="average utility",
+            winner_value=winner.average_utility,
+            loser_value=loser.average_utility,
+        )
+    if winner.steps != loser.steps:
+        return Comparison(
+            winner=winner.rank,
+            loser=loser.rank,
+            criterion="states",
+            winner_value=winner.steps,
+            loser_value=loser.steps,
+        )
+    return Comparison(
+        winner=winner.rank,
+        loser=loser.rank,
+        criterion="skill order",
+        winner_value=None,
+        loser_value=None,
+    )
+
+
+def succeeded(node: Node, nodes: dict[int, Node]) -> bool:
+    """Whether the node was solved, by itself or through a right subproblem."""
+    if node.solved:
+        return True
+    return any(
+        r in nodes and succeeded(nodes[r], nodes)
+        for c in node.candidates
+        for r in c.right
+    )
+
+
+def _failures(
+    status: str | None,
+    stats: dict[str, Any],
+    plans: tuple[RankedPlan, ...],
+    nodes: tuple[Node, ...],
+    searches: tuple[MotionSearch, ...],
+    trace: Trace,
+) -> tuple[Failure, ...]:
+    """Why no plan achieves every goal; empty when one does or the run goes on."""
+    if status is None or trace.started.command != "plan":
+        return ()
+    if any(p.complete for p in plans) and status != "limit_reached":
+        return ()
+    found: list[Failure] = []
+    if status == "error":
+        found.append(_failure("error", f"the run failed: {stats.get('error')}"))
+    if status == "interrupted":
+        found.append(_failure("error", f"the run was {stats.get('error')}"))
+    if status == "limit_reached":
+        limit = stats.get("limit") or "a limit"
+        nodes_used = stats.get("nodes", "?")
+        found.append(
+            _failure(
+                "limit", f"the search stopped at the {limit} after {nodes_used} nodes"
+            )
+        )
+    if any(p.complete for p in plans):
+        return tuple(found)
+    table = {n.node: n for n in nodes}
+    root = next((n for n in nodes if n.parent is None), None)
+    if root is not None:
+        found.extend(_node_failures(root, table, searches, set()))
+    most = trace.started.settings.get("max_motion_plans")
+    return tuple(
+        replace(f, detail=f"{f.detail}: it would need more than {most} motion plans")
+        if f.kind == "motion_limit"
+        else f
+        for f in found
+    )
+
+
+def _failure(kind: str, detail: str) -> Failure:
+    return Failure(kind=kind, node=None, intention=None, beliefs=(), detail=detail)
+
+
+def _node_failures(
+    node: Node,
+    table: dict[int, Node],
+    searches: tuple[MotionSearch, ...],
+    seen: set[int],
+) -> Iterable[Failure]:
+    """The leaves of the failure tree under `node`, depth first."""
+    if node.node in seen or succeeded(node, table):
+        return
+    seen.add(node.node)
+    for reason in node.reasons:
+        if reason.startswith(("state loop", "goal loop")):
+            yield Failure(
+                kind="loop",
+                node=node.node,
+                intention=None,
+                beliefs=node.goals,
+                detail=reason,
+            )
+    for goal in node.unretrieved:
+        yield Failure(
+            kind="no_skill",
+            node=node.node,
+            intention=None,
+            beliefs=(goal,),
+            detail=f"no skill could be retrieved for {goal}: none has a target "
+            "that names it with :elements and :tests that match the state",
+        )
+    for candidate in node.candidates:
+        for reason in candidate.reasons:
+            yield _motion_failure(
+                node, candidate.intention, candidate.motions, reason, searches
+            )
+        for down in candidate.down:
+            child = table.get(down)
+            if child is None or succeeded(child, table):
+                continue
+            yield Failure(
+                kind="condition",
+                node=node.node,
+                intention=candidate.intention,
+                beliefs=child.cause,
+                detail=f"its conditions {' '.join(child.cause)} could not be "
+                f"achieved (down subproblem {down})",
+            )
+            yield from _node_failures(child, table, searches, seen)
+        for right in candidate.right:
+            child = table.get(right)
+            if child is not None:
+                yield from _node_failures(child, table, searches, seen)
+
+
+def _motion_failure(
+    node: Node,
+    intention: str,
+    motions: tuple[int, ...],
+    reason: str,
+    searches: tuple[MotionSearch, ...],
+) -> Failure:
+    kind = "motion_limit" if reason == "motion-plan limit" else "motion"
+    detail = reason
+    number = motions[-1] if kind == "motion" and motions else None
+    if number is not None:
+        search = searches[number - 1]
+        detail = (
+            f"{reason}: the best set {' '.join(search.intentions)} ended after "
+            f"{search.steps} states without {search.target} (motion plan {number})"
+        )
+    return Failure(
+        kind=kind,
+        node=node.node,
+        intention=intention,
+        beliefs=(),
+        detail=detail,
+        search=number,
+    )

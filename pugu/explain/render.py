@@ -1,0 +1,355 @@
+"""Explanations for people (styled lines) and for programs (one JSON object).
+
+`render_lines` turns an `Explanation` into ``(style, text)`` lines: a
+header on the run, the ranking, the top plan's motion plans with the reason
+for each supporting intention and every alternative tried, the task nodes
+(why each exists, what was retrieved for which goal and what became of it),
+and the reasons there is no plan. Narrowed by ``--why``, every motion
+search and node left is shown. `explanation_json` is the same content as
+JSON values, with the derived answers (plan utility parts, chosen sets,
+unretrieved goals) written out.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import asdict
+from typing import Any
+
+from pugu.explain.answers import Comparison, Explanation, RankedPlan, succeeded
+from pugu.explain.motions import Alternative, MotionSearch, Repair, Source
+from pugu.explain.tasks import Candidate, Node
+
+Line = tuple[str, str]
+"""A style name (``""``, ``"bold"``, ``"dim"``, ``"yellow"``) and a text."""
+
+
+def render_lines(explanation: Explanation) -> list[Line]:
+    """The whole explanation as styled lines."""
+    lines = list(_header(explanation))
+    lines += _ranking(explanation)
+    lines += _searches(explanation)
+    lines += _nodes(explanation)
+    lines += _failures(explanation)
+    lines += _simulations(explanation)
+    return lines
+
+
+def _header(e: Explanation) -> Iterator[Line]:
+    status = e.status or "incomplete"
+    yield "bold", f"{e.trace}: pugu {e.command}, {status} (trace level {e.trace_level})"
+    files = ", ".join(f"{i['file']} {i['sha256'][:12]}" for i in e.inputs)
+    yield "dim", f"inputs: {files}; written by pugu {e.trace_pugu_version}"
+    if e.subject is not None:
+        yield "bold", f"about {e.subject}"
+    if not e.complete:
+        yield (
+            "yellow",
+            (
+                "incomplete trace: no run_finished event (the run was cut off or is "
+                "still going); the answers cover the events so far"
+            ),
+        )
+    if e.cut:
+        yield "yellow", "the last line was cut off in the middle and was skipped"
+    if not (e.plans or e.nodes or e.searches or e.simulations or e.failures):
+        yield (
+            "yellow",
+            (
+                f"the trace holds no planner or simulation events (trace level "
+                f"{e.trace_level}: 'sim' keeps simulation summaries)"
+            ),
+        )
+
+
+def _ranking(e: Explanation) -> Iterator[Line]:
+    if not e.plans:
+        return
+    yield "", ""
+    yield "bold", "Why the top plan ranks first"
+    for plan in e.plans:
+        yield from _plan(plan)
+    if len(e.plans) == 1 and e.subject is None:
+        yield "", "  it is the only plan found"
+    for comparison in e.comparisons:
+        yield "", f"  {_comparison(comparison)}"
+
+
+def _plan(plan: RankedPlan) -> Iterator[Line]:
+    count = len(plan.motions)
+    unfinished = "" if plan.complete else ", leaves goals unachieved"
+    yield (
+        "",
+        (
+            f"  plan {plan.rank}: average utility {plan.average_utility:.4f} (utility "
+            f"{plan.utility:g} over {plan.steps} states, {count} motion "
+            f"plan{'s' if count != 1 else ''}{unfinished})"
+        ),
+    )
+    achieved = [g for m in plan.motions for g in m.achieved]
+    motives = sorted({name for m in plan.motions for name in m.motives})
+    if achieved or plan.positive_utility:
+        via = f" (achievement motives: {', '.join(motives)})" if motives else ""
+        goals = " ".join(achieved) if achieved else "no top-level goal"
+        yield "", f"    +{plan.positive_utility:g} achieving {goals}{via}"
+    by_motive: dict[str, float] = {}
+    for motion in plan.motions:
+        for source in motion.negative:
+            by_motive[source.motive] = (
+                by_motive.get(source.motive, 0.0) + source.utility
+            )
+    for motive, total in sorted(by_motive.items()):
+        yield "", f"    {total:g} from motive {motive}"
+    if not by_motive:
+        yield "", "    no negative utility"
+
+
+def _comparison(c: Comparison) -> str:
+    lead = f"plan {c.winner} ranks above plan {c.loser}:"
+    if c.criterion == "average utility":
+        return (
+            f"{lead} higher average utility ({c.winner_value:.4f} against "
+            f"{c.loser_value:.4f})"
+        )
+    if c.criterion == "states":
+        return (
+            f"{lead} equal average utility and fewer states ({c.winner_value:g} "
+            f"against {c.loser_value:g})"
+        )
+    return (
+        f"{lead} equal average utility and states; its skills come first in the "
+        "knowledge file"
+    )
+
+
+def _searches(e: Explanation) -> Iterator[Line]:
+    shown = e.searches
+    if e.subject is None:
+        wanted = [m.search for m in e.plans[0].motions] if e.plans else []
+        wanted += [f.search for f in e.failures if f.search is not None]
+        shown = tuple(s for s in e.searches if s.number in wanted)
+    for search in shown:
+        yield "", ""
+        yield from _search(search)
+
+
+def _search(search: MotionSearch) -> Iterator[Line]:
+    yield "bold", f"Motion plan {search.number}: {' '.join(search.intentions)}"
+    reached = "reached" if search.reached_target else "did not reach"
+    yield (
+        "",
+        (
+            f"  {reached} {search.target} in {search.steps} states, utility "
+            f"{search.utility:g} (average {search.average_utility:.4f})"
+        ),
+    )
+    for addition in search.additions:
+        if addition.repair is None:
+            yield (
+                "yellow",
+                (f"  {addition.intention}: the trace lacks the attempt that added it"),
+            )
+    for repair in search.repairs:
+        yield "", f"  {_attempt(search, repair)}"
+        yield "dim", "    alternatives, best first:"
+        for alternative in repair.alternatives:
+            yield "", f"      {_alternative(alternative, repair.two_step)}"
+    if search.remaining:
+        yield (
+            "",
+            "  negative utility remains: "
+            + "; ".join(_source(s) for s in search.remaining),
+        )
+    else:
+        yield "", "  no negative utility remains"
+
+
+def _attempt(search: MotionSearch, repair: Repair) -> str:
+    """What one repair attempt did, for the motion plan `search` built."""
+    credited = search.credited(repair)
+    if credited:
+        verb = "was" if len(credited) == 1 else "were"
+        return f"{' and '.join(credited)} {verb} added {_why_added(repair)}"
+    chosen = repair.chosen
+    if chosen is not None:
+        added = " ".join(chosen.added)
+        return (
+            f"{added} was added {_why_added(repair)}, and later replaced by the "
+            "set the two-step search chose"
+        )
+    return f"tried {_why_tried(repair)}"
+
+
+def _why_added(repair: Repair) -> str:
+    if repair.two_step:
+        return (
+            f"by the two-step search: greedy repair had left {' '.join(repair.base)} "
+            f"at average utility {repair.base_average_utility:.4f} "
+            f"(utility {repair.base_utility:g} over {repair.base_steps} states)"
+        )
+    return f"to repair {_repaired(repair)}"
+
+
+def _why_tried(repair: Repair) -> str:
+    if repair.two_step:
+        return (
+            "the two-step search (sets of up to two supporting intentions); none "
+            f"beat {' '.join(repair.base)} at average {repair.base_average_utility:.4f}"
+        )
+    unreached = (
+        ""
+        if any(a.reached_target for a in repair.alternatives)
+        else (" (none reached the target, which an improvement must)")
+    )
+    return f"to repair {_repaired(repair)}; no candidate improved on it{unreached}"
+
+
+def _repaired(repair: Repair) -> str:
+    parts = []
+    if repair.source_utility is not None:
+        parts.append(f"utility {repair.source_utility:g}")
+    if repair.source_step is not None:
+        parts.append(f"from step {repair.source_step}")
+    cost = f" ({', '.join(parts)})" if parts else ""
+    return (
+        f"the negative utility of {repair.source}{cost} in the run of "
+        f"{' '.join(repair.base)} (utility {repair.base_utility:g} over "
+        f"{repair.base_steps} states)"
+    )
+
+
+def _alternative(a: Alternative, whole: bool) -> str:
+    """One alternative: the intentions it adds (`whole`: its supporting set)."""
+    mark = "chosen  " if a.chosen else "rejected"
+    added = " ".join(a.intentions[1:] if whole else a.added) or "(none)"
+    reached = (
+        "reached the target"
+        if a.reached_target
+        else f"did not reach the target ({a.ending})"
+    )
+    left = (
+        "; still negative: " + "; ".join(_source(s) for s in a.remaining)
+        if a.remaining
+        else ""
+    )
+    return (
+        f"{mark} {added}: average utility {a.average_utility:.4f} (utility "
+        f"{a.utility:g} over {a.steps} states), {reached}{left}"
+    )
+
+
+def _source(s: Source) -> str:
+    return (
+        f"{s.belief} from step {s.first_step} (motive {s.motive}, utility "
+        f"{s.utility:g} over {s.states} states)"
+    )
+
+
+def _nodes(e: Explanation) -> Iterator[Line]:
+    if not e.nodes:
+        return
+    table = {n.node: n for n in e.nodes}
+    yield "", ""
+    yield "bold", "Task search"
+    yield (
+        "dim",
+        (
+            "  an intention is retrieved for an unsatisfied goal when its skill's "
+            "target names the goal and its :elements and :tests match the state"
+        ),
+    )
+    for node in e.nodes:
+        yield from _node(node, table)
+
+
+def _node(node: Node, table: dict[int, Node]) -> Iterator[Line]:
+    outcome = "solved" if succeeded(node, table) else "not solved"
+    where = "" if node.parent is None else f" of node {node.parent}"
+    yield (
+        "",
+        f"  node {node.node} ({node.role}{where}), {outcome}: goals "
+        f"{' '.join(node.goals)}",
+    )
+    yield "", f"    exists because {_cause(node)}"
+    for reason in node.reasons:
+        yield "", f"    failed: {reason}"
+    for goal in node.unretrieved:
+        yield "yellow", f"    no skill retrievable for {goal}"
+    for candidate in node.candidates:
+        yield "", f"    {_candidate(candidate, table)}"
+
+
+def _cause(node: Node) -> str:
+    beliefs = " ".join(node.cause)
+    if node.role == "down":
+        verb = "does" if len(node.cause) == 1 else "do"
+        return f"{node.for_intention} needs {beliefs}, which {verb} not hold"
+    if node.role == "right":
+        after = f" (motion plan {node.after_motion})" if node.after_motion else ""
+        return f"{beliefs} still unmet after {node.for_intention}{after}"
+    unsatisfied = " ".join(node.unsatisfied) or "none"
+    return f"they are the problem's goals; unsatisfied: {unsatisfied}"
+
+
+def _candidate(c: Candidate, table: dict[int, Node]) -> str:
+    parts = [f"{c.intention} retrieved for {c.goal}"]
+    if c.unmet:
+        parts.append(
+            f"needs {' '.join(c.unmet)}: down subproblem "
+            f"{', '.join(map(str, c.down)) or '-'}"
+        )
+    if c.motions:
+        parts.append(f"motion plan {', '.join(map(str, c.motions))}")
+    parts += [f"failed: {r}" for r in c.reasons]
+    if c.solved:
+        parts.append("solved the node")
+    for right in c.right:
+        done = right in table and succeeded(table[right], table)
+        parts.append(f"right subproblem {right} {'solved' if done else 'not solved'}")
+    return "; ".join(parts)
+
+
+def _failures(e: Explanation) -> Iterator[Line]:
+    if not e.failures:
+        return
+    yield "", ""
+    if any(p.complete for p in e.plans):
+        yield "bold", "Why the search stopped"
+    elif e.plans:
+        yield "bold", "Why no plan achieves every goal"
+    else:
+        yield "bold", "Why there is no plan"
+    for failure in e.failures:
+        where = f"node {failure.node}: " if failure.node is not None else ""
+        subject = f"{failure.intention}: " if failure.intention else ""
+        yield "", f"  {where}{subject}{failure.detail}"
+
+
+def _simulations(e: Explanation) -> Iterator[Line]:
+    for number, run in enumerate(e.simulations, 1):
+        yield "", ""
+        yield "bold", f"Simulation {number}: {' '.join(run.intentions)}"
+        yield (
+            "",
+            (
+                f"  {run.ending} after {run.steps} states (target {run.target}), "
+                f"utility {run.utility:g} (average {run.average_utility:.4f})"
+            ),
+        )
+        for source in run.negative:
+            yield "", f"  negative utility: {_source(source)}"
+
+
+def explanation_json(explanation: Explanation) -> dict[str, Any]:
+    """The explanation as JSON values, with its derived answers written out."""
+    data = asdict(explanation)
+    table = {n.node: n for n in explanation.nodes}
+    for plan, values in zip(explanation.plans, data["plans"], strict=True):
+        values["positive_utility"] = plan.positive_utility
+        values["negative_utility"] = plan.negative_utility
+    for node, values in zip(explanation.nodes, data["nodes"], strict=True):
+        values["unretrieved"] = list(node.unretrieved)
+        values["succeeded"] = succeeded(node, table)
+    for search, values in zip(explanation.searches, data["searches"], strict=True):
+        values["average_utility"] = search.average_utility
+    return data

@@ -1,0 +1,186 @@
+"""Task-planner nodes rebuilt from a trace: why each exists, what was tried.
+
+Each node has one ``expanded`` event; ``candidate`` events name the
+intentions retrieved for its unsatisfied goals, in order, and ``failed`` and
+``solved`` events with an intention close the latest candidate of that
+intention at that node. A down subproblem exists because its parent's
+latest candidate has conditions that do not hold (the candidate event's
+``unmet``); a right subproblem because goals remain after the motion plan
+just built (the latest ``motion_plan`` before it). A motion plan belongs to
+the latest candidate whose intention is its primary one. A goal no
+candidate was retrieved for has no retrievable skill in that state.
+
+Entry point: `task_nodes`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field, replace
+
+from pugu.trace.events import Event, MotionPlanned, TaskNode
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Candidate:
+    """An intention retrieved for a node's goal, and what became of it."""
+
+    node: int
+    intention: str
+    goal: str | None
+    conditions: tuple[str, ...]
+    unmet: tuple[str, ...]  # conditions that did not hold: the down goals
+    down: tuple[int, ...] = ()  # down subproblems it needed
+    right: tuple[int, ...] = ()  # right subproblems after its motion plans
+    motions: tuple[int, ...] = ()  # motion searches (numbers) for it
+    solved: bool = False
+    reasons: tuple[str, ...] = ()  # failures reported for it
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Node:
+    """A (sub)problem of the search: why it exists and how it ended.
+
+    `cause` holds the beliefs it exists for: the problem's goals (top), the
+    unmet conditions of `for_intention` (down), or the goals left unmet by
+    the motion plan of `for_intention` (right).
+    """
+
+    node: int
+    parent: int | None
+    role: str
+    goals: tuple[str, ...]
+    unsatisfied: tuple[str, ...]
+    cause: tuple[str, ...]
+    for_intention: str | None
+    after_motion: int | None  # the motion search a right subproblem follows
+    candidates: tuple[Candidate, ...] = ()
+    solved: bool = False
+    reasons: tuple[str, ...] = ()  # node failures: loops, no candidate succeeded
+
+    @property
+    def unretrieved(self) -> tuple[str, ...]:
+        """Unsatisfied goals that no skill was retrieved for."""
+        tried = {c.goal for c in self.candidates}
+        return tuple(g for g in self.unsatisfied if g not in tried)
+
+
+@dataclass
+class _Walk:
+    """What the walk over the events has seen so far."""
+
+    nodes: dict[int, Node] = field(default_factory=dict)
+    latest: dict[int, int] = field(default_factory=dict)  # node -> candidate index
+    by_intention: dict[str, tuple[int, int]] = field(default_factory=dict)
+    motions: int = 0
+    last_motion: MotionPlanned | None = None
+
+    def candidate(self, node: int, index: int) -> Candidate:
+        return self.nodes[node].candidates[index]
+
+    def put(self, node: int, index: int, candidate: Candidate) -> None:
+        owner = self.nodes[node]
+        items = list(owner.candidates)
+        items[index] = candidate
+        self.nodes[node] = replace(owner, candidates=tuple(items))
+
+
+def task_nodes(events: Iterable[Event]) -> tuple[Node, ...]:
+    """Every task-planner node of the trace, by node number."""
+    walk = _Walk()
+    for event in events:
+        if isinstance(event, MotionPlanned):
+            walk.motions += 1
+            walk.last_motion = event
+            owner = walk.by_intention.get(event.primary)
+            if owner is not None:
+                old = walk.candidate(*owner)
+                walk.put(*owner, replace(old, motions=(*old.motions, walk.motions)))
+        elif isinstance(event, TaskNode):
+            _node_event(walk, event)
+    return tuple(walk.nodes[n] for n in sorted(walk.nodes))
+
+
+def _node_event(walk: _Walk, event: TaskNode) -> None:
+    if event.status == "expanded":
+        _expanded(walk, event)
+        return
+    node = walk.nodes.get(event.node)
+    if node is None:
+        return  # a trace cut off before this node's expansion: nothing to add to
+    if event.status == "candidate" and event.intention is not None:
+        walk.nodes[event.node] = replace(
+            node,
+            candidates=(
+                *node.candidates,
+                Candidate(
+                    node=event.node,
+                    intention=event.intention,
+                    goal=event.goal,
+                    conditions=event.conditions,
+                    unmet=event.unmet,
+                ),
+            ),
+        )
+        index = len(node.candidates)
+        walk.latest[event.node] = index
+        walk.by_intention[event.intention] = (event.node, index)
+    elif event.intention is None:
+        _closed_node(walk, node, event)
+    else:
+        _closed_candidate(walk, node, event)
+
+
+def _closed_node(walk: _Walk, node: Node, event: TaskNode) -> None:
+    if event.status == "solved":
+        walk.nodes[node.node] = replace(node, solved=True)
+    elif event.reason is not None:
+        walk.nodes[node.node] = replace(node, reasons=(*node.reasons, event.reason))
+
+
+def _closed_candidate(walk: _Walk, node: Node, event: TaskNode) -> None:
+    index = next(
+        (
+            i
+            for i in range(len(node.candidates) - 1, -1, -1)
+            if node.candidates[i].intention == event.intention
+        ),
+        None,
+    )
+    if index is None:
+        return
+    if event.status == "solved":
+        walk.put(node.node, index, replace(node.candidates[index], solved=True))
+        walk.nodes[node.node] = replace(walk.nodes[node.node], solved=True)
+    elif event.reason is not None:
+        old = node.candidates[index]
+        walk.put(node.node, index, replace(old, reasons=(*old.reasons, event.reason)))
+
+
+def _expanded(walk: _Walk, event: TaskNode) -> None:
+    cause: tuple[str, ...] = event.goals
+    for_intention: str | None = None
+    after: int | None = None
+    parent = walk.nodes.get(event.parent) if event.parent is not None else None
+    index = walk.latest.get(event.parent) if event.parent is not None else None
+    if parent is not None and index is not None:
+        owner = parent.candidates[index]
+        for_intention = owner.intention
+        if event.role == "down":
+            cause = owner.unmet
+            walk.put(parent.node, index, replace(owner, down=(*owner.down, event.node)))
+        elif event.role == "right":
+            cause = event.unsatisfied
+            after = walk.motions or None
+            right = (*owner.right, event.node)
+            walk.put(parent.node, index, replace(owner, right=right))
+    walk.nodes[event.node] = Node(
+        node=event.node,
+        parent=event.parent,
+        role=event.role,
+        goals=event.goals,
+        unsatisfied=event.unsatisfied,
+        cause=cause,
+        for_intention=for_intention,
+        after_motion=after,
+    )

@@ -1,0 +1,274 @@
+"""The bodies of generated rules: what each kind of rule does with a match.
+
+`pugu.kb.rulegen` writes a rule's matching, binds and tests; the functions
+here finish each kind of rule as the reference engines do after
+`pugu.match.match_rule` yields an environment, in the same order and with the
+same arithmetic:
+
+* a concept (`concept_code`) derives its head belief with the clamped
+  veracity and merges it into the inference table (``_F``): a new key, or a
+  strictly higher veracity, wins (`pugu.infer`);
+* a motive (`motive_code`) appends ``(ids, value)`` for each non-zero value
+  (`pugu.utility`);
+* a process (`process_code`) adds its changes to the deltas (``_D``) in
+  order (`pugu.processing`);
+* a skill (`skill_code`), with its parameters bound, returns the mismatch
+  and control values of its first match, or None (`pugu.processing`).
+
+Each returns None when a rule has a shape the generator leaves to the
+reference path (a variable a position needs but no pattern binds); the
+checker rejects such rules anyway.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from pugu.expr.codegen import constant
+from pugu.expr.library import FunctionLibrary
+from pugu.kb.model import BeliefPattern, GeneratedRule, Rule, Slot
+from pugu.kb.rulegen import INDEX_ARGS, RuleSource
+from pugu.lang import syntax as syn
+from pugu.lang.syntax import Value
+
+RuleForm = syn.ConceptDef | syn.SkillDef | syn.MotiveDef | syn.ProcessDef
+
+_CONCEPT_ARGS = "_F, _Fget, _vt, _maxb, _new"
+
+
+def _matched(
+    rule: Rule,
+    form: RuleForm,
+    library: FunctionLibrary,
+    params: Mapping[str, Value],
+    on_fail: str,
+    bound: Mapping[str, str] | None = None,
+) -> tuple[RuleSource, bool] | None:
+    """A writer that has matched `rule` and run its binds and tests.
+
+    The flag is False when the rule can never match (the writer has already
+    written the failure); the result is None for a rule left to the
+    reference path. `bound` maps variables bound on entry to their locals.
+    """
+    source = RuleSource(library, params, on_fail)
+    for name, local in (bound or {}).items():
+        source.bind_variable(name, local, text=True)
+    if not source.patterns((*rule.elements, *rule.conditions)):
+        return source, False
+    for name, expr in form.binds:
+        if not source.bound(expr):
+            return None
+        source.binds(((name, expr),))
+    if not all(source.bound(t) for t in form.tests):
+        return None
+    source.tests(form.tests)
+    return source, True
+
+
+def concept_code(
+    head: BeliefPattern,
+    rule: Rule,
+    form: syn.ConceptDef,
+    library: FunctionLibrary,
+    params: Mapping[str, Value],
+    fresh: bool = False,
+) -> GeneratedRule | None:
+    """``_rule(INDEX, _F, _Fget, _vt, _maxb, _new) -> changed``.
+
+    `_F` is the inference table of the head's predicate (key to belief),
+    `_vt` the inference threshold, `_maxb` the most beliefs `_F` may hold
+    (more asks for the reference path, which reports it) and `_new` the
+    pieces `Belief` records are built from (`pugu.mind.beliefs.BELIEF_KIT`).
+    With `fresh` (the predicate's only rule, which derives each key once:
+    `pugu.kb.strata.in_key_order`), `_F` starts empty and nothing is compared.
+    """
+    matched = _matched(rule, form, library, params, "_ch")
+    if matched is None:
+        return None
+    source, possible = matched
+    source.prologue = (
+        "_mismatch = 0.0",
+        "_ch = False",
+        "_nw, _cls, _sp, _si, _sa, _sv, _st = _new",
+    )
+    ids = source.ids(head.ids) if possible else None
+    if ids is None:
+        return _finish(source, _CONCEPT_ARGS, rule)
+    if form.veracity is not None and not source.bound(form.veracity):
+        return None
+    if form.veracity is None:
+        veracity = "1.0"
+    else:
+        veracity = source.value(form.veracity, number=True)
+    clamped = source.fresh("_w")
+    source.emit(f"{clamped} = {veracity} if {veracity} > 0.0 else 0.0")
+    source.emit(f"{clamped} = {clamped} if {clamped} < 1.0 else 1.0")
+    for line in _merge_lines(source, head, ids, clamped, fresh):
+        source.emit(line)
+    return _finish(source, _CONCEPT_ARGS, rule)
+
+
+def _merge_lines(
+    source: RuleSource, head: BeliefPattern, ids: str, veracity: str, fresh: bool
+) -> list[str]:
+    """Lines that keep the belief if its veracity passes and beats any other.
+
+    A `fresh` table has no belief of this key yet, so nothing is compared.
+    """
+    items, table = _head_attrs(head.slots, source)
+    key, made, tuple_ = source.fresh("_w"), source.fresh("_w"), source.fresh("_w")
+    name = constant(head.predicate)
+    make = (
+        f"{made} = _nw(_cls); _sp({made}, {name}); _si({made}, {tuple_}); "
+        f"_sa({made}, {items}); _sv({made}, {veracity}); _st({made}, {table}); "
+        f"_F[{key}] = {made}"
+    )
+    start = [
+        f"if {veracity} > _vt:",
+        f"    {tuple_} = {ids}",
+        f"    {key} = ({name}, {tuple_})",
+    ]
+    if fresh:
+        return [*start, f"    {make}", "    if _len(_F) > _maxb: _replay()"]
+    return [
+        *start,
+        f"    _old = _Fget({key})",
+        "    if _old is None:",
+        f"        {make}",
+        "        _ch = True",
+        "        if _len(_F) > _maxb: _replay()",
+        f"    elif {veracity} > _bver(_old):",
+        f"        {make}",
+        "        _ch = True",
+    ]
+
+
+def _head_attrs(slots: tuple[Slot, ...], source: RuleSource) -> tuple[str, str]:
+    """The head's attribute items (sorted by name) and table, as source text."""
+    values: dict[str, str] = {}
+    for slot in slots:
+        if slot.var is None:
+            values[slot.attr] = constant(slot.const)
+        elif slot.var in source.variables:
+            values[slot.attr] = source.variables[slot.var]
+    names = sorted(values)
+    items = "(" + "".join(f"({constant(n)}, {values[n]}), " for n in names) + ")"
+    table = "{" + ", ".join(f"{constant(n)}: {values[n]}" for n in names) + "}"
+    return items, table
+
+
+def _finish(source: RuleSource, extra: str, rule: Rule) -> GeneratedRule:
+    """Compile `source`; falling off a loop body moves on to the next match."""
+    header = f"{INDEX_ARGS}, {extra}" if extra else INDEX_ARGS
+    return source.define(header, rule.label, rule.span)
+
+
+def motive_code(
+    head: BeliefPattern,
+    rule: Rule,
+    form: syn.MotiveDef,
+    library: FunctionLibrary,
+    params: Mapping[str, Value],
+) -> GeneratedRule | None:
+    """``_rule(INDEX, _emit)``: ``_emit((ids, value))`` for each non-zero value."""
+    matched = _matched(rule, form, library, params, "None")
+    if matched is None:
+        return None
+    source, possible = matched
+    ids = source.ids(head.ids) if possible else None
+    if ids is None:
+        return _finish(source, "_emit", rule)
+    if not source.bound(form.function):
+        return None
+    value = source.value(form.function, number=True)
+    source.emit(f"if {value} != 0.0: _emit(({ids}, {value}))")
+    return _finish(source, "_emit", rule)
+
+
+def _updates(
+    source: RuleSource, updates: tuple[syn.Update, ...]
+) -> list[tuple[str, str]] | None:
+    """Each update value as ``(entity-attribute key text, local)``, in order."""
+    found: list[tuple[str, str]] = []
+    for update in updates:
+        term = update.ident
+        if isinstance(term, syn.Var):
+            local = source.variables.get(term.name)
+            if local is None:
+                ident = constant("None")  # str(None), as the reference writes it
+            else:
+                ident = local if term.name in source.texts else f"_str({local})"
+        else:
+            value = term.value if isinstance(term, syn.Num) else term.name
+            ident = constant(str(value))
+        for attr, expr in update.values:
+            if not source.bound(expr):
+                return None
+            local = source.value(expr, number=True)
+            found.append(
+                (f"({constant(update.kind)}, {ident}, {constant(attr)})", local)
+            )
+    return found
+
+
+def process_code(
+    rule: Rule,
+    form: syn.ProcessDef,
+    library: FunctionLibrary,
+    params: Mapping[str, Value],
+) -> GeneratedRule | None:
+    """``_rule(INDEX, _D, _Dget)``: each change added to the deltas ``_D``."""
+    matched = _matched(rule, form, library, params, "None")
+    if matched is None:
+        return None
+    source, possible = matched
+    if not possible:
+        return _finish(source, "_D, _Dget", rule)
+    values = _updates(source, form.changes)
+    if values is None:
+        return None
+    for key, local in values:
+        name = source.fresh("_w")
+        source.emit(f"{name} = {key}")
+        source.emit(f"_D[{name}] = _Dget({name}, 0.0) + {local}")
+    return _finish(source, "_D, _Dget", rule)
+
+
+def skill_code(
+    target: BeliefPattern,
+    params_of_skill: tuple[str, ...],
+    rule: Rule,
+    form: syn.SkillDef,
+    library: FunctionLibrary,
+    params: Mapping[str, Value],
+) -> GeneratedRule | None:
+    """``_rule(INDEX, _s0, ...)``: ``(mismatch, controls)`` of the first match.
+
+    The arguments after the indexes are the skill's parameters, bound to an
+    intention's entities; ``controls`` is a tuple of ``((type, id, attr),
+    value)`` in the order of ``:control``.
+    """
+    # A repeated parameter is bound to its last argument, as dict(zip()) does.
+    locals_ = {name: f"_s{index}" for index, name in enumerate(params_of_skill)}
+    header = ", ".join(f"_s{index}" for index in range(len(params_of_skill)))
+    matched = _matched(rule, form, library, params, "None", locals_)
+    if matched is None:
+        return None
+    source, possible = matched
+    if not possible:
+        return _finish(source, header, rule)
+    ids = source.ids(target.ids)
+    if ids is None:
+        return None
+    found, veracity = source.fresh("_q"), source.fresh("_w")
+    source.emit(f"{found} = _Kget(({constant(target.predicate)}, {ids}))")
+    source.emit(f"{veracity} = 0.0 if {found} is None else _bver({found})")
+    if target.negated:
+        source.emit(f"{veracity} = 1.0 - {veracity}")
+    source.emit(f"_mismatch = 1.0 - {veracity}")
+    values = _updates(source, form.control)
+    if values is None:
+        return None
+    controls = "(" + "".join(f"({key}, {local}), " for key, local in values) + ")"
+    source.emit(f"return (_mismatch, {controls})")
+    return _finish(source, header, rule)

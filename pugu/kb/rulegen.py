@@ -1,0 +1,370 @@
+"""Whole rules compiled to one generated Python function each (paper 3.1, 4.4).
+
+`pugu.match.match_rule` interprets a rule: it walks its patterns, builds a
+dictionary per partial match and calls one evaluator per expression. The
+functions generated here do the same work as straight-line code: one nested
+loop per pattern over the state's indexes, ``?variables`` as Python locals,
+``:binds``, ``:tests`` and the rule's own expressions inlined (written by
+`pugu.expr.codegen`), then the rule's body (a belief, a utility, changes or
+controls, `pugu.kb.rulebody`). Matching order, evaluation order and float
+arithmetic are those of the reference path, so results are identical.
+
+Safety follows `pugu.expr.compile`: the source is written from the checked
+records alone, every identifier in it is generated here or by the
+expression code generator, every name or value from a knowledge file is a
+literal written with ``str.__repr__``/``float.__repr__``, there is no
+attribute access (indexes arrive as bound ``get`` methods and accessors in
+the namespace), and the code runs with an empty ``__builtins__``.
+
+Every generated function takes, first, the state's indexes:
+``_Rget(kind, ())`` (percept rows ``(ident, table)`` of a type, sorted by
+id), ``_Iget((kind, ident))`` (one percept), ``_Kget(key)`` (one belief),
+``_Pget(predicate, ())`` (a predicate's beliefs, sorted by key) and the
+satisfaction threshold ``_th``. The generated code never reports errors
+itself: an evaluation that fails or gives a value the reference path would
+reject raises, and the caller replays the reference path, which raises the
+located `PugEvaluationError` it always has.
+
+Entry points: `RuleSource` (used by `pugu.kb.rulebody`), `Replay`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from operator import attrgetter
+from types import MappingProxyType
+
+from pugu.expr.builtins import BUILTINS, Emit
+from pugu.expr.codegen import SourceWriter, constant, define
+from pugu.expr.library import FunctionLibrary
+from pugu.kb.model import BeliefPattern, Condition, EntityPattern, GeneratedRule, Slot
+from pugu.lang.span import Span
+from pugu.lang.syntax import Call, Cond, Expr, If, Value, Var
+
+INDEX_ARGS = "_Rget, _Iget, _Kget, _Pget, _th"
+"""The arguments every generated rule function starts with."""
+
+
+class Replay(Exception):
+    """Raised by generated code (and engines) where the reference path must report."""
+
+
+def _fin(value: object) -> Value:
+    """`pugu.expr.failure.finish` without the message: a finite float or a symbol."""
+    if isinstance(value, str):
+        return value
+    number = float(value)  # type: ignore[arg-type]
+    if number - number != 0.0:
+        raise Replay
+    return number
+
+
+def _num(value: object) -> float:
+    """`_fin` for a value that must be a number (a veracity, utility, control)."""
+    if isinstance(value, str):
+        raise Replay
+    number = float(value)  # type: ignore[arg-type]
+    if number - number != 0.0:
+        raise Replay
+    return number
+
+
+def _replay() -> None:
+    raise Replay
+
+
+_HELPERS: Mapping[str, object] = MappingProxyType(
+    {
+        "_KeyError": KeyError,
+        "_type": type,
+        "_float": float,
+        "_strt": str,
+        "_str": str,
+        "_len": len,
+        "_fin": _fin,
+        "_num": _num,
+        "_replay": _replay,
+        "_ptab": attrgetter("table"),
+        "_bver": attrgetter("veracity"),
+        "_btab": attrgetter("table"),
+        "_bids": attrgetter("ids"),
+    }
+)
+
+
+@dataclass(slots=True)
+class RuleSource:
+    """Writes one generated rule function: matching, binds, tests, then a body.
+
+    `variables` maps each bound ``?variable`` to its local; `texts` holds the
+    variables known to hold symbols (entity ids), which ids may use as they
+    are. `loops` counts the enclosing loops: failing to match continues the
+    innermost one, or returns `on_fail` outside every loop.
+    """
+
+    library: FunctionLibrary
+    params: Mapping[str, Value]
+    on_fail: str
+    prologue: tuple[str, ...] = ("_mismatch = 0.0",)
+    lines: list[str] = field(default_factory=list)
+    variables: dict[str, str] = field(default_factory=dict)
+    texts: set[str] = field(default_factory=set)
+    namespace: dict[str, object] = field(default_factory=lambda: dict(_HELPERS))
+    indent: int = 1
+    loops: int = 0
+    count: int = 0
+
+    def fresh(self, prefix: str) -> str:
+        """A new generated local name such as ``_v3``."""
+        self.count += 1
+        return f"{prefix}{self.count}"
+
+    def emit(self, line: str) -> None:
+        """Append `line` at the current indentation."""
+        self.lines.append("    " * self.indent + line)
+
+    def fail(self) -> str:
+        """The statement that abandons the current partial match."""
+        return "continue" if self.loops else f"return {self.on_fail}"
+
+    def open_loop(self, header: str) -> None:
+        """Start ``for ...:`` and indent its body."""
+        self.emit(header)
+        self.indent += 1
+        self.loops += 1
+
+    def bind_variable(self, name: str, local: str, *, text: bool) -> None:
+        """Record that ``?name`` now lives in `local` (a symbol when `text`)."""
+        self.variables[name] = local
+        if text:
+            self.texts.add(name)
+        else:
+            self.texts.discard(name)
+
+    # ------------------------------------------------------------ patterns
+
+    def patterns(self, patterns: tuple[Condition, ...]) -> bool:
+        """Match every pattern in order; False when no match is ever possible."""
+        for pattern in patterns:
+            if isinstance(pattern, EntityPattern):
+                possible = self._entity(pattern)
+            else:
+                possible = self._belief(pattern)
+            if not possible:
+                self.emit(self.fail())
+                return False
+        return True
+
+    def _entity(self, pattern: EntityPattern) -> bool:
+        ident, table = self.fresh("_p"), self.fresh("_t")
+        slot = pattern.ident
+        kind = constant(pattern.kind)
+        if slot.var is not None and slot.var in self.variables:
+            found = self.fresh("_w")
+            self.emit(f"{found} = _Iget(({kind}, {self.variables[slot.var]}))")
+            self.emit(f"if {found} is None: {self.fail()}")
+            self.emit(f"{table} = _ptab({found})")
+        elif slot.var is None and isinstance(slot.const, str):
+            found = self.fresh("_w")
+            self.emit(f"{found} = _Iget(({kind}, {constant(slot.const)}))")
+            self.emit(f"if {found} is None: {self.fail()}")
+            self.emit(f"{table} = _ptab({found})")
+        elif slot.var is not None:
+            self.open_loop(f"for {ident}, {table} in _Rget({kind}, ()):")
+            self.bind_variable(slot.var, ident, text=True)
+        else:
+            return False  # no ^id, or a numeric one: never equals an id
+        self._slots(pattern.slots, table)
+        return True
+
+    def _slots(self, slots: tuple[Slot, ...], table: str) -> None:
+        """Bind or test each attribute slot against `table`."""
+        if not slots:
+            return
+        checks: list[str] = []
+        self.emit("try:")
+        for slot in slots:
+            key = constant(slot.attr)
+            if slot.var is not None and slot.var not in self.variables:
+                local = self.fresh("_v")
+                self.emit(f"    {local} = {table}[{key}]")
+                self.bind_variable(slot.var, local, text=False)
+                continue
+            value = self.fresh("_w")
+            self.emit(f"    {value} = {table}[{key}]")
+            expected = (
+                self.variables[slot.var]
+                if slot.var is not None
+                else constant(slot.const)
+            )
+            checks.append(f"{value} != {expected}")
+        self.emit(f"except _KeyError: {self.fail()}")
+        if checks:
+            self.emit(f"if {' or '.join(checks)}: {self.fail()}")
+
+    def _belief(self, pattern: BeliefPattern) -> bool:
+        if pattern.negated:
+            return self._negated(pattern)
+        if any(s.var is None and not isinstance(s.const, str) for s in pattern.ids):
+            return False  # a numeric id never equals a belief's (symbol) ids
+        found = self.fresh("_q")
+        if all(s.var is None or s.var in self.variables for s in pattern.ids):
+            self.emit(f"{found} = _Kget({self.key(pattern)})")
+            self.emit(f"if {found} is None or not _bver({found}) >= _th: {self.fail()}")
+            loose = [self.variables[s.var] for s in pattern.ids if s.var is not None]
+            loose = [v for v in loose if v not in self._text_locals()]
+            if loose:
+                tests = " or ".join(f"_type({v}) is not _strt" for v in loose)
+                self.emit(f"if {tests}: {self.fail()}")
+        else:
+            self._scan(pattern, found)
+        table = self.fresh("_u")
+        if pattern.slots:
+            self.emit(f"{table} = _btab({found})")
+            self._slots(pattern.slots, table)
+        return True
+
+    def _scan(self, pattern: BeliefPattern, found: str) -> None:
+        """Loop over the beliefs of the pattern's predicate, binding its ids."""
+        predicate = constant(pattern.predicate)
+        self.open_loop(f"for {found} in _Pget({predicate}, ()):")
+        ids = self.fresh("_w")
+        self.emit(f"if not _bver({found}) >= _th: continue")
+        self.emit(f"{ids} = _bids({found})")
+        self.emit(f"if _len({ids}) != {len(pattern.ids)}: continue")
+        for index, slot in enumerate(pattern.ids):
+            item = f"{ids}[{index}]"
+            if slot.var is None:
+                self.emit(f"if {item} != {constant(slot.const)}: continue")
+            elif slot.var in self.variables:
+                self.emit(f"if {item} != {self.variables[slot.var]}: continue")
+            else:
+                local = self.fresh("_v")
+                self.emit(f"{local} = {item}")
+                self.bind_variable(slot.var, local, text=True)
+
+    def _negated(self, pattern: BeliefPattern) -> bool:
+        if any(s.var is not None and s.var not in self.variables for s in pattern.ids):
+            return False  # an unbound id: the reference never matches it
+        found, veracity = self.fresh("_q"), self.fresh("_w")
+        self.emit(f"{found} = _Kget({self.key(pattern)})")
+        self.emit(f"{veracity} = 0.0 if {found} is None else _bver({found})")
+        self.emit(f"if not 1.0 - {veracity} >= _th: {self.fail()}")
+        return True
+
+    def _text_locals(self) -> set[str]:
+        return {self.variables[name] for name in self.texts}
+
+    def ids(self, slots: tuple[Slot, ...]) -> str | None:
+        """A tuple of bound ids as `pugu.match.ground_ids` makes it, or None."""
+        parts: list[str] = []
+        for slot in slots:
+            if slot.var is None:
+                parts.append(constant(str(slot.const)))
+            elif slot.var not in self.variables:
+                return None
+            elif slot.var in self.texts:
+                parts.append(self.variables[slot.var])
+            else:
+                parts.append(f"_str({self.variables[slot.var]})")
+        return "(" + "".join(f"{p}, " for p in parts) + ")"
+
+    def key(self, pattern: BeliefPattern) -> str:
+        """The belief key of a pattern whose ids are all bound."""
+        ids = self.ids(pattern.ids)
+        assert ids is not None
+        return f"({constant(pattern.predicate)}, {ids})"
+
+    # ---------------------------------------------------------- expressions
+
+    def bound(self, expr: Expr) -> bool:
+        """Whether every ``?variable`` in `expr` is bound here."""
+        return all(v.name in self.variables for v in _variables(expr))
+
+    def value(self, expr: Expr, *, number: bool = False) -> str:
+        """A local holding `expr`'s value, checked as an evaluator checks it.
+
+        With `number`, a symbol also asks for the reference path (which
+        reports it): the value is then always a finite float.
+        """
+        writer = SourceWriter(
+            self.library.names, self.params, self.variables, self.namespace
+        )
+        text = writer.value(expr)
+        for name in writer.called:
+            self.namespace[self.library.names[name]] = self.library.compiled[name]
+        local = self.fresh("_w")
+        self.emit(f"{local} = {text}")
+        check = "_num" if number else "_fin"
+        self.emit(
+            f"if _type({local}) is not _float or {local} - {local} != 0.0: "
+            f"{local} = {check}({local})"
+        )
+        return local
+
+    def binds(self, binds: tuple[tuple[str, Expr], ...]) -> None:
+        """Evaluate ``:binds`` in order into new locals."""
+        for name, expr in binds:
+            local = self.value(expr)
+            self.bind_variable(name, local, text=False)
+
+    def tests(self, tests: tuple[Expr, ...]) -> None:
+        """Abandon the match unless every test is true."""
+        for expr in tests:
+            if _boolean(expr):
+                writer = SourceWriter(
+                    self.library.names, self.params, self.variables, self.namespace
+                )
+                text = writer.test(expr)
+                for name in writer.called:
+                    compiled = self.library.compiled[name]
+                    self.namespace[self.library.names[name]] = compiled
+                self.emit(f"if not {text}: {self.fail()}")
+            else:
+                self.emit(f"if not {self.value(expr)}: {self.fail()}")
+
+    def text(self, header: str) -> str:
+        """The function's source: ``def _rule(HEADER):`` and the written lines."""
+        prologue = "".join(f"    {line}\n" for line in self.prologue)
+        body = "".join(f"{line}\n" for line in self.lines)
+        return f"def _rule({header}):\n{prologue}{body}    return {self.on_fail}\n"
+
+    def define(self, header: str, label: str, span: Span) -> GeneratedRule:
+        """Compile the written function with `header` as its arguments."""
+        defined = define(self.text(header), self.namespace, f"{label} (whole)", span)
+        rule: GeneratedRule = defined["_rule"]
+        return rule
+
+
+def _boolean(expr: Expr) -> bool:
+    """Whether `expr`'s value is always 1.0/0.0, so its test form is equivalent."""
+    if not isinstance(expr, Call):
+        return False
+    builtin = BUILTINS.get(expr.op)
+    if builtin is None:
+        return False
+    if builtin.emit is Emit.COMPARE or expr.op == "not":
+        return True
+    if expr.op in ("and", "or"):
+        return all(_boolean(arg) for arg in expr.args)
+    return False
+
+
+def _variables(expr: Expr) -> Iterator[Var]:
+    match expr:
+        case Var():
+            yield expr
+        case Call():
+            for arg in expr.args:
+                yield from _variables(arg)
+        case Cond():
+            for test, value in expr.clauses:
+                yield from _variables(test)
+                yield from _variables(value)
+            if expr.default is not None:
+                yield from _variables(expr.default)
+        case If():
+            yield from _variables(expr.test)
+            yield from _variables(expr.then)
+            yield from _variables(expr.orelse)

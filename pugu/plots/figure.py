@@ -1,0 +1,378 @@
+"""The trajectory picture: runs drawn in the world frame, as the paper's Figure 1.
+
+Obstacles are solid red discs, target sites green rings with a light fill,
+sensors purple diamonds (where they are at the end of the run), all to
+scale. Each run is a path with heading marks; a numbered circle marks where
+each motion plan starts, the robot's disc (to scale) is drawn dashed at the
+start and solid at the end, and every step at which the robot overlaps an
+obstacle is marked with a black cross. One run is coloured by motion plan;
+several runs (``--compare``) get one colour each.
+
+Entry points: `draw_trajectory`, and `draw_scene` (shared with the animation).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, Patch
+
+from pugu.plots.world import Disc, Frame, Run, World
+
+OBSTACLE_COLOUR = "#c0392b"
+OBSTACLE_EDGE = "#7b241c"
+TARGET_COLOUR = "#1e8449"
+SENSOR_COLOUR = "#7d3c98"
+OTHER_COLOUR = "#808b96"
+COLLISION_COLOUR = "#000000"
+PATH_COLOURS = (
+    "#1f77b4",
+    "#ff7f0e",
+    "#8c564b",
+    "#e377c2",
+    "#17becf",
+    "#7f7f7f",
+    "#bcbd22",
+    "#393b79",
+)
+"""Path colours: none of them is red, green or purple, the scene's colours."""
+
+HEADING_MARKS = 24
+"""About this many heading arrows per run."""
+
+AXES_WIDTH = 5.2
+AXES_HEIGHT = 5.6
+"""The largest axes, in inches; the scene is scaled to fit at equal aspect."""
+
+
+def new_figure(
+    width: float, height: float, dpi: float = 100.0, constrained: bool = True
+) -> Figure:
+    """A figure on the Agg canvas (no display, no pyplot)."""
+    figure = Figure(
+        figsize=(width, height), dpi=dpi, layout="constrained" if constrained else None
+    )
+    FigureCanvasAgg(figure)
+    return figure
+
+
+def draw_trajectory(world: World, runs: Sequence[Run], title: str) -> Figure:
+    """The picture of `runs` in `world`: one figure, one axes, equal aspect."""
+    bounds = scene_bounds(world, runs)
+    figure = new_figure(*figure_size(bounds, _path_rows(runs)))
+    ax = figure.add_subplot()
+    symbols = draw_scene(ax, world, bounds)
+    by_segment = len(runs) == 1
+    starts: list[tuple[float, float]] = []  # where start labels are, to offset
+    for number, run in enumerate(runs):
+        _draw_run(ax, world, run, number, by_segment, starts)
+    symbols += _run_symbols(runs)
+    ax.legend(
+        handles=symbols,
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        fontsize="small",
+        frameon=False,
+    )
+    figure.legend(loc="outside lower center", fontsize="small", frameon=False)
+    ax.set_title(title, fontsize="medium")
+    return figure
+
+
+def draw_scene(
+    ax: Axes, world: World, bounds: tuple[float, float, float, float]
+) -> list[Patch | Line2D]:
+    """Static discs to scale, labelled, with equal axes; the legend symbols."""
+    for disc in world.statics:
+        ax.add_patch(_static_patch(disc))
+        ax.annotate(
+            disc.ident,
+            (disc.x, disc.y + disc.radius),
+            xytext=(0, 3),
+            textcoords="offset points",
+            ha="center",
+            va="bottom",
+            fontsize="small",
+            bbox={
+                "boxstyle": "round,pad=0.1",
+                "fc": "white",
+                "ec": "none",
+                "alpha": 0.7,
+            },
+            zorder=8,
+        )
+    ax.set_xlim(bounds[0], bounds[1])
+    ax.set_ylim(bounds[2], bounds[3])
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlabel("x (world units)")
+    ax.set_ylabel("y (world units)")
+    ax.grid(True, color="#e5e7e9", linewidth=0.6)
+    ax.set_axisbelow(True)
+    roles = {d.role for d in world.statics}
+    symbols: list[Patch | Line2D] = []
+    if "obstacle" in roles:
+        symbols.append(_static_patch_proxy("obstacle"))
+    if "target" in roles:
+        symbols.append(_static_patch_proxy("target"))
+    if roles - {"obstacle", "target"}:
+        symbols.append(_static_patch_proxy("other"))
+    return symbols
+
+
+def role_colour(role: str) -> str:
+    """The colour of an entity by its role (``^type``)."""
+    return {"obstacle": OBSTACLE_COLOUR, "target": TARGET_COLOUR}.get(
+        role, OTHER_COLOUR
+    )
+
+
+def _static_patch(disc: Disc) -> Circle:
+    if disc.role == "obstacle":
+        return Circle(
+            (disc.x, disc.y),
+            disc.radius,
+            facecolor=OBSTACLE_COLOUR,
+            edgecolor=OBSTACLE_EDGE,
+            linewidth=1.0,
+            zorder=2,
+        )
+    colour = role_colour(disc.role)
+    return Circle(
+        (disc.x, disc.y),
+        disc.radius,
+        facecolor=(*_rgb(colour), 0.18),
+        edgecolor=colour,
+        linewidth=1.6,
+        zorder=2,
+    )
+
+
+def _static_patch_proxy(role: str) -> Patch:
+    if role == "obstacle":
+        return Patch(facecolor=OBSTACLE_COLOUR, edgecolor=OBSTACLE_EDGE, label=role)
+    colour = role_colour(role)
+    label = "target site" if role == "target" else "other object"
+    return Patch(facecolor=(*_rgb(colour), 0.18), edgecolor=colour, label=label)
+
+
+def _rgb(colour: str) -> tuple[float, float, float]:
+    value = int(colour.lstrip("#"), 16)
+    return ((value >> 16) / 255, ((value >> 8) & 255) / 255, (value & 255) / 255)
+
+
+def _draw_run(
+    ax: Axes,
+    world: World,
+    run: Run,
+    number: int,
+    by_segment: bool,
+    starts: list[tuple[float, float]],
+) -> None:
+    every = max(1, len(run.frames) // HEADING_MARKS)
+    for index, segment in enumerate(run.segments):
+        colour = PATH_COLOURS[(index if by_segment else number) % len(PATH_COLOURS)]
+        frames = segment.frames
+        label = f"{index + 1} {segment.label}" if by_segment else None
+        if not by_segment and index == 0:
+            label = _run_label(run)
+        ax.plot(
+            [f.pose.x for f in frames],
+            [f.pose.y for f in frames],
+            color=colour,
+            linewidth=1.8,
+            label=label,
+            zorder=3.5 - 0.1 * number,  # the first run (the plan) on top
+        )
+        _heading_marks(ax, frames[::every] if every > 1 else frames, colour)
+        _start_mark(ax, frames[0], index + 1, colour, starts)
+    disc_colour = "black" if by_segment else PATH_COLOURS[number % len(PATH_COLOURS)]
+    _robot_discs(ax, world, run, disc_colour)
+    _collision_marks(ax, run)
+    _sensor_marks(ax, run.frames[-1])
+
+
+def _run_label(run: Run) -> str:
+    hits = ", ".join(run.collisions)
+    outcome = f"hits {hits}" if hits else "no collision"
+    return f"{run.label}: {run.states} states, utility {run.utility:g}, {outcome}"
+
+
+def _heading_marks(ax: Axes, frames: Sequence[Frame], colour: str) -> None:
+    length = 0.22
+    ax.quiver(
+        [f.pose.x for f in frames],
+        [f.pose.y for f in frames],
+        [length * math.cos(math.radians(f.pose.heading)) for f in frames],
+        [length * math.sin(math.radians(f.pose.heading)) for f in frames],
+        color=colour,
+        angles="xy",
+        scale_units="xy",
+        scale=1.0,
+        width=0.004,
+        headwidth=4.5,
+        headlength=5.0,
+        zorder=4,
+    )
+
+
+def _start_mark(
+    ax: Axes,
+    frame: Frame,
+    number: int,
+    colour: str,
+    starts: list[tuple[float, float]],
+) -> None:
+    """A numbered circle by the start, shifted left past earlier labels there."""
+    here = (frame.pose.x, frame.pose.y)
+    offset = sum(1 for x, y in starts if math.hypot(x - here[0], y - here[1]) < 0.05)
+    starts.append(here)
+    ax.annotate(
+        str(number),
+        (frame.pose.x, frame.pose.y),
+        xytext=(-12 - 13 * offset, 12),
+        textcoords="offset points",
+        ha="center",
+        va="center",
+        fontsize="x-small",
+        color=colour,
+        bbox={"boxstyle": "circle,pad=0.2", "fc": "white", "ec": colour, "lw": 1.0},
+        zorder=6,
+    )
+
+
+def _robot_discs(ax: Axes, world: World, run: Run, colour: str) -> None:
+    first, last = run.frames[0].pose, run.frames[-1].pose
+    for pose, style in ((first, "--"), (last, "-")):
+        ax.add_patch(
+            Circle(
+                (pose.x, pose.y),
+                world.robot_radius,
+                fill=False,
+                edgecolor=colour,
+                linestyle=style,
+                linewidth=1.2,
+                zorder=5,
+            )
+        )
+
+
+def _collision_marks(ax: Axes, run: Run) -> None:
+    hits = [f for f in run.frames if f.collisions]
+    if not hits:
+        return
+    ax.plot(
+        [f.pose.x for f in hits],
+        [f.pose.y for f in hits],
+        linestyle="none",
+        marker="x",
+        markersize=5,
+        color=COLLISION_COLOUR,
+        zorder=7,
+    )
+
+
+def _sensor_marks(ax: Axes, frame: Frame) -> None:
+    for disc in frame.movers:
+        ax.add_patch(
+            Circle((disc.x, disc.y), disc.radius, color=SENSOR_COLOUR, zorder=6)
+        )
+        ax.plot(disc.x, disc.y, marker="D", markersize=5, color=SENSOR_COLOUR, zorder=6)
+        ax.annotate(
+            disc.ident,
+            (disc.x, disc.y),
+            xytext=(5, -9),
+            textcoords="offset points",
+            fontsize="x-small",
+            color=SENSOR_COLOUR,
+        )
+
+
+def _run_symbols(runs: Sequence[Run]) -> list[Patch | Line2D]:
+    symbols: list[Patch | Line2D] = [
+        Line2D(
+            [],
+            [],
+            linestyle="none",
+            marker="o",
+            markerfacecolor="white",
+            markeredgecolor="black",
+            label="motion plan starts (numbered)",
+        ),
+        Patch(
+            fill=False,
+            linestyle="--",
+            edgecolor="black",
+            label="robot at start (origin, facing +x)",
+        ),
+        Patch(fill=False, edgecolor="black", label="robot at end"),
+    ]
+    if any(f.movers for r in runs for f in r.frames[-1:]):
+        symbols.append(
+            Line2D(
+                [],
+                [],
+                linestyle="none",
+                marker="D",
+                color=SENSOR_COLOUR,
+                label="sensor at end",
+            )
+        )
+    if any(r.collisions for r in runs):
+        symbols.append(
+            Line2D(
+                [],
+                [],
+                linestyle="none",
+                marker="x",
+                color=COLLISION_COLOUR,
+                label="collision (robot overlaps obstacle)",
+            )
+        )
+    return symbols
+
+
+def figure_size(
+    bounds: tuple[float, float, float, float], rows: int
+) -> tuple[float, float]:
+    """A figure size whose axes fit the scene at equal aspect, in inches.
+
+    `rows` is the number of legend rows under the axes; 3.6 inches of width
+    are kept for the y label and the legend on the right.
+    """
+    span_x, span_y = bounds[1] - bounds[0], bounds[3] - bounds[2]
+    scale = min(AXES_WIDTH / span_x, AXES_HEIGHT / span_y)
+    width = max(6.5, span_x * scale + 3.6)
+    return width, span_y * scale + 1.1 + 0.2 * rows
+
+
+def _path_rows(runs: Sequence[Run]) -> int:
+    return len(runs) if len(runs) > 1 else len(runs[0].segments)
+
+
+def scene_bounds(
+    world: World, runs: Sequence[Run]
+) -> tuple[float, float, float, float]:
+    """The x and y limits around every disc and pose, with a margin."""
+    xs: list[float] = [0.0]
+    ys: list[float] = [0.0]
+    for disc in world.statics:
+        xs += [disc.x - disc.radius, disc.x + disc.radius]
+        ys += [disc.y - disc.radius, disc.y + disc.radius + 0.3]  # room for labels
+    r = world.robot_radius
+    for run in runs:
+        for frame in run.frames:
+            xs += [frame.pose.x - r, frame.pose.x + r]
+            ys += [frame.pose.y - r, frame.pose.y + r]
+    margin = 0.35
+    x0, x1 = min(xs) - margin, max(xs) + margin
+    y0, y1 = min(ys) - margin, max(ys) + margin
+    if x1 - x0 < 1.0:
+        x0, x1 = x0 - 0.5, x1 + 0.5
+    if y1 - y0 < 1.0:
+        y0, y1 = y0 - 0.5, y1 + 0.5
+    return (x0, x1, y0, y1)

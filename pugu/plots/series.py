@@ -1,0 +1,160 @@
+"""Time series of a run: veracities, controls and utility, state by state.
+
+The x axis counts simulated states as a task plan does (the state shared by
+consecutive motion plans appears at the end of one and the start of the
+next). The top row shows the veracities of the beliefs asked for (the goals
+and the motion plans' targets), then one row per control attribute (one line
+per entity; the last state of a motion plan has no control, so its lines
+break there), and at the bottom the utility: each non-zero motive value as a
+stem (green positive, red negative) and the running total. Dotted lines mark
+where each numbered motion plan starts; the numbers are spelled out below.
+
+Entry point: `draw_series`.
+"""
+
+from __future__ import annotations
+
+import math
+import textwrap
+from collections.abc import Sequence
+
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from pugu.mind.beliefs import BeliefKey, key_text
+from pugu.plots.figure import OBSTACLE_COLOUR, PATH_COLOURS, TARGET_COLOUR, new_figure
+from pugu.plots.world import Run
+from pugu.processing import EntityAttr
+from pugu.simulate import Step
+
+
+def draw_series(run: Run, beliefs: Sequence[BeliefKey], title: str) -> Figure:
+    """The veracities of `beliefs`, the controls and the utility along `run`."""
+    steps = [step for segment in run.segments for step in segment.steps]
+    controls = _controls(steps)
+    attributes = sorted({attr for (_, _, attr) in controls})
+    rows = 2 + len(attributes)
+    figure = new_figure(8.0, 1.2 + 1.55 * rows)
+    axes: list[Axes] = list(figure.subplots(rows, 1, sharex=True, squeeze=False)[:, 0])
+    xs = list(range(len(steps)))
+    _veracities(axes[0], steps, beliefs, xs)
+    for ax, attr in zip(axes[1:-1], attributes, strict=True):
+        _control_row(ax, steps, [c for c in controls if c[2] == attr], xs, attr)
+    _utility_row(axes[-1], steps, xs)
+    _boundaries(axes, run)
+    figure.suptitle(title, fontsize="medium")
+    figure.supxlabel(_caption(run), fontsize="small")
+    return figure
+
+
+def _controls(steps: Sequence[Step]) -> list[EntityAttr]:
+    """Every control written with a non-zero value at some step, sorted."""
+    seen = {key for step in steps for key, value in step.controls if value != 0.0}
+    return sorted(seen)
+
+
+def _veracities(
+    ax: Axes, steps: Sequence[Step], beliefs: Sequence[BeliefKey], xs: list[int]
+) -> None:
+    for number, key in enumerate(beliefs):
+        ax.plot(
+            xs,
+            [step.state.beliefs.veracity(key) for step in steps],
+            color=PATH_COLOURS[number % len(PATH_COLOURS)],
+            linewidth=1.4,
+            label=key_text(key),
+        )
+    ax.set_ylabel("veracity")
+    ax.set_ylim(-0.05, 1.05)
+    _legend(ax)
+
+
+def _control_row(
+    ax: Axes,
+    steps: Sequence[Step],
+    keys: Sequence[EntityAttr],
+    xs: list[int],
+    attr: str,
+) -> None:
+    for number, key in enumerate(keys):
+        values = [dict(step.controls).get(key, math.nan) for step in steps]
+        ax.step(
+            xs,
+            values,
+            where="post",
+            color=PATH_COLOURS[number % len(PATH_COLOURS)],
+            linewidth=1.4,
+            label=f"{key[1]} ^{attr}",
+        )
+    ax.axhline(0.0, color="#aab7b8", linewidth=0.6)
+    ax.set_ylabel(attr)
+    _legend(ax)
+
+
+def _utility_row(ax: Axes, steps: Sequence[Step], xs: list[int]) -> None:
+    values = [sum(e.value for e in step.utilities) for step in steps]
+    total = 0.0
+    running: list[float] = []
+    for value in values:
+        total += value
+        running.append(total)
+    for sign, colour, label in (
+        (1, TARGET_COLOUR, "motive value > 0"),
+        (-1, OBSTACLE_COLOUR, "motive value < 0"),
+    ):
+        points = [(x, v) for x, v in zip(xs, values, strict=True) if v * sign > 0]
+        if points:
+            ax.vlines(
+                [x for x, _ in points], 0.0, [v for _, v in points], colors=colour
+            )
+            ax.plot(
+                [x for x, _ in points],
+                [v for _, v in points],
+                linestyle="none",
+                marker="o",
+                markersize=3,
+                color=colour,
+                label=label,
+            )
+    ax.step(xs, running, where="post", color="black", linewidth=1.4, label="total")
+    ax.axhline(0.0, color="#aab7b8", linewidth=0.6)
+    ax.set_ylabel("utility")
+    _legend(ax)
+
+
+def _boundaries(axes: Sequence[Axes], run: Run) -> None:
+    """A dotted line where each motion plan starts, numbered on the top row."""
+    if len(run.segments) < 2:
+        return
+    start = 0
+    for number, segment in enumerate(run.segments, 1):
+        for ax in axes:
+            ax.axvline(start, color="#7f8c8d", linestyle=":", linewidth=0.9)
+        axes[0].annotate(
+            str(number),
+            (start, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(2, 2),
+            textcoords="offset points",
+            fontsize="x-small",
+            color="#515a5a",
+        )
+        start += len(segment.steps)
+
+
+def _caption(run: Run) -> str:
+    plans = "  ".join(
+        f"{number}: {segment.label}" for number, segment in enumerate(run.segments, 1)
+    )
+    text = f"simulated state; motion plans {plans}"
+    return "\n".join(textwrap.wrap(text, 110))
+
+
+def _legend(ax: Axes) -> None:
+    ax.legend(
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        fontsize="x-small",
+        frameon=False,
+    )
+    ax.grid(True, color="#e5e7e9", linewidth=0.6)

@@ -1,0 +1,199 @@
+"""The results store: one SQLite row per finished sweep cell.
+
+The database is an ordinary SQLite file with one table, ``cells``, keyed by
+the cell's stable key (scenario, sorted overrides, seed, job: see
+`pugu.sweep.spec.cell_key`). Each finished cell is written and committed in
+its own transaction, so a sweep killed at any moment leaves every cell it
+finished and none half-written; re-running the sweep skips the keys already
+present. Only the process that runs the sweep writes; a report may read the
+file at any time.
+
+Columns (NULL where a job does not measure a value):
+
+key, scenario, job, seed, overrides (a JSON object, names sorted), status
+(the job's result, or ``error``), message, plans, average_utility, steps,
+success, collisions, seconds (the job's wall time), finished_at (UTC, ISO
+8601), pugu_version, inputs (a JSON list of ``{file, sha256}``).
+"""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+from collections.abc import Iterator, Mapping
+from dataclasses import astuple, dataclass, fields
+from pathlib import Path
+from types import TracebackType
+from typing import Any
+
+from pugu.errors import PugError
+
+SCHEMA_VERSION = 1
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS cells (
+    key TEXT PRIMARY KEY,
+    scenario TEXT NOT NULL,
+    job TEXT NOT NULL,
+    seed INTEGER NOT NULL,
+    overrides TEXT NOT NULL,
+    status TEXT NOT NULL,
+    message TEXT,
+    plans INTEGER,
+    average_utility REAL,
+    steps INTEGER,
+    success REAL,
+    collisions INTEGER,
+    seconds REAL NOT NULL,
+    finished_at TEXT NOT NULL,
+    pugu_version TEXT NOT NULL,
+    inputs TEXT NOT NULL
+)
+"""
+
+TIME_FIELDS = ("seconds", "finished_at")
+"""The columns that differ between two runs of the same cell."""
+
+
+class StoreError(PugError):
+    """A results database cannot be opened or is not a pugu sweep database."""
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class CellRow:
+    """One finished cell, as stored."""
+
+    key: str
+    scenario: str
+    job: str
+    seed: int
+    overrides: str
+    status: str
+    message: str | None
+    plans: int | None
+    average_utility: float | None
+    steps: int | None
+    success: float | None
+    collisions: int | None
+    seconds: float
+    finished_at: str
+    pugu_version: str
+    inputs: str
+
+    @property
+    def parameters(self) -> dict[str, str]:
+        """The overrides as a name-to-text mapping."""
+        values: dict[str, str] = json.loads(self.overrides)
+        return values
+
+    def untimed(self) -> tuple[Any, ...]:
+        """Every column but the times: what two runs of a cell must share."""
+        return tuple(
+            getattr(self, f.name) for f in fields(self) if f.name not in TIME_FIELDS
+        )
+
+
+COLUMNS = tuple(f.name for f in fields(CellRow))
+
+
+def overrides_json(pairs: Mapping[str, str]) -> str:
+    """The stored form of a cell's overrides: a JSON object with sorted names."""
+    return json.dumps(dict(pairs), sort_keys=True, ensure_ascii=False)
+
+
+class Store:
+    """An open results database; use as a context manager to close it."""
+
+    def __init__(self, path: Path, connection: sqlite3.Connection) -> None:
+        self.path = path
+        self._connection = connection
+
+    def __enter__(self) -> Store:
+        return self
+
+    def __exit__(
+        self,
+        kind: type[BaseException] | None,
+        error: BaseException | None,
+        trace: TracebackType | None,
+    ) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Close the connection; committed rows are already on disk."""
+        self._connection.close()
+
+    def keys(self) -> set[str]:
+        """The keys of every stored cell."""
+        return {key for (key,) in self._query("SELECT key FROM cells")}
+
+    def error_keys(self) -> set[str]:
+        """The keys of the cells stored with status ``error``."""
+        sql = "SELECT key FROM cells WHERE status = 'error'"
+        return {key for (key,) in self._query(sql)}
+
+    def record(self, row: CellRow) -> None:
+        """Write one finished cell (replacing an earlier row) and commit it."""
+        marks = ", ".join("?" for _ in COLUMNS)
+        sql = f"INSERT OR REPLACE INTO cells ({', '.join(COLUMNS)}) VALUES ({marks})"
+        try:
+            with self._connection:
+                self._connection.execute(sql, astuple(row))
+        except sqlite3.Error as error:
+            raise StoreError(f"{self.path}: cannot write a result: {error}") from None
+
+    def rows(self) -> list[CellRow]:
+        """Every stored cell, ordered by key."""
+        sql = f"SELECT {', '.join(COLUMNS)} FROM cells ORDER BY key"
+        return [CellRow(**dict(zip(COLUMNS, r, strict=True))) for r in self._query(sql)]
+
+    def _query(self, sql: str) -> Iterator[tuple[Any, ...]]:
+        try:
+            yield from self._connection.execute(sql).fetchall()
+        except sqlite3.Error as error:
+            raise StoreError(f"{self.path}: cannot read results: {error}") from None
+
+
+def open_store(path: Path, *, create: bool) -> Store:
+    """Open the database at `path`; with `create`, make it if it is missing.
+
+    Without `create` the file must exist and is opened read-only.
+    """
+    if not create and not path.is_file():
+        raise StoreError(f"{path}: no such results database")
+    try:
+        if create:
+            connection = sqlite3.connect(path, timeout=30.0)
+        else:
+            uri = f"{path.resolve().as_uri()}?mode=ro"
+            connection = sqlite3.connect(uri, uri=True, timeout=30.0)
+        _check_schema(connection, path, create)
+    except sqlite3.Error as error:
+        raise StoreError(
+            f"{path}: not a pugu sweep database ({error}): expected a file "
+            "written by pugu sweep"
+        ) from None
+    return Store(path, connection)
+
+
+def _check_schema(connection: sqlite3.Connection, path: Path, create: bool) -> None:
+    version = connection.execute("PRAGMA user_version").fetchone()[0]
+    tables = {
+        name
+        for (name,) in connection.execute(
+            "SELECT name FROM sqlite_master WHERE type = 'table'"
+        )
+    }
+    if version > SCHEMA_VERSION:
+        raise StoreError(
+            f"{path}: results database of schema {version}, made by a newer pugu: "
+            f"expected schema {SCHEMA_VERSION}"
+        )
+    if (tables or not create) and (version != SCHEMA_VERSION or "cells" not in tables):
+        raise StoreError(
+            f"{path}: not a pugu sweep database: expected a file written by pugu sweep"
+        )
+    if create and not tables:
+        with connection:
+            connection.execute(_SCHEMA)
+            connection.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")

@@ -1,0 +1,91 @@
+"""The trace schema: a JSON Schema for one trace line, shipped with pugu.
+
+``schema.json`` (draft 2020-12) describes every event kind of
+`pugu.trace.events` and every field, with no field left undescribed
+(``additionalProperties: false``), so a change to an event that the schema
+does not follow is caught. `check_event` validates one decoded line and
+says what is wrong in words; `check_trace_file` checks every line of a
+file. Validation needs ``jsonschema``, a runtime dependency imported on
+first use, so that commands which never validate do not pay for it.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from functools import cache
+from importlib import resources
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from jsonschema import Draft202012Validator
+    from jsonschema.exceptions import ValidationError
+
+
+@cache
+def trace_schema() -> dict[str, Any]:
+    """The trace schema as a JSON object (read once from the package)."""
+    text = resources.files("pugu.trace").joinpath("schema.json").read_text("utf-8")
+    schema: dict[str, Any] = json.loads(text)
+    return schema
+
+
+@cache
+def _validator() -> Draft202012Validator:
+    """A validator for the schema with every ``$ref`` written out in place.
+
+    The schema has no recursive references; resolving them once makes
+    validation about twice as fast as letting the validator follow them.
+    """
+    from jsonschema import Draft202012Validator
+
+    schema = trace_schema()
+    Draft202012Validator.check_schema(schema)
+    inlined = _inline(schema, schema["$defs"])
+    assert isinstance(inlined, dict)
+    return Draft202012Validator(inlined)
+
+
+def _inline(node: object, defs: dict[str, Any]) -> object:
+    if isinstance(node, dict):
+        reference = node.get("$ref")
+        if isinstance(reference, str) and reference.startswith("#/$defs/"):
+            return _inline(defs[reference.removeprefix("#/$defs/")], defs)
+        return {k: _inline(v, defs) for k, v in node.items() if k != "$defs"}
+    if isinstance(node, list):
+        return [_inline(item, defs) for item in node]
+    return node
+
+
+def check_event(data: object) -> str | None:
+    """What is wrong with one decoded trace line, or None when it is valid."""
+    from jsonschema.exceptions import best_match
+
+    error = best_match(_validator().iter_errors(data))
+    return None if error is None else _describe(error, data)
+
+
+def _describe(error: ValidationError, data: object) -> str:
+    kind = data.get("event") if isinstance(data, dict) else None
+    where = "".join(
+        f"[{part}]" if isinstance(part, int) else f".{part}"
+        for part in error.absolute_path
+    )
+    subject = f"{kind} event" if isinstance(kind, str) else "event"
+    field = f" field {where.lstrip('.')}" if where else ""
+    return f"{subject}{field}: {error.message}"
+
+
+def check_trace_file(path: Path) -> Iterator[tuple[int, str]]:
+    """``(line number, problem)`` for every line of `path` that is not valid."""
+    with path.open(encoding="utf-8") as stream:
+        for number, line in enumerate(stream, 1):
+            try:
+                data = json.loads(line)
+            except json.JSONDecodeError as error:
+                yield number, f"not a JSON object: {error.msg}"
+                continue
+            problem = check_event(data)
+            if problem is not None:
+                yield number, problem

@@ -1,0 +1,1 @@
+"""Fuzz tests: random and mutated inputs only ever raise a `PugError`."""

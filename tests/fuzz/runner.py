@@ -1,0 +1,170 @@
+"""A fuzzing loop without hypothesis: many random inputs, findings collected.
+
+`run_campaign` draws each input from a seeded `random.Random` (a shipped
+seed with one to four mutations, `fuzz.harness`), runs it through one
+target, and counts the outcome: ``ok``, the name of the `PugError` raised,
+``exit N`` for the command line, or a finding (any other exception, or an
+input that runs past the per-input timeout). It is what ``fuzz/campaign.py``
+runs for the long campaigns and what the slow tests run for shorter ones.
+"""
+
+from __future__ import annotations
+
+import random
+import signal
+import tempfile
+import time
+import traceback
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import FrameType
+
+from fuzz import harness
+from pugu.errors import PugError
+
+TARGETS = ("read", "check", "engine", "cli")
+
+GENTLE = {"read": 0.2, "check": 0.5, "engine": 0.85, "cli": 0.7}
+"""The share of inputs whose mutations keep the parentheses balanced."""
+
+
+class Hang(Exception):
+    """An input ran past the per-input time limit."""
+
+
+@dataclass(frozen=True, slots=True)
+class Finding:
+    """An input that raised something other than a `PugError`, or hung."""
+
+    number: int
+    signature: str
+    text: str
+    details: str
+
+
+@dataclass
+class Report:
+    """What a campaign tried and found."""
+
+    target: str
+    seed: int
+    inputs: int = 0
+    seconds: float = 0.0
+    outcomes: Counter[str] = field(default_factory=Counter)
+    findings: list[Finding] = field(default_factory=list)
+
+
+def _alarm(signum: int, frame: FrameType | None) -> None:
+    del signum, frame
+    raise Hang
+
+
+def _pick(rng: random.Random, seeds: list[harness.Seed]) -> harness.Seed:
+    """Small seeds (single rules and scenarios) more often than whole files."""
+    small = [s for s in seeds if len(s.text) < 2000]
+    return rng.choice(small if small and rng.random() < 0.75 else seeds)
+
+
+def draw_input(
+    rng: random.Random, seeds: list[harness.Seed], gentle: float
+) -> tuple[harness.Seed, str]:
+    """A mutated seed; with probability `gentle`, parentheses stay balanced."""
+    seed = _pick(rng, seeds)
+    count = 1 + min(3, int(rng.expovariate(1.0)))
+    ops = harness.GENTLE_OPS if rng.random() < gentle else harness.OPS
+    text = harness.mutate(seed.text, harness.random_mutations(rng, count, ops))
+    return seed, text
+
+
+def run_one(target: str, seed: harness.Seed, text: str, folder: Path, n: int) -> str:
+    """The outcome of one input: ``ok``, a `PugError`'s name or ``exit N``."""
+    try:
+        if target == "read":
+            harness.read_target(text)
+        elif target == "check":
+            harness.check_target(text, seed.with_knowledge)
+        elif target == "engine":
+            harness.engine_target(text, seed.with_knowledge)
+        else:
+            if seed.with_knowledge:
+                text = harness.inline(text)
+            code = harness.cli_target(text, folder, n % len(harness.CLI_COMMANDS))
+            return f"exit {code}"
+    except PugError as error:
+        return type(error).__name__
+    return "ok"
+
+
+def signature(exc: BaseException) -> str:
+    """The exception type and the place it was raised."""
+    frames = traceback.extract_tb(exc.__traceback__)
+    where = f"{frames[-1].filename}:{frames[-1].lineno}" if frames else "?"
+    return f"{type(exc).__name__} at {where}"
+
+
+def run_campaign(
+    target: str,
+    inputs: int,
+    seed: int = 0,
+    timeout: float = 20.0,
+    progress: Callable[[Report], None] | None = None,
+    on_finding: Callable[[Finding], None] | None = None,
+) -> Report:
+    """Run `inputs` random inputs through `target`; every finding is kept.
+
+    `progress` is called every 10,000 inputs, `on_finding` at each finding.
+    """
+    rng = random.Random(seed)
+    seeds = harness.seeds()
+    if target in ("engine", "cli"):
+        seeds = [s for s in seeds if "(scenario" in s.text]
+    report = Report(target, seed)
+    previous = signal.signal(signal.SIGALRM, _alarm)
+    started = time.monotonic()
+    try:
+        with tempfile.TemporaryDirectory() as folder:
+            for n in range(inputs):
+                found = len(report.findings)
+                _one(
+                    report,
+                    target,
+                    draw_input(rng, seeds, GENTLE[target]),
+                    folder,
+                    n,
+                    timeout,
+                )
+                if on_finding is not None and len(report.findings) > found:
+                    on_finding(report.findings[-1])
+                if progress is not None and (n + 1) % 10_000 == 0:
+                    report.seconds = time.monotonic() - started
+                    progress(report)
+    finally:
+        signal.signal(signal.SIGALRM, previous)
+    report.seconds = time.monotonic() - started
+    return report
+
+
+def _one(
+    report: Report,
+    target: str,
+    drawn: tuple[harness.Seed, str],
+    folder: str,
+    n: int,
+    timeout: float,
+) -> None:
+    seed, text = drawn
+    signal.setitimer(signal.ITIMER_REAL, timeout)
+    try:
+        report.outcomes[run_one(target, seed, text, Path(folder), n)] += 1
+    except Hang:
+        report.outcomes["hang"] += 1
+        report.findings.append(Finding(n, f"hang ({seed.name})", text, ""))
+    except Exception as exc:  # a finding: anything not a PugError
+        report.outcomes["crash"] += 1
+        details = "".join(traceback.format_exception(exc))
+        report.findings.append(Finding(n, signature(exc), text, details))
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+    report.inputs += 1

@@ -1,0 +1,451 @@
+"""``pugu explain``: answers from a trace alone, narrowed answers, bad traces."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from pugu.cli import main
+from pugu.domains import DOMAINS_DIR
+from pugu.explain.about import canonical
+from pugu.explain.answers import explain
+from pugu.explain.reading import read_trace
+from pugu.trace.schema import check_trace_file
+
+ROVER = DOMAINS_DIR / "rover" / "rover.pug"
+
+
+class Traces:
+    """Plan traces made once per module, each checked against the schema."""
+
+    def __init__(self, folder: Path) -> None:
+        self.folder = folder
+        self.made: dict[tuple[str, ...], Path] = {}
+
+    def __call__(self, scenario: str, *args: str, level: str = "plan") -> Path:
+        key = (scenario, level, *args)
+        if key not in self.made:
+            path = self.folder / f"trace-{len(self.made)}.jsonl"
+            main(
+                ["plan", scenario, "--trace", str(path), "--trace-level", level, *args]
+            )
+            assert list(check_trace_file(path)) == []
+            self.made[key] = path
+        return self.made[key]
+
+    def scenario(self, name: str, percepts: str, goals: str) -> str:
+        """A rover problem file with these percepts and goals."""
+        path = self.folder / f"{name}.pug"
+        path.write_text(
+            f'(scenario {name} :knowledge ("{ROVER}")\n'
+            f" :percepts ((robot ^id R1 ^radius 0.15) {percepts})\n"
+            " :controls ((robot ^move-rate (-0.5 0.5) ^turn-rate (-15.0 15.0)))\n"
+            f" :goals ({goals}))\n",
+            encoding="utf-8",
+        )
+        return str(path)
+
+
+@pytest.fixture(scope="module")
+def traces(tmp_path_factory: pytest.TempPathFactory) -> Traces:
+    return Traces(tmp_path_factory.mktemp("traces"))
+
+
+def run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
+    """``pugu explain ARGS``: exit code, stdout, stderr (earlier output dropped)."""
+    capsys.readouterr()
+    code = main(["explain", *args])
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def run_json(capsys: pytest.CaptureFixture[str], *args: str) -> dict[str, Any]:
+    code, out, err = run(capsys, *args, "--json")
+    assert code == 0, err
+    data: dict[str, Any] = json.loads(out)
+    return data
+
+
+def line_with(text: str, *words: str) -> str:
+    """The one line of `text` that holds every word."""
+    lines = [line for line in text.splitlines() if all(w in line for w in words)]
+    assert len(lines) == 1, (words, lines)
+    return lines[0]
+
+
+# The obstacle scenario: (move-to R1 O3) alone collides with O1 from step 5.
+
+
+def test_obstacle_explanation_names_the_collision_and_its_step(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code, out, _ = run(capsys, str(traces("rover/obstacles")))
+    assert code == 0
+    why = line_with(out, "(avoid-on-left R1 O1) was added")
+    assert "to repair the negative utility of (approaching ^id (R1 O1))" in why
+    assert "from step 5" in why and "in the run of (move-to R1 O3)" in why
+    rejected = line_with(out, "rejected (avoid-on-right R1 O1)")
+    assert "average utility -5.7143 (utility -40 over 7 states)" in rejected
+    assert "did not reach the target (no_change)" in rejected
+    chosen = line_with(out, "chosen   (avoid-on-left R1 O1)")
+    assert "-2.0000" in chosen and "reached the target" in chosen
+    o2 = line_with(out, "(avoid-on-right R1 O2) was added")
+    assert "(approaching ^id (R1 O2))" in o2 and "from step 17" in o2
+    assert "no negative utility remains" in out
+
+
+def test_obstacle_explanation_as_json(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    data = run_json(capsys, str(traces("rover/obstacles")))
+    assert data["schema_version"] == 1 and data["status"] == "solved"
+    assert [i["file"] for i in data["inputs"]] == ["rover.pug", "obstacles.pug"]
+    assert data["settings"]["repair_depth"] == 2
+    (search,) = data["searches"]
+    repairs = {r["number"]: r for r in search["repairs"]}
+    added = {a["intention"]: repairs[a["repair"]] for a in search["additions"]}
+    left = added["(avoid-on-left R1 O1)"]
+    assert left["source"] == "(approaching ^id (R1 O1))"
+    assert left["source_step"] == 5
+    assert [
+        (a["added"], a["reached_target"], a["chosen"]) for a in left["alternatives"]
+    ] == [
+        (["(avoid-on-left R1 O1)"], True, True),
+        (["(avoid-on-right R1 O1)"], False, False),
+    ]
+    assert left["alternatives"][1]["average_utility"] == pytest.approx(-40 / 7)
+    assert added["(avoid-on-right R1 O2)"]["source_step"] == 17
+    (plan,) = data["plans"]
+    assert plan["positive_utility"] == 10.0 and plan["negative_utility"] == 0.0
+    assert plan["motions"][0]["motives"] == ["robot-at"]
+    assert data["failures"] == []
+
+
+def test_a_plan_level_trace_explains_as_much_as_a_full_one(traces: Traces) -> None:
+    for name in ("rover/obstacles", "rover/selection"):
+        small = explain(read_trace(traces(name, level="plan")))
+        full = explain(read_trace(traces(name, level="sim")))
+        assert small.plans == full.plans
+        assert small.searches == full.searches
+        assert small.nodes == full.nodes
+        assert small.comparisons == full.comparisons
+
+
+# Plan selection: two plans, six motion plans each, down and right subproblems.
+
+
+def test_selection_says_why_the_top_plan_wins(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code, out, _ = run(capsys, str(traces("rover/selection")))
+    assert code == 0
+    assert (
+        "plan 1 ranks above plan 2: higher average utility (0.1307 against 0.0837)"
+        in out
+    )
+    assert "utility 20 over 153 states" in out and "utility 20 over 239 states" in out
+    assert "+20 achieving (sensor-at ^id (S1 O1)) (sensor-at ^id (S2 O2))" in out
+    assert "(achievement motives: sensor-at)" in out
+
+
+def test_selection_says_why_each_subproblem_exists(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    data = run_json(capsys, str(traces("rover/selection")))
+    nodes = {n["node"]: n for n in data["nodes"]}
+    down = nodes[2]
+    assert (down["role"], down["parent"]) == ("down", 1)
+    assert down["for_intention"] == "(deposit R1 S1 O1)"
+    assert down["cause"] == ["(robot-at ^id (R1 O1))"]
+    right = nodes[4]
+    assert (right["role"], right["for_intention"]) == ("right", "(deposit R1 S1 O1)")
+    assert right["cause"] == ["(sensor-at ^id (S2 O2))"]
+    first = nodes[1]["candidates"][0]
+    assert (first["intention"], first["goal"]) == (
+        "(deposit R1 S1 O1)",
+        "(sensor-at ^id (S1 O1))",
+    )
+    assert first["down"] == [2] and first["right"] == [4]
+    assert all(n["succeeded"] for n in data["nodes"])
+    _, out, _ = run(capsys, str(traces("rover/selection")))
+    assert (
+        "exists because (deposit R1 S1 O1) needs (robot-at ^id (R1 O1)), which does "
+        "not hold" in out
+    )
+    assert "exists because (sensor-at ^id (S2 O2)) still unmet after" in out
+
+
+# Runs without a complete plan say why.
+
+
+def test_an_unsolvable_goal_is_named_with_its_reason(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = traces.scenario(
+        "stuck",
+        "(object ^id O1 ^type target ^distance 3.0 ^angle 10.0 ^radius 0.4)",
+        "(robot-grasping ^id (R1 S9))",
+    )
+    trace = traces(path)
+    code, out, _ = run(capsys, str(trace))
+    assert code == 0
+    assert "Why there is no plan" in out
+    assert "no skill could be retrieved for (robot-grasping ^id (R1 S9))" in out
+    data = run_json(capsys, str(trace))
+    assert data["status"] == "no_plan" and data["plans"] == []
+    (failure,) = data["failures"]
+    assert (failure["kind"], failure["beliefs"]) == (
+        "no_skill",
+        ["(robot-grasping ^id (R1 S9))"],
+    )
+
+
+def test_a_motion_plan_that_never_reaches_its_target_is_the_reason(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    trace = traces("rover/obstacles", "--set", "step-limit=10")
+    data = run_json(capsys, str(trace))
+    (failure,) = data["failures"]
+    assert failure["kind"] == "motion" and failure["intention"] == "(move-to R1 O3)"
+    assert "did not reach target" in failure["detail"]
+    _, out, _ = run(capsys, str(trace))
+    assert "Motion plan 1: (move-to R1 O3)" in out
+    assert "none reached the target, which an improvement must" in out
+
+
+def test_the_motion_plan_limit_explains_a_partial_plan(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    trace = traces("rover/selection", "--set", "max-motion-plans=4")
+    code, out, _ = run(capsys, str(trace))
+    assert code == 0 and "Why no plan achieves every goal" in out
+    assert "motion-plan limit: it would need more than 4 motion plans" in out
+    data = run_json(capsys, str(trace))
+    kinds = {f["kind"] for f in data["failures"]}
+    assert kinds == {"condition", "motion_limit"}
+
+
+def test_a_node_limit_is_named(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    trace = traces("rover/selection", "--set", "node-limit=3")
+    code, out, _ = run(capsys, str(trace))
+    assert code == 0
+    assert "the search stopped at the node-limit after 3 nodes" in out
+
+
+# The two-step search: greedy repair alone leaves a collision here.
+
+PAIR_LAYOUT = (
+    "(object ^id O1 ^type obstacle ^distance 2.220090088262186 "
+    "^angle -10.905022045234448 ^radius 0.31) "
+    "(object ^id O2 ^type obstacle ^distance 3.448361929960369 "
+    "^angle 3.9909130984297803 ^radius 0.33) "
+    "(object ^id O3 ^type obstacle ^distance 5.14339382120405 "
+    "^angle -5.466735614165521 ^radius 0.31) "
+    "(object ^id O4 ^type target ^distance 7.77031530891765 "
+    "^angle 0.5161642297648366 ^radius 0.4)"
+)
+
+
+def test_intentions_the_two_step_search_chose_are_credited_to_it(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = traces.scenario("pair", PAIR_LAYOUT, "(robot-at ^id (R1 O4))")
+    data = run_json(capsys, str(traces(path)))
+    (search,) = data["searches"]
+    assert search["intentions"] == [
+        "(move-to R1 O4)",
+        "(avoid-on-left R1 O1)",
+        "(avoid-on-left R1 O2)",
+    ]
+    repairs = {r["number"]: r for r in search["repairs"]}
+    credited = {repairs[a["repair"]]["two_step"] for a in search["additions"]}
+    assert credited == {True}
+    greedy = [r for r in search["repairs"] if not r["two_step"]]
+    assert any(any(a["chosen"] for a in r["alternatives"]) for r in greedy)
+    _, out, _ = run(capsys, str(traces(path)))
+    assert (
+        "(avoid-on-left R1 O1) and (avoid-on-left R1 O2) were added by the two-step "
+        "search" in out
+    )
+    assert "and later replaced by the set the two-step search chose" in out
+
+
+# --why narrows the answers to one structure.
+
+
+def test_why_answers_about_one_intention(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    trace = str(traces("rover/obstacles"))
+    code, out, _ = run(capsys, trace, "--why", "( avoid-on-left  R1 O1 )")
+    assert code == 0
+    assert "about (avoid-on-left R1 O1)" in out
+    assert "(avoid-on-left R1 O1) was added" in out
+    assert "(avoid-on-right R1 O2) was added" not in out
+    data = run_json(capsys, trace, "--why", "avoid-on-left R1 O1")
+    assert data["subject"] == "(avoid-on-left R1 O1)"
+    assert [a["intention"] for a in data["searches"][0]["additions"]] == [
+        "(avoid-on-left R1 O1)"
+    ]
+
+
+def test_why_answers_about_a_belief(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    trace = str(traces("rover/selection"))
+    data = run_json(capsys, trace, "--why", "(robot-at ^id (R1 O2))")
+    nodes = {n["node"]: n for n in data["nodes"]}
+    assert set(nodes) == {1, 4, 5, 7}  # 1 and 4: deposit R1 S2 O2 needs it
+    assert [c["intention"] for c in nodes[1]["candidates"]] == ["(deposit R1 S2 O2)"]
+    assert nodes[5]["cause"] == ["(robot-at ^id (R1 O2))"]
+    assert {s["target"] for s in data["searches"]} == {"(robot-at ^id (R1 O2))"}
+
+
+def test_why_about_something_the_trace_lacks_exits_1(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    trace = str(traces("rover/obstacles"))
+    code, out, err = run(capsys, trace, "--why", "(grasp R1 S1)")
+    assert code == 1 and out == ""
+    assert "the trace holds nothing about (grasp R1 S1)" in err
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("(avoid-on-left R1 O1)", "(avoid-on-left R1 O1)"),
+        ("  avoid-on-left   R1 O1 ", "(avoid-on-left R1 O1)"),
+        ("( approaching ^id ( R1 O1 ) )", "(approaching ^id (R1 O1))"),
+        ("(not (approaching ^id (R1 O1)))", "(not (approaching ^id (R1 O1)))"),
+    ],
+)
+def test_structures_are_compared_in_canonical_spacing(text: str, expected: str) -> None:
+    assert canonical(text) == expected
+
+
+# Traces cut off, and traces that are not traces.
+
+
+def test_a_trace_without_run_finished_is_incomplete(
+    tmp_path: Path, traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    full = traces("rover/obstacles")
+    lines = full.read_text().splitlines(keepends=True)
+    cut = tmp_path / "running.jsonl"
+    cut.write_text("".join(lines[:-1]))
+    code, out, _ = run(capsys, str(cut))
+    assert code == 0
+    assert "pugu plan, incomplete" in out and "incomplete trace" in out
+    data = run_json(capsys, str(cut))
+    assert data["complete"] is False and data["status"] is None
+    assert data["failures"] == []
+
+
+def test_a_last_line_cut_in_the_middle_is_dropped(
+    tmp_path: Path, traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    full = traces("rover/obstacles")
+    text = full.read_text()
+    cut = tmp_path / "killed.jsonl.part"
+    cut.write_text(text[: text.rindex('{"event": "ranking"') + 20])
+    data = run_json(capsys, str(cut))
+    assert data["cut"] is True and data["complete"] is False
+    assert data["plans"] == [] and len(data["searches"]) == 1
+
+
+def test_a_simulate_trace_is_summarised(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    trace = tmp_path / "sim.jsonl"
+    args = ["simulate", "rover/obstacles", "--intention", "(move-to R1 O3)"]
+    main([*args, "--trace", str(trace), "--trace-level", "sim"])
+    capsys.readouterr()
+    code, out, _ = run(capsys, str(trace))
+    assert code == 0
+    assert "Simulation 1: (move-to R1 O3)" in out
+    assert "(approaching ^id (R1 O1)) from step 5" in out
+
+
+def test_explain_output_is_deterministic(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    trace = str(traces("rover/selection"))
+    assert run(capsys, trace, "--json") == run(capsys, trace, "--json")
+
+
+def write_lines(folder: Path, *lines: str) -> Path:
+    """A broken trace, named so the schema check on test traces skips it."""
+    path = folder / "broken.trace"
+    path.write_text("".join(line + "\n" for line in lines))
+    return path
+
+
+def started(traces: Traces) -> str:
+    """A valid run_started line."""
+    trace = traces("rover/navigation")
+    return trace.read_text().splitlines()[0]
+
+
+FINISHED = '{"event": "run_finished", "status": "solved", "stats": {}}'
+
+
+@pytest.mark.parametrize(
+    ("lines", "message"),
+    [
+        ([], "broken.trace:1: empty trace: expected a run_started event"),
+        ([FINISHED], "broken.trace:1: expected run_started, found run_finished"),
+        (["START", "{oops", FINISHED], "broken.trace:2: not a JSON object"),
+        (
+            ["START", '{"event": "task_node", "node": 1}'],
+            "broken.trace:2: task_node event: 'parent' is a required property",
+        ),
+        (["START", FINISHED, FINISHED], "broken.trace:3: run_finished event after"),
+        (["START", "START"], "broken.trace:2: a second run_started event"),
+        (["START", "", FINISHED], "broken.trace:2: not a JSON object"),
+    ],
+)
+def test_a_bad_trace_is_a_located_error(
+    tmp_path: Path,
+    traces: Traces,
+    capsys: pytest.CaptureFixture[str],
+    lines: list[str],
+    message: str,
+) -> None:
+    start = started(traces)
+    path = write_lines(
+        tmp_path, *(start if line == "START" else line for line in lines)
+    )
+    code, out, err = run(capsys, str(path))
+    assert code == 2 and out == ""
+    assert message in err and "Traceback" not in err
+    assert err.startswith(str(path))
+
+
+def test_a_newer_schema_version_is_refused(
+    tmp_path: Path, traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    start = json.loads(started(traces))
+    start["schema_version"] = 99
+    path = write_lines(tmp_path, json.dumps(start))
+    code, _, err = run(capsys, str(path))
+    assert code == 2
+    assert "trace schema version 99: this pugu reads version 1" in err
+
+
+@pytest.mark.parametrize("kind", ["missing", "folder", "binary"])
+def test_an_unreadable_trace_is_a_located_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], kind: str
+) -> None:
+    path = tmp_path / "thing.trace"
+    if kind == "folder":
+        path.mkdir()
+    elif kind == "binary":
+        path.write_bytes(b"\xff\xfe\x00\n")
+    code, out, err = run(capsys, str(path))
+    assert code == 2 and out == ""
+    assert err.startswith(str(path)) and "Traceback" not in err

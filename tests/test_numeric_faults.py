@@ -1,0 +1,189 @@
+"""Numeric faults during inference and simulation: located errors, never NaN.
+
+Division by zero, domain errors, overflow, NaN and infinity raise an
+evaluation error (exit 2) that names the rule, its bindings and, in a
+simulation, the step; nothing non-finite reaches a utility, a ranking or a
+JSON output (docs/reliability.md, "Numeric faults").
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from pugu.cli import main
+
+KNOWLEDGE = """
+(concepts
+  ((near ^id (?r ?o))
+   :elements ((robot ^id ?r) (object ^id ?o ^distance ?d))
+   :veracity {veracity}))
+(skills
+  ((go ?r ?o)
+   :elements ((robot ^id ?r) (object ^id ?o))
+   :control ((robot ^id ?r ^rate 1.0) {control})
+   :target (near ^id (?r ?o)))
+  ((go2 ?r ?o)
+   :elements ((robot ^id ?r) (object ^id ?o))
+   :control ((robot ^id ?r ^push 1e308))
+   :target (near ^id (?r ?o))))
+(motives
+  ((near ^id (?r ?o))
+   :conditions ((robot ^id ?r) (object ^id ?o ^distance ?d))
+   :function {function}
+   :type maintenance))
+(processes
+  ((move ?r ?o)
+   :elements ((robot ^id ?r ^rate ?m) (object ^id ?o ^distance ?d))
+   :changes ((object ^id ?o ^distance {change}))))
+(scenario numbers
+  :percepts ((robot ^id R1) (object ^id O1 ^distance {distance}))
+  :controls ((robot ^rate (-1.0 1.0)))
+  :goals ((near ^id (R1 O1))))
+"""
+DEFAULTS = {
+    "veracity": "(cond ((< ?d 1.0) 1.0) (t 0.0))",
+    "control": "",
+    "function": "0.0",
+    "change": "(* -0.25 ?m)",
+    "distance": "5.0",
+}
+
+
+def problem(folder: Path, **parts: str) -> Path:
+    path = folder / "numbers.pug"
+    path.write_text(KNOWLEDGE.format(**{**DEFAULTS, **parts}), encoding="utf-8")
+    return path
+
+
+def run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    assert "internal error" not in err and "Traceback" not in err
+    return code, out, err
+
+
+def simulate(capsys: pytest.CaptureFixture[str], path: Path, *more: str) -> tuple:  # type: ignore[type-arg]
+    return run(capsys, "simulate", str(path), "--intention", "(go R1 O1)", *more)
+
+
+FAULTS = [
+    ("(/ ?d (- ?d ?d))", "(/ 5.0 0.0): division by zero"),
+    ("(sqrt (- 0.0 ?d))", "(sqrt -5.0): math domain error"),
+    ("(asin (+ 1.1 (* 0.0 ?d)))", "(asin 1.1): math domain error"),
+    ("(log (- ?d ?d))", "(log 0.0): math domain error"),
+    ("(exp (* 1000.0 ?d))", "(exp 5000.0): math range error"),
+    ("(* ?d 1e308 1e308)", "the result is inf, not a finite number"),
+    ("(- (* 1e308 ?d 10.0) (* 1e308 ?d 10.0))", "the result is nan"),
+]
+
+
+@pytest.mark.parametrize(("change", "what"), FAULTS, ids=[w for _, w in FAULTS])
+def test_a_fault_in_a_process_names_the_rule_bindings_and_step(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], change: str, what: str
+) -> None:
+    code, out, err = simulate(capsys, problem(tmp_path, change=change), "--json")
+    assert code == 2 and out == ""
+    assert "in process move :changes ^distance" in err
+    assert what in err
+    assert "(bindings: ?d = 5.0, ?m = 1.0, ?o = O1, ?r = R1)" in err or (
+        "(bindings: ?d = 5.0, ?o = O1, ?r = R1)" in err
+    )
+    assert "(at step 0 of simulating (go R1 O1))" in err
+
+
+def test_a_fault_at_a_later_step_names_that_step(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = problem(tmp_path, function="(/ 1.0 (- ?d 4.0))")
+    code, _, err = simulate(capsys, path)
+    assert code == 2
+    assert "in motive near :function: (/ 1.0 0.0): division by zero" in err
+    assert "?d = 4.0" in err and "(at step 4 of simulating (go R1 O1))" in err
+    assert "numbers.pug:18:14:" in err
+
+
+def test_a_fault_during_planning_is_reported_the_same_way(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = problem(tmp_path, function="(/ 1.0 (- ?d 4.0))")
+    code, out, err = run(capsys, "plan", str(path), "--json")
+    assert code == 2 and out == ""
+    assert "division by zero" in err and "at step 4 of simulating" in err
+
+
+def test_a_fault_in_inference_names_the_concept_and_bindings(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = problem(tmp_path, veracity="(acos (/ ?d 2.0))")
+    code, out, err = run(capsys, "infer", str(path), "--json")
+    assert code == 2 and out == ""
+    assert "in concept near :veracity: (acos 2.5): math domain error" in err
+    assert "?d = 5.0" in err
+
+
+def test_an_attribute_overflowing_to_infinity_is_an_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = problem(tmp_path, change="1e308", distance="1e308")
+    code, out, err = simulate(capsys, path, "--json")
+    assert code == 2 and out == ""
+    assert "^distance of O1 became inf" in err and "at step 0" in err
+
+
+def test_an_attribute_overflow_names_the_process(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = problem(tmp_path, change="1e308", distance="1e308")
+    _, _, err = simulate(capsys, path)
+    assert "process move" in err
+
+
+def test_a_utility_that_overflows_is_an_error_not_an_infinity(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = problem(tmp_path, function="1e308")
+    code, out, err = simulate(capsys, path, "--json", "--set", "step-limit=5")
+    assert code == 2 and out == ""
+    assert "utility" in err and "motive near" in err
+
+
+def test_a_control_sum_that_overflows_is_an_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = problem(tmp_path, control="(robot ^id ?r ^push 1e308)")
+    code, out, err = run(
+        capsys,
+        "simulate",
+        str(path),
+        "--intention",
+        "(go R1 O1)",
+        "--intention",
+        "(go2 R1 O1)",
+        "--set",
+        "step-limit=5",
+        "--json",
+    )
+    assert code == 2 and out == ""
+    assert "^push" in err
+
+
+def _strict(text: str) -> object:
+    def refuse(constant: str) -> object:
+        raise AssertionError(f"non-finite number {constant} in JSON output")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+@pytest.mark.parametrize("name", ["navigation", "obstacles", "delivery", "selection"])
+def test_json_outputs_and_traces_hold_only_finite_numbers(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], name: str
+) -> None:
+    trace = tmp_path / f"{name}.jsonl"
+    code, out, _ = run(capsys, "plan", f"rover/{name}", "--json", "--trace", str(trace))
+    assert code == 0
+    _strict(out)
+    for line in trace.read_text().splitlines():
+        _strict(line)

@@ -1,0 +1,611 @@
+"""Fast paths agree with the slow, obviously right ones.
+
+Mostly: whole rules as generated code against the interpreted matcher, on
+random rules.
+
+Random knowledge (concepts, motives, processes and skills over two entity
+types, with constants and repeated variables in patterns, numeric and symbol
+values, positive and negated conditions with bound and unbound ids, binds,
+tests and expressions that can fail) is compiled; on random percepts the
+generated path (`pugu.kb.rulebody`, called without the fallback) must give
+exactly what `pugu.match.match_rule` gives: the same beliefs (values
+compared by their text, so ``-0.0`` differs from ``0.0``), utilities,
+deltas and controls; and when the reference raises, the default path raises
+the same error. Incremental inference (`since`) must equal a fresh one.
+
+Last, planning with simulations that share steps with earlier runs
+(`pugu.simulate.shared_with`) must give the same plans, statistics and trace
+events as planning that simulates every run from its start.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import math
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from pugu.domains import DOMAINS_DIR, resolve
+from pugu.errors import PugError
+from pugu.kb.check import check_documents
+from pugu.kb.diagnostics import Severity
+from pugu.kb.knowledge_base import KnowledgeBase, compile_knowledge
+from pugu.kb.load import Problem, load_problem
+from pugu.lang.build import build_document
+from pugu.lang.reader import read_text
+from pugu.lang.syntax import ControlSpec, Value
+from pugu.match import Scene
+from pugu.mind.beliefs import Percept
+from pugu.mind.intentions import Intention
+from pugu.mind.state import Percepts, State
+from pugu.processing import Processing
+from pugu.settings import Settings
+from pugu.task import plan_task
+from pugu.trace.tracer import ListTracer
+
+# `pugu.infer` and `pugu.utility` the modules (the package exports functions
+# of the same names).
+inference = importlib.import_module("pugu.infer")
+utility = importlib.import_module("pugu.utility")
+motion = importlib.import_module("pugu.motion")
+
+NUMBERS = ["0.0", "-0.0", "1.0", "-1.0", "0.5", "2.0", "3.0", "10.0", "1e308"]
+SYMBOLS = ["red", "blue"]
+
+
+class Writer:
+    """Draws one rule's text, tracking which variables are bound."""
+
+    def __init__(self, draw: st.DrawFn) -> None:
+        self.draw = draw
+        self.ids: list[str] = []  # variables holding entity ids
+        self.numbers: list[str] = []  # variables that may hold numbers
+        self.symbols: list[str] = []  # variables that may hold symbols
+        self.count = 0
+
+    def fresh(self) -> str:
+        self.count += 1
+        return f"?v{self.count}"
+
+    def choice(self, options: list[Any]) -> Any:
+        return self.draw(st.sampled_from(options))
+
+    def flag(self) -> bool:
+        return self.draw(st.booleans())
+
+    def ident(self) -> str:
+        """An id position: a bound id, a new variable or a constant."""
+        options = ["new", "new", "new", "B1", "L1"] + ["bound"] * (3 if self.ids else 0)
+        kind = self.choice(options)
+        if kind == "bound":
+            return str(self.choice(self.ids))
+        if kind == "new":
+            var = self.fresh()
+            self.ids.append(var)
+            return var
+        return str(kind)
+
+    def slot(self, attr: str, numeric: bool) -> str:
+        """``^attr TERM``: a new variable, a bound one, or a constant."""
+        pool = self.numbers if numeric else self.symbols
+        options = ["new", "new", "new", "const"] + (["bound"] if pool else [])
+        kind = self.choice(options)
+        if kind == "const":
+            return f"^{attr} {self.choice(NUMBERS if numeric else SYMBOLS)}"
+        if kind == "bound":
+            return f"^{attr} {self.choice(pool)}"
+        var = self.fresh()
+        pool.append(var)
+        return f"^{attr} {var}"
+
+    def entity(self) -> str:
+        if self.flag():
+            slots = [self.slot(a, True) for a in ("x", "y") if self.flag()]
+            if self.flag():
+                slots.append(self.slot("tag", False))
+            return f"(blob ^id {self.ident()} {' '.join(slots)})"
+        ends = f"^from {self.ident()} ^to {self.ident()}"
+        weight = self.slot("w", True) if self.flag() else ""
+        return f"(link ^id {self.ident()} {ends} {weight})"
+
+    def condition(self, concepts: list[str]) -> str:
+        name = self.choice(concepts)
+        if self.ids and self.flag():
+            ids = f"({self.choice(self.ids)} {self.choice(self.ids)})"
+            return f"(not ({name} ^id {ids}))"
+        attr = f" {self.slot('v', True)}" if self.flag() else ""
+        return f"({name} ^id ({self.ident()} {self.ident()}){attr})"
+
+    def expr(self, depth: int = 0) -> str:
+        leaves = [*self.numbers, *NUMBERS]
+        if self.symbols and self.draw(st.integers(0, 5)) == 0:
+            leaves.append(self.choice(self.symbols))
+        if depth >= 2 or self.draw(st.integers(0, 2)) == 0:
+            return str(self.choice(leaves))
+        op = self.choice(["+", "-", "*", "/", "max", "abs", "sqrt", "cond", "if"])
+        a, b = self.expr(depth + 1), self.expr(depth + 1)
+        if op in ("abs", "sqrt"):
+            return f"({op} {a})"
+        if op == "cond":
+            return f"(cond ((> {a} {b}) {self.expr(depth + 1)}) (t {b}))"
+        if op == "if":
+            return f"(if (< {a} 1.0) {b} {self.expr(depth + 1)})"
+        return f"({op} {a} {b})"
+
+    def test(self) -> str:
+        a, b = self.expr(1), self.expr(1)
+        return str(
+            self.choice(
+                [f"(< {a} {b})", f"(>= {a} {b})", f"(and (> {a} 0.0) (/= {b} 1.0))", a]
+            )
+        )
+
+    def body(self, concepts: list[str], motive: bool = False) -> str:
+        """``:elements``, ``:conditions``, ``:binds`` and ``:tests`` fields.
+
+        A motive has no ``:elements``: its entity patterns are conditions.
+        """
+        elements = [self.entity() for _ in range(self.draw(st.integers(1, 2)))]
+        chance = self.draw(st.integers(0, 3))
+        conditions = [self.condition(concepts)] if concepts and chance else []
+        if motive:
+            text = f":conditions ({' '.join([*elements, *conditions])})"
+        else:
+            text = f":elements ({' '.join(elements)})"
+            if conditions:
+                text += f" :conditions ({conditions[0]})"
+        if self.flag():
+            var = self.fresh()
+            text += f" :binds (({var} {self.expr()}))"
+            self.numbers.append(var)
+        if self.flag():
+            text += f" :tests ({self.test()})"
+        return text
+
+    def head_ids(self) -> str:
+        if len(self.ids) < 1:
+            return "(B1 B2)"
+        return f"({self.choice(self.ids)} {self.choice(self.ids)})"
+
+
+@st.composite
+def knowledge(draw: st.DrawFn) -> str:
+    """A random knowledge file with concepts, motives, processes and skills."""
+    concepts: list[str] = []
+    rules: list[str] = []
+    for index in range(draw(st.integers(1, 5))):
+        # Mostly new heads, so that conditions name other concepts; some
+        # heads get several rules.
+        name = (
+            f"c{index}"
+            if draw(st.integers(0, 3))
+            else f"c{draw(st.integers(0, index))}"
+        )
+        w = Writer(draw)
+        body = w.body([c for c in concepts if c != name])
+        attr = f" ^v {w.choice(w.numbers)}" if w.numbers and w.flag() else ""
+        veracity = f" :veracity {w.expr()}" if w.flag() else ""
+        rules.append(f"(({name} ^id {w.head_ids()}{attr}) {body}{veracity})")
+        concepts.append(name)
+    known = sorted(set(concepts))
+    motives = []
+    for _ in range(draw(st.integers(0, 2))):
+        w = Writer(draw)
+        body = w.body(known, motive=True)
+        kind = w.choice(["maintenance", "achievement"])
+        head = f"({w.choice(known)} ^id {w.head_ids()})"
+        motives.append(f"({head} {body} :function {w.expr()} :type {kind})")
+    processes, skills = [], []
+    for index in range(draw(st.integers(0, 2))):
+        w = Writer(draw)
+        body = w.body(known)
+        target = w.choice(w.ids) if w.ids else "B1"
+        change = f"(blob ^id {target} ^x {w.expr()})"
+        processes.append(f"((p{index}) {body} :changes ({change}))")
+    for index in range(draw(st.integers(0, 2))):
+        w = Writer(draw)
+        w.ids = ["?a", "?b"]
+        body = w.body(known)
+        target = (
+            f"(not ({w.choice(known)} ^id (?a ?b)))"
+            if w.flag()
+            else (f"({w.choice(known)} ^id (?a ?b))")
+        )
+        control = f"(blob ^id ?a ^y (* {w.expr()} $MISMATCH))"
+        skills.append(
+            f"((s{index} ?a ?b) {body} :control ({control}) :target {target})"
+        )
+    sections = [f"(concepts {' '.join(rules)})"]
+    if motives:
+        sections.append(f"(motives {' '.join(motives)})")
+    if processes:
+        sections.append(f"(processes {' '.join(processes)})")
+    if skills:
+        sections.append(f"(skills {' '.join(skills)})")
+    return "\n".join(sections)
+
+
+values = st.sampled_from([0.0, -0.0, 1.0, -1.0, 0.5, 2.0, 3.0, 10.0, 1e308, -2.5])
+
+
+@st.composite
+def scenes(draw: st.DrawFn) -> Percepts:
+    """Blobs B1..B3 and links L1..L3 with random (sometimes missing) attributes."""
+    made: list[Percept] = []
+    for index in range(draw(st.integers(1, 3))):
+        attrs: dict[str, Value] = {}
+        for name in ("x", "y"):
+            if draw(st.integers(0, 6)):
+                attrs[name] = draw(values)
+        if draw(st.booleans()):
+            tags: list[Value] = [*SYMBOLS, 1.0]
+            attrs["tag"] = draw(st.sampled_from(tags))
+        made.append(Percept.make("blob", f"B{index + 1}", attrs))
+    for index in range(draw(st.integers(1, 3))):
+        names: list[Value] = ["B1", "B2", "B3", "L1", 2.0]
+        ends = st.sampled_from(names)
+        attrs = {"from": draw(ends), "to": draw(ends)}
+        if draw(st.booleans()):
+            attrs["w"] = draw(values)
+        made.append(Percept.make("link", f"L{index + 1}", attrs))
+    return Percepts.of(made)
+
+
+def compiled(text: str) -> KnowledgeBase:
+    try:
+        document = build_document(read_text(text, "<random>"))
+    except PugError:
+        assume(False)
+        raise
+    problems = check_documents([document])
+    assume(not any(d.severity is Severity.ERROR for d in problems))
+    return compile_knowledge([document.module], {})
+
+
+def problem(kb: KnowledgeBase, chosen: Settings) -> Problem:
+    controls = (ControlSpec("blob", "y", -5.0, 5.0, None),)  # type: ignore[arg-type]
+    return Problem("random", kb, (), controls, (), chosen, ())
+
+
+def text(state: State) -> list[str]:
+    """Beliefs with exact values: repr tells -0.0 from 0.0."""
+    return [repr(b.to_json()) for b in state.beliefs]
+
+
+def reference_or_error(function: Any, *args: Any, **kwargs: Any) -> Any:
+    try:
+        return function(*args, **kwargs)
+    except PugError as error:
+        return error
+
+
+thresholds = st.sampled_from([0.99, 0.5, 0.0, 1.0])
+floors = st.sampled_from([0.0, 0.0, 0.3])
+
+
+def random_cases(examples: int) -> Any:
+    """Hypothesis settings for `examples` random cases (more in the slow run)."""
+    return settings(
+        max_examples=examples,
+        deadline=None,
+        suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow],
+    )
+
+
+def check_generated_inference_equals_matching(
+    source: str, scene: Percepts, satisfied: float, floor: float
+) -> None:
+    kb = compiled(source)
+    chosen = Settings(satisfaction_threshold=satisfied, inference_threshold=floor)
+    expected = reference_or_error(inference.infer, kb, scene, chosen, reference=True)
+    if isinstance(expected, PugError):
+        with pytest.raises(PugError) as raised:
+            inference.infer(kb, scene, chosen)
+        assert str(raised.value) == str(expected)
+        return
+    assert text(inference.infer_compiled(kb, scene, chosen)) == text(expected)
+
+
+def check_incremental_inference_equals_a_fresh_one(
+    source: str, before: Percepts, after: Percepts, satisfied: float
+) -> None:
+    kb = compiled(source)
+    chosen = Settings(satisfaction_threshold=satisfied)
+    try:
+        previous = inference.infer_compiled(kb, before, chosen)
+        fresh = inference.infer_compiled(kb, after, chosen)
+    except Exception:
+        assume(False)
+    again = inference.infer_compiled(kb, after, chosen, since=previous)
+    assert text(again) == text(fresh)
+
+
+def _mixed(before: Percepts, after: Percepts) -> Percepts:
+    """`before`, with the percepts `after` has (same type and id) replaced."""
+    swapped = {(p.kind, p.ident): p for p in after.items}
+    return Percepts.of([swapped.get((p.kind, p.ident), p) for p in before.items])
+
+
+def check_reuse_with_some_percepts_unchanged(
+    source: str, before: Percepts, after: Percepts, satisfied: float
+) -> None:
+    kb = compiled(source)
+    chosen = Settings(satisfaction_threshold=satisfied)
+    later = _mixed(before, after)
+    try:
+        previous = inference.infer_compiled(kb, before, chosen)
+        fresh = inference.infer_compiled(kb, later, chosen)
+    except Exception:
+        assume(False)
+    assert text(inference.infer_compiled(kb, later, chosen, previous)) == text(fresh)
+
+
+def check_generated_motives_processes_and_skills_equal_matching(
+    source: str, scene: Percepts, satisfied: float, data: st.DataObject
+) -> None:
+    kb = compiled(source)
+    chosen = Settings(satisfaction_threshold=satisfied)
+    try:
+        state = inference.infer(kb, scene, chosen, reference=True)
+    except PugError:
+        assume(False)
+    scene_ = Scene(state.percepts, state.beliefs, satisfied)
+    for motive in kb.motives:
+        expected = reference_or_error(utility._values, motive, scene_, False)
+        if not isinstance(expected, PugError):
+            assert repr(utility._values(motive, scene_, True)) == repr(expected)
+    names = ["B1", "B2", "B1", "B2", "B3", "L1", "X"]
+    args = data.draw(st.lists(st.tuples(*[st.sampled_from(names)] * 2), max_size=3))
+    intentions = [Intention(s.name, a) for s in kb.skills for a in args]
+    processing = Processing.of(problem(kb, chosen), intentions)
+    for method in ("_controls", "_changes"):
+        expected = reference_or_error(getattr(processing, method), scene_, False)
+        if not isinstance(expected, PugError):
+            assert repr(getattr(processing, method)(scene_, True)) == repr(expected)
+
+
+def check_default_paths_report_what_the_reference_reports(
+    source: str, scene: Percepts, satisfied: float
+) -> None:
+    kb = compiled(source)
+    chosen = Settings(satisfaction_threshold=satisfied)
+    try:
+        state = inference.infer(kb, scene, chosen)
+    except PugError:
+        assume(False)
+    goals = frozenset(b.key for b in state.beliefs)
+    outcomes = []
+    for reference in (True, False):
+        outcomes.append(
+            repr(
+                reference_or_error(
+                    utility.score_state,
+                    kb,
+                    state,
+                    3,
+                    satisfied,
+                    goals,
+                    set(),
+                    reference=reference,
+                )
+            )
+        )
+        processing = Processing.of(problem(kb, chosen))
+        outcomes.append(
+            repr(reference_or_error(processing.changes, scene, state, reference))
+        )
+    assert outcomes[0] == outcomes[2]
+    assert outcomes[1] == outcomes[3]
+
+
+def test_the_generator_makes_rules_that_load() -> None:
+    """The strategies are not vacuous: a fixed draw loads and infers."""
+    document = build_document(
+        read_text(
+            "(concepts ((c0 ^id (?a ?a) ^v ?x) :elements ((blob ^id ?a ^x ?x))"
+            " :veracity (/ 1.0 ?x)))"
+        )
+    )
+    kb = compile_knowledge([document.module], {})
+    scene = Percepts.of([Percept.make("blob", "B1", {"x": 2.0})])
+    state = inference.infer_compiled(kb, scene, Settings())
+    assert [b.to_json()["veracity"] for b in state.beliefs] == [0.5]
+    assert kb.concepts[0].code is not None
+
+
+PROPERTIES: dict[str, tuple[Callable[..., None], tuple[Any, ...]]] = {
+    "generated_inference_equals_matching": (
+        check_generated_inference_equals_matching,
+        (
+            knowledge(),
+            scenes(),
+            thresholds,
+            floors,
+        ),
+    ),
+    "incremental_inference_equals_a_fresh_one": (
+        check_incremental_inference_equals_a_fresh_one,
+        (
+            knowledge(),
+            scenes(),
+            scenes(),
+            thresholds,
+        ),
+    ),
+    "reuse_with_some_percepts_unchanged": (
+        check_reuse_with_some_percepts_unchanged,
+        (
+            knowledge(),
+            scenes(),
+            scenes(),
+            thresholds,
+        ),
+    ),
+    "generated_motives_processes_and_skills_equal_matching": (
+        check_generated_motives_processes_and_skills_equal_matching,
+        (
+            knowledge(),
+            scenes(),
+            thresholds,
+            st.data(),
+        ),
+    ),
+    "default_paths_report_what_the_reference_reports": (
+        check_default_paths_report_what_the_reference_reports,
+        (
+            knowledge(),
+            scenes(),
+            thresholds,
+        ),
+    ),
+}
+
+
+def random_test(name: str, examples: int) -> Any:
+    """The property `name` as a test over `examples` random cases."""
+    check, strategies = PROPERTIES[name]
+    wrap: Any = given(*strategies)
+    return random_cases(examples)(wrap(check))
+
+
+test_generated_inference_equals_matching = random_test(
+    "generated_inference_equals_matching", 40
+)
+test_incremental_inference_equals_a_fresh_one = random_test(
+    "incremental_inference_equals_a_fresh_one", 40
+)
+test_reuse_with_some_percepts_unchanged = random_test(
+    "reuse_with_some_percepts_unchanged", 40
+)
+test_generated_motives_processes_and_skills_equal_matching = random_test(
+    "generated_motives_processes_and_skills_equal_matching", 40
+)
+test_default_paths_report_what_the_reference_reports = random_test(
+    "default_paths_report_what_the_reference_reports", 40
+)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(PROPERTIES))
+def test_many_more_random_rules(name: str) -> None:
+    random_test(name, 1000)()
+
+
+# ------------------------------------------------- veracities at the threshold
+
+BOUNDARIES = """
+(concepts
+  ((base ^id (?a ?b) ^v ?x) :elements ((blob ^id ?a ^x ?x) (blob ^id ?b)) :veracity ?x)
+  ((bound ^id (?a ?b))
+   :elements ((blob ^id ?a) (blob ^id ?b)) :conditions ((base ^id (?a ?b))))
+  ((scan ^id (?a ?b) ^v ?y)
+   :elements ((blob ^id ?a)) :conditions ((base ^id (?a ?b) ^v ?y)))
+  ((negated ^id (?a ?b))
+   :elements ((blob ^id ?a) (blob ^id ?b)) :conditions ((not (base ^id (?a ?b))))))
+(motives
+  ((bound ^id (?a ?b)) :conditions ((bound ^id (?a ?b))) :function 1.0
+   :type maintenance))
+(skills
+  ((push ?a ?b) :elements ((blob ^id ?a)) :conditions ((base ^id (?a ?b)))
+   :control ((blob ^id ?a ^y $MISMATCH)) :target (negated ^id (?a ?b))))
+"""
+
+
+@pytest.mark.parametrize("threshold", [0.0, 0.25, 0.5, 0.75, 1.0])
+@pytest.mark.parametrize("floor", [0.0, 0.25, 0.5])
+def test_veracities_exactly_at_the_thresholds(threshold: float, floor: float) -> None:
+    document = build_document(read_text(BOUNDARIES))
+    kb = compile_knowledge([document.module], {})
+    xs = [0.0, 0.25, 0.5, 0.75, 1.0]
+    scene = Percepts.of(
+        [Percept.make("blob", f"B{i}", {"x": x, "y": 0.0}) for i, x in enumerate(xs)]
+    )
+    chosen = Settings(satisfaction_threshold=threshold, inference_threshold=floor)
+    expected = inference.infer(kb, scene, chosen, reference=True)
+    assert text(inference.infer_compiled(kb, scene, chosen)) == text(expected)
+    assert {b.predicate for b in expected.beliefs} >= {"base", "negated"}
+    scene_ = Scene(expected.percepts, expected.beliefs, threshold)
+    for motive in kb.motives:
+        got = utility._values(motive, scene_, True)
+        assert got == utility._values(motive, scene_, False)
+    intentions = [
+        Intention("push", (f"B{i}", f"B{j}")) for i in range(5) for j in (0, 4)
+    ]
+    processing = Processing.of(problem(kb, chosen), intentions)
+    assert repr(processing._controls(scene_, True)) == repr(
+        processing._controls(scene_, False)
+    )
+
+
+# ------------------------------------------- runs that share steps with others
+
+CORRIDOR = """
+(scenario corridor
+  :knowledge ("{rover}")
+  :percepts ((robot ^id R1 ^radius 0.15)
+             {obstacles}
+             (object ^id O9 ^type target ^distance 7.2 ^angle -2.0 ^radius 0.4))
+  :controls ((robot ^move-rate (-0.5 0.5) ^turn-rate (-15.0 15.0))
+             (sensor ^grip-rate (-1.0 1.0)))
+  :goals ((robot-at ^id (R1 O9))))
+"""
+
+
+def _corridor(folder: Path) -> Path:
+    """Four obstacles across the way (x ahead, y left, radius), the last far off."""
+    made = []
+    for number, (x, y, radius) in enumerate(
+        [(1.9, 0.39, 0.36), (3.14, -0.04, 0.33), (4.07, 0.33, 0.3), (5.0, -0.41, 0.31)],
+        1,
+    ):
+        distance, angle = math.hypot(x, y), math.degrees(math.atan2(y, x))
+        made.append(
+            f"(object ^id O{number} ^type obstacle ^distance {distance!r} "
+            f"^angle {angle!r} ^radius {radius})"
+        )
+    rover = (DOMAINS_DIR / "rover" / "rover.pug").resolve()
+    path = folder / "corridor.pug"
+    text = CORRIDOR.format(rover=rover, obstacles=" ".join(made))
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def _planned(problem: Problem, shared: bool, monkeypatch: pytest.MonkeyPatch) -> Any:
+    counts: list[int] = []
+    real = motion.Simulations._shared
+
+    def spy(self: Any, key: Any) -> Any:
+        found = real(self, key) if shared else None
+        counts.append(len(found.steps) if found else 0)
+        return found
+
+    monkeypatch.setattr(motion.Simulations, "_shared", spy)
+    tracer = ListTracer()
+    result = plan_task(problem, tracer)
+    monkeypatch.undo()
+    plans = [
+        [
+            (m.intentions, m.steps, m.utility, m.final, m.negative)
+            for m in p.motion_plans
+        ]
+        for p in result.plans
+    ]
+    stats = dataclasses.replace(result.stats, seconds=0.0)
+    return (result.status, plans, stats, tracer.events), sum(counts)
+
+
+def test_runs_that_share_steps_give_the_same_plans_and_traces(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    for path in (resolve("rover/obstacles"), _corridor(tmp_path)):
+        problem = load_problem(path)
+        with_sharing, shared_steps = _planned(problem, True, monkeypatch)
+        without, none = _planned(problem, False, monkeypatch)
+        assert shared_steps > 0 and none == 0
+        assert with_sharing == without
