@@ -143,3 +143,21 @@ def test_write_and_check_together_is_a_usage_error(
 
 def test_golden_text_is_itself_canonical() -> None:
     assert format_file(read_text(CANONICAL)) == CANONICAL
+
+
+def test_fmt_json_reports_each_file(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import json
+
+    messy = tmp_path / "messy.pug"
+    messy.write_text("(parameters   (gain 1.0))\n", encoding="utf-8")
+    assert main(["fmt", "--check", "--json", str(messy), "rover/navigation"]) == 1
+    data = json.loads(capsys.readouterr().out)
+    assert data["schema_version"] == 1
+    assert [f["canonical"] for f in data["files"]] == [False, True]
+    assert all(len(f["sha256"]) == 64 for f in data["files"])
+    assert main(["fmt", "--write", "--json", str(messy)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["files"][0]["written"] is True
+    assert messy.read_text(encoding="utf-8") == "(parameters\n  (gain 1.0))\n"

@@ -9,12 +9,14 @@ written back in place with ``--write``, or compared with the file with
 
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
 
 import click
 
 from pugu.cli import EXIT_OK, EXIT_PROBLEMS
 from pugu.cli.files import write_atomic
+from pugu.cli.options import emit_json, json_option
 from pugu.domains import resolve
 from pugu.errors import PugScenarioError
 from pugu.lang.build import build_document
@@ -28,20 +30,37 @@ from pugu.lang.reader import read_file
 @click.option(
     "--check", is_flag=True, help="Exit 1 if a file is not in canonical form."
 )
-def fmt_command(files: tuple[str, ...], write: bool, check: bool) -> int:
+@json_option
+def fmt_command(files: tuple[str, ...], write: bool, check: bool, as_json: bool) -> int:
     """Print each FILE (a path or a shipped name like rover/navigation) canonically.
 
     With --write the files are rewritten in place (only those that change);
     with --check nothing is written and the exit code is 1 when some file is
-    not canonical.
+    not canonical. --json prints one object: for each file whether it is
+    canonical, whether it was written (--write) or its canonical text.
     """
     if write and check:
         raise click.UsageError("--write and --check cannot be used together")
     formatted = [_format(resolve(name)) for name in files]
     status = EXIT_OK
+    report: list[dict[str, object]] = []
     for path, original, text in formatted:
         unchanged = original == text.encode("utf-8")
-        if check:
+        entry: dict[str, object] = {
+            "file": str(path),
+            "sha256": hashlib.sha256(original).hexdigest(),
+            "canonical": unchanged,
+        }
+        if write:
+            entry["written"] = not unchanged
+        elif not check:
+            entry["text"] = text
+        report.append(entry)
+        if as_json:
+            if write and not unchanged:
+                write_atomic(path, text)
+            status = EXIT_PROBLEMS if check and not unchanged else status
+        elif check:
             if not unchanged:
                 click.echo(
                     f"{path}: not in canonical form (pugu fmt --write)", err=True
@@ -53,6 +72,8 @@ def fmt_command(files: tuple[str, ...], write: bool, check: bool) -> int:
                 click.echo(f"reformatted {path}", err=True)
         else:
             click.echo(text, nl=False)
+    if as_json:
+        emit_json({"files": report})
     return status
 
 
