@@ -30,7 +30,7 @@ from rich.console import Console
 
 from pugu.cli.files import write_atomic
 from pugu.cli.options import emit_json, inputs, json_option, load
-from pugu.cli.plot import count, parse_intention_set
+from pugu.cli.plot import parse_intention_set
 from pugu.cli.replay import primary_target
 from pugu.errors import PugError
 from pugu.kb.load import Problem
@@ -39,7 +39,7 @@ from pugu.plots.world import Motion, Run, World, motions_of, place_run, world_of
 from pugu.processing import initial_percepts
 from pugu.simulate import trajectory
 from pugu.task import plan_task
-from pugu.trace.render import render_plan
+from pugu.trace.render import count, plan_heading, render_plan
 
 SCENARIOS = ("navigation", "obstacles", "delivery", "selection")
 """The paper's section 5 scenarios, in its order."""
@@ -128,10 +128,7 @@ def _plan(name: str) -> _Planned:
     result = plan_task(problem)
     threshold = problem.settings.satisfaction_threshold
     blocks = [
-        f"Plan {rank}: average utility {plan.average_utility:.4f} (utility "
-        f"{plan.utility:g} over {plan.steps} states, "
-        f"{count(len(plan.motion_plans), 'motion plan')})\n"
-        f"{render_plan(plan, threshold)}"
+        f"{plan_heading(plan, rank)}\n{render_plan(plan, threshold)}"
         for rank, plan in enumerate(result.plans, 1)
     ]
     tables = "\n\n".join(blocks) if blocks else f"no plan ({result.status.value})"

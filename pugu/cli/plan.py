@@ -11,7 +11,7 @@ from pugu.cli.options import emit_json, inputs, json_option, load, set_option
 from pugu.cli.tracing import finish, run_trace, settings_json, trace_option
 from pugu.plans import PlanResult, PlanStatus, TaskPlan
 from pugu.task import plan_task
-from pugu.trace.render import node_json, render_plan
+from pugu.trace.render import node_json, plan_heading, render_plan, result_summary
 
 EXIT_CODES = {
     PlanStatus.SOLVED: 0,
@@ -101,18 +101,7 @@ def _plan_json(rank: int, plan: TaskPlan, threshold: float) -> dict[str, Any]:
 
 def _print(result: PlanResult, threshold: float, detail: bool) -> None:
     for rank, plan in enumerate(result.plans, 1):
-        click.echo(
-            f"Plan {rank}: average utility {plan.average_utility:.4f} "
-            f"(utility {plan.utility:g} over {plan.steps} states, "
-            f"{len(plan.motion_plans)} motion plans)"
-            + ("" if plan.complete else ", leaves goals unachieved")
-        )
+        click.echo(plan_heading(plan, rank))
         click.echo(render_plan(plan, threshold, detail))
         click.echo("")
-    stats = result.stats
-    limit = f" ({result.limit})" if result.limit else ""
-    click.echo(
-        f"status: {result.status.value}{limit}; {len(result.plans)} plans, "
-        f"{stats.nodes} nodes, {stats.simulations} simulations, "
-        f"{stats.simulated_states} simulated states"
-    )
+    click.echo(result_summary(result))

@@ -50,6 +50,7 @@ from pugu.plots.world import (
 from pugu.processing import initial_percepts
 from pugu.simulate import trajectory
 from pugu.task import plan_task
+from pugu.trace.render import count
 
 
 class NothingToDraw(PugError):
@@ -267,11 +268,6 @@ def run_json(run: Run) -> dict[str, Any]:
         "utility": run.utility,
         "collisions": list(run.collisions),
     }
-
-
-def count(number: int, noun: str) -> str:
-    """``1 plan``, ``2 plans``."""
-    return f"{number} {noun}" if number == 1 else f"{number} {noun}s"
 
 
 def run_summary(run: Run) -> str:

@@ -175,19 +175,10 @@ def node_html(node: PlanNode, threshold: float = THRESHOLD) -> str:
     return f"<table><tbody>{body}</tbody></table>"
 
 
-def plan_heading(plan: TaskPlan, rank: int | None = None) -> str:
-    """``Plan 1: average utility 0.1020 (utility 10 over 98 states, ...)``."""
-    name = "Task plan" if rank is None else f"Plan {rank}"
-    return (
-        f"{name}: average utility {plan.average_utility:.4f} "
-        f"(utility {plan.utility:g} over {plan.steps} states, "
-        f"{len(plan.motion_plans)} motion plans)"
-        + ("" if plan.complete else ", leaves goals unachieved")
-    )
-
-
 def task_plan_html(plan: TaskPlan, threshold: float = THRESHOLD) -> str:
     """A task plan: its heading and its tree as nested tables."""
+    from pugu.trace.render import plan_heading
+
     return _wrap(
         f"<p>{escape(plan_heading(plan))}</p>{node_html(plan.root, threshold)}"
     )
@@ -195,24 +186,15 @@ def task_plan_html(plan: TaskPlan, threshold: float = THRESHOLD) -> str:
 
 def task_plan_text(plan: TaskPlan, threshold: float = THRESHOLD) -> str:
     """A task plan as the command line prints it (Table 3)."""
-    from pugu.trace.render import render_plan
+    from pugu.trace.render import plan_heading, render_plan
 
     return plan_heading(plan) + "\n" + render_plan(plan, threshold)
 
 
-def result_summary(result: PlanResult) -> str:
-    """``status: solved; 1 plans, 2 nodes, 2 simulations, 98 simulated states``."""
-    stats = result.stats
-    limit = f" ({result.limit})" if result.limit else ""
-    return (
-        f"status: {result.status.value}{limit}; {len(result.plans)} plans, "
-        f"{stats.nodes} nodes, {stats.simulations} simulations, "
-        f"{stats.simulated_states} simulated states"
-    )
-
-
 def plan_result_html(result: PlanResult, threshold: float = THRESHOLD) -> str:
     """A planning result: its status, then each plan, the best one open."""
+    from pugu.trace.render import plan_heading, result_summary
+
     parts = [f"<p><b>{escape(result_summary(result))}</b></p>"]
     for rank, plan in enumerate(result.plans, 1):
         opened = " open" if rank == 1 else ""
@@ -225,7 +207,7 @@ def plan_result_html(result: PlanResult, threshold: float = THRESHOLD) -> str:
 
 def plan_result_text(result: PlanResult, threshold: float = THRESHOLD) -> str:
     """A planning result as ``pugu plan`` prints it."""
-    from pugu.trace.render import render_plan
+    from pugu.trace.render import plan_heading, render_plan, result_summary
 
     blocks = [
         plan_heading(plan, rank) + "\n" + render_plan(plan, threshold) + "\n"

@@ -13,7 +13,7 @@ from typing import Any
 
 from pugu.mind.beliefs import Belief
 from pugu.mind.state import State
-from pugu.plans import MotionPlan, PlanNode, TaskPlan
+from pugu.plans import MotionPlan, PlanNode, PlanResult, TaskPlan
 
 
 def satisfied_beliefs(state: State, threshold: float) -> list[Belief]:
@@ -90,3 +90,30 @@ def node_json(node: PlanNode, threshold: float) -> dict[str, Any]:
         "right": node_json(node.right, threshold) if node.right else None,
         "final": texts(node.final),
     }
+
+
+def count(number: int, noun: str) -> str:
+    """``1 plan``, ``2 plans``: a number with its noun in the right form."""
+    return f"{number} {noun}" if number == 1 else f"{number} {noun}s"
+
+
+def plan_heading(plan: TaskPlan, rank: int | None = None) -> str:
+    """``Plan 1: average utility 0.1020 (utility 10 over 98 states, ...)``."""
+    name = "Task plan" if rank is None else f"Plan {rank}"
+    return (
+        f"{name}: average utility {plan.average_utility:.4f} "
+        f"(utility {plan.utility:g} over {count(plan.steps, 'state')}, "
+        f"{count(len(plan.motion_plans), 'motion plan')})"
+        + ("" if plan.complete else ", leaves goals unachieved")
+    )
+
+
+def result_summary(result: PlanResult) -> str:
+    """``status: solved; 1 plan, 2 nodes, 2 simulations, 98 simulated states``."""
+    stats = result.stats
+    limit = f" ({result.limit})" if result.limit else ""
+    return (
+        f"status: {result.status.value}{limit}; {count(len(result.plans), 'plan')}, "
+        f"{count(stats.nodes, 'node')}, {count(stats.simulations, 'simulation')}, "
+        f"{count(stats.simulated_states, 'simulated state')}"
+    )
