@@ -78,29 +78,77 @@ def infer_compiled(
     if since is not None and changes is None:
         changes = percept_changes(since.percepts, percepts)
     run = _Run(percepts, settings)
-    reused: list[str] = []
     stale: set[str] = set()  # predicates computed afresh in this state
+    reusable = since is not None and changes is not None
     kinds, attributes = changes if since is not None and changes else ((), ())
+    previous = since.beliefs.by_predicate.get if since is not None else None
+    tables = run.tables
+    reused: dict[str, tuple[Belief, ...]] = {}
+    rows, ident = run.indexes
+    threshold = settings.satisfaction_threshold
+    floor, limit = settings.inference_threshold, settings.max_beliefs
     for stratum in kb.strata:
         if (
-            since is not None
-            and changes is not None
+            reusable
             and stratum.kinds.isdisjoint(kinds)
             and stratum.attributes.isdisjoint(attributes)
             and stratum.predicates.isdisjoint(stale)
         ):
-            run.reuse(stratum, since)
-            reused.extend(stratum.names)
+            assert previous is not None
+            for name in stratum.names:  # the previous state's beliefs
+                group = previous(name)
+                if group:
+                    reused[name] = group
+                    tables[name] = {(name, b.ids): b for b in group}
+                    run.total += len(group)
+            if run.total > limit:
+                raise Replay
             continue
         stale.update(stratum.names)
-        if stratum.simple:
-            run.simple(stratum)
-        else:
+        if not stratum.simple:
             run.stratum(stratum)
-    if run.total > settings.max_beliefs:
+            continue
+        for concept in stratum.concepts:  # one pass, no beliefs read
+            name = concept.name
+            table = tables.get(name)
+            if table is None:
+                table = tables[name] = {}
+            size = len(table)
+            concept.code(  # type: ignore[misc]  # simple strata have code
+                rows,
+                ident,
+                None,
+                None,
+                threshold,
+                table,
+                table.get,
+                floor,
+                limit - run.total + size,
+                BELIEF_KIT,
+            )
+            run.total += len(table) - size
+    if run.total > limit:
         raise Replay
-    ordered = kb.ordered.union(reused) if reused else kb.ordered  # reused: sorted
-    return State(percepts, Beliefs.of_tables(run.tables, ordered))
+    if not reused:
+        return State(percepts, Beliefs.of_tables(tables, kb.ordered))
+    ordered = kb.ordered.union(reused)  # reused: sorted
+    by_key: dict[BeliefKey, Belief] = {}
+    by_predicate: dict[str, tuple[Belief, ...]] = {}
+    for name in sorted(tables):
+        table = tables[name]
+        if not table:
+            continue
+        group = reused.get(name)
+        if group is None:
+            if name in ordered or len(table) == 1:
+                group = tuple(table.values())
+            else:
+                keys = sorted(table)
+                group = tuple(map(table.__getitem__, keys))
+                table = dict(zip(keys, group, strict=True))
+        by_key.update(table)
+        by_predicate[name] = group
+    return State(percepts, Beliefs(by_key, by_predicate))
 
 
 class _Run:
@@ -114,39 +162,6 @@ class _Run:
         self.tables: dict[str, dict[BeliefKey, Belief]] = {}
         self.total = 0
         self.indexes = (percepts.rows.get, percepts.by_ident.get)
-
-    def reuse(self, stratum: Stratum, since: State) -> None:
-        """Take the stratum's beliefs from the previous state."""
-        for name in stratum.names:
-            group = since.beliefs.with_predicate(name)
-            if group:
-                self.tables[name] = {(name, b.ids): b for b in group}
-                self.total += len(group)
-        if self.total > self.settings.max_beliefs:
-            raise Replay
-
-    def simple(self, stratum: Stratum) -> None:
-        """Run a simple stratum's rules: one pass, no beliefs read."""
-        rows, ident = self.indexes
-        settings, tables = self.settings, self.tables
-        for concept in stratum.concepts:
-            table = tables.get(concept.name)
-            if table is None:
-                table = tables[concept.name] = {}
-            size = len(table)
-            concept.code(  # type: ignore[misc]  # simple strata have code
-                rows,
-                ident,
-                None,
-                None,
-                settings.satisfaction_threshold,
-                table,
-                table.get,
-                settings.inference_threshold,
-                settings.max_beliefs - self.total + size,
-                BELIEF_KIT,
-            )
-            self.total += len(table) - size
 
     def stratum(self, stratum: Stratum) -> None:
         """Run a stratum's rules with snapshots, to a fixpoint if recursive."""

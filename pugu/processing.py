@@ -24,7 +24,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from math import copysign
 
 from pugu.errors import PugEvaluationError
 from pugu.kb.load import Problem
@@ -111,6 +112,38 @@ class Processing:
                 pass
         return self._controls(scene, compiled=False)
 
+    def controls_fast(
+        self, state: State
+    ) -> tuple[dict[EntityAttr, float], tuple[ActiveIntention, ...]]:
+        """`controls` (not the reference), with fewer calls when all are generated."""
+        percepts, beliefs = state.percepts, state.beliefs
+        threshold = self.problem.settings.satisfaction_threshold
+        indexes = (
+            percepts.rows.get,
+            percepts.by_ident.get,
+            beliefs.by_key.get,
+            beliefs.by_predicate.get,
+            threshold,
+        )
+        sums: dict[EntityAttr, float] = {}
+        active: list[ActiveIntention] = []
+        try:
+            for intention, skill in self.skills:
+                if skill.code is None:
+                    break  # some skill is matched: the general path
+                found = skill.code(*indexes, *intention.args)
+                if found is None:
+                    continue
+                mismatch, values = found
+                for entity_attr, value in values:
+                    sums[entity_attr] = sums.get(entity_attr, 0.0) + value
+                active.append(ActiveIntention(intention, mismatch, values))
+            else:
+                return sums, tuple(active)
+        except Exception:  # the reference path reports what went wrong
+            return self._controls(Scene(percepts, beliefs, threshold), compiled=False)
+        return self.controls(state)
+
     def _controls(
         self, scene: Scene, compiled: bool
     ) -> tuple[dict[EntityAttr, float], tuple[ActiveIntention, ...]]:
@@ -146,11 +179,26 @@ class Processing:
         attributes: set[tuple[str, str]] = set()
         for kind, specs in self.caps:
             for percept in percepts.of_kind(kind):
-                ident = percept.ident
+                ident, table = percept.ident, percept.table
                 entity: dict[str, float] = {}
+                same = True
                 for attr, low, high in specs:
                     key = (kind, ident, attr)
-                    values[key] = entity[attr] = min(high, max(low, sums.get(key, 0.0)))
+                    value = min(high, max(low, sums.get(key, 0.0)))
+                    values[key] = entity[attr] = value
+                    if same:  # the common case, without a call: a float kept
+                        old = table.get(attr)
+                        same = (
+                            type(old) is float
+                            and type(value) is float
+                            and old == value
+                            and (
+                                value != 0.0
+                                or copysign(1.0, old) == copysign(1.0, value)
+                            )
+                        )
+                if same:
+                    continue
                 found = values_written(percept, entity)
                 if found is not None:
                     new.setdefault(kind, {})[ident] = found[0]
@@ -260,6 +308,8 @@ class Written:
     new: Replaced
     values: dict[EntityAttr, float]
     changes: Changes | None
+    _memo: list[object] = field(default_factory=list, compare=False, repr=False)
+    """The finder, once made (the percepts `base` and `new` do not change)."""
 
     def percepts(self) -> Percepts:
         """The percept set itself."""
@@ -277,17 +327,36 @@ class Written:
 
     def finder(self) -> Callable[[tuple[str, str]], Percept | None]:
         """A percept by ``(type, id)``: a new one, or else the base's."""
-        old = self.base.by_ident.get
-        if not self.new:
-            return old
-        flat = {(k, i): p for k, group in self.new.items() for i, p in group.items()}
-        mine = flat.get
-
-        def find(key: tuple[str, str]) -> Percept | None:
-            found = mine(key)
-            return old(key) if found is None else found
-
+        if self._memo:
+            return self._memo[0]  # type: ignore[return-value]
+        find = self._finder()
+        self._memo.append(find)
         return find
+
+    def _finder(self) -> Callable[[tuple[str, str]], Percept | None]:
+        if not self.new:
+            return self.base.by_ident.get
+        flat = dict(self.base.by_ident)  # copied in C: cheaper than a closure
+        for kind, group in self.new.items():
+            for ident, percept in group.items():
+                flat[(kind, ident)] = percept
+        return flat.get
+
+    def added(
+        self, deltas: Mapping[EntityAttr, float]
+    ) -> tuple[Percepts, Changes] | None:
+        """`apply` when every delta adds to a float into a finite value, else None.
+
+        When it gives a result, every changed value is finite.
+        """
+        if self.changes is None:
+            return None
+        new = {kind: dict(group) for kind, group in self.new.items()}
+        attributes: set[tuple[str, str]] = set()
+        if not deltas_added(self.finder(), deltas, new, attributes):
+            return None
+        kinds, written = self.changes
+        return self.base.replacing(new), (kinds, written | attributes)
 
     def apply(
         self, deltas: Mapping[EntityAttr, float]

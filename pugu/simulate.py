@@ -188,11 +188,10 @@ def _cycle(
         index + 1 >= settings.step_limit
     ):
         return Step(index, state, utilities, (), ()), None
-    sums, active = processing.controls(state)
+    sums, active = processing.controls_fast(state)
     check_controls(sums, active)
     written = processing.written(state.percepts, sums)
     deltas = processing.changes_after(written, state)
-    check_changes(problem, written.percepts(), state, deltas)
     step = Step(
         index,
         state,
@@ -202,8 +201,16 @@ def _cycle(
         tuple(sorted(deltas.items())) if record else (),
     )
     if all(map(STILL.__gt__, map(abs, deltas.values()))):
+        # Every delta is finite and tiny: `check_changes` would pass.
         return step, None
-    final, changes = written.apply(deltas)
+    # Added without a fault, every changed value is finite (`check_changes`
+    # would pass); otherwise that check names the processes at fault.
+    added = written.added(deltas)
+    if added is None:
+        check_changes(problem, written.percepts(), state, deltas)
+        final, changes = written.apply(deltas)
+    else:
+        final, changes = added
     return step, infer(problem.kb, final, settings, since=state, changes=changes)
 
 

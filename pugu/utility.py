@@ -63,8 +63,23 @@ def score_state(
     scene = Scene(state.percepts, state.beliefs, threshold)
     scored: list[tuple[Motive, list[tuple[tuple[str, ...], float]]]] | None = None
     if not reference:
+        percepts, beliefs = state.percepts, state.beliefs
+        indexes = (
+            percepts.rows.get,
+            percepts.by_ident.get,
+            beliefs.by_key.get,
+            beliefs.by_predicate.get,
+            threshold,
+        )
         try:
-            scored = [(m, _values(m, scene, compiled=True)) for m in kb.motives]
+            scored = []
+            for motive in kb.motives:
+                found: list[tuple[tuple[str, ...], float]] = []
+                if motive.code is None:
+                    found = _values(motive, scene, compiled=False)
+                else:
+                    motive.code(*indexes, found.append)
+                scored.append((motive, found))
         except Exception:  # the reference path reports what went wrong
             scored = None
     if scored is None:

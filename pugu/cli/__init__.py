@@ -137,8 +137,11 @@ def _signals() -> Iterator[None]:
         yield
     finally:
         _disarm()
+        stopped = signal.getsignal(signal.SIGINT) is signal.SIG_IGN
         for number, handler in saved.items():
-            signal.signal(number, handler)
+            # After a stop, further signals stay ignored until the process
+            # exits, so a second Ctrl-C cannot kill it on the way out.
+            signal.signal(number, signal.SIG_IGN if stopped else handler)
 
 
 def main(argv: list[str] | None = None) -> int:

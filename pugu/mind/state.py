@@ -15,10 +15,10 @@ reuse what does not depend on them.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Iterable, Iterator, Mapping, Set
 from dataclasses import dataclass, field
 from itertools import chain
+from math import copysign as _copysign
 from operator import attrgetter
 
 from pugu.lang.syntax import Value
@@ -254,55 +254,44 @@ def deltas_added(
     having changed nothing it was given, when a delta names an unknown
     entity or a missing or non-float attribute, or a sum is not finite.
     """
-    made: list[tuple[str, str, Percept]] = []
+    # Each entity's sums, its merged table made only when a value changes.
+    found: dict[tuple[str, str], list[Percept | dict[str, Value] | None]] = {}
     changed: list[tuple[str, str]] = []
-    for (kind, ident), changes in grouped(deltas).items():
-        percept = find((kind, ident))
-        if percept is None:
-            return False
-        try:
-            merged = _summed(percept.table, changes)
-        except ValueError:
-            return False
-        if merged is not None:
-            changed.extend((kind, attr) for attr in merged[1])
-            items = tuple(merged[0].items())
-            made.append((kind, ident, new_percept(kind, ident, items, merged[0])))
-    for kind, ident, percept in made:
-        new.setdefault(kind, {})[ident] = percept
-    attributes.update(changed)
-    return True
-
-
-def _summed(
-    table: Mapping[str, Value], changes: Mapping[str, float]
-) -> tuple[dict[str, Value], list[str]] | None:
-    """`table` with `changes` added, and the names that changed.
-
-    None when no value changes (`same_value`).
-
-    Raises:
-        ValueError: when an attribute is missing or not a float, or a sum is
-            not finite (the caller's checked path reports which).
-    """
-    merged: dict[str, Value] | None = None
-    names: list[str] = []
-    for attr, delta in changes.items():
+    for (kind, ident, attr), delta in deltas.items():
+        entity = (kind, ident)
+        entry = found.get(entity)
+        if entry is None:
+            percept = find(entity)
+            if percept is None:
+                return False
+            entry = found[entity] = [percept, None]
+        table = entry[0].table  # type: ignore[union-attr]
         old = table.get(attr)
         if type(old) is not float or type(delta) is not float:
-            raise ValueError(attr)
+            return False
         total = old + delta
         if total - total != 0.0:
-            raise ValueError(attr)
+            return False
         if total == old and (
-            total != 0.0 or math.copysign(1.0, total) == math.copysign(1.0, old)
+            total != 0.0 or _copysign(1.0, total) == _copysign(1.0, old)
         ):
             continue
+        merged = entry[1]
         if merged is None:
-            merged = dict(table)
-        merged[attr] = total
-        names.append(attr)
-    return None if merged is None else (merged, names)
+            merged = entry[1] = dict(table)
+        merged[attr] = total  # type: ignore[index]
+        changed.append((kind, attr))
+    for (kind, ident), (_, merged) in found.items():
+        if merged is not None:
+            items = tuple(merged.items())  # type: ignore[union-attr]
+            percept = new_percept(kind, ident, items, merged)  # type: ignore[arg-type]
+            group = new.get(kind)
+            if group is None:
+                new[kind] = {ident: percept}
+            else:
+                group[ident] = percept
+    attributes.update(changed)
+    return True
 
 
 def values_written(

@@ -176,6 +176,42 @@ class PlansRanked(Event):
     plans: tuple[dict[str, Any], ...]
 
 
+@dataclass(frozen=True, slots=True, kw_only=True)
+class CycleExecuted(Event):
+    """One executed cycle in a world: percepts, beliefs, controls, prediction."""
+
+    kind: ClassVar[str] = "executed"
+    level: ClassVar[TraceLevel] = TraceLevel.ALL
+    cycle: int
+    motion: int
+    step: int
+    percepts: tuple[dict[str, Any], ...]
+    beliefs: tuple[dict[str, Any], ...]
+    controls: tuple[dict[str, Any], ...]
+    predicted: tuple[dict[str, Any], ...]
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class DivergenceFound(Event):
+    """Monitoring found the world diverging from the prediction."""
+
+    kind: ClassVar[str] = "divergence"
+    cycle: int
+    amount: float | None
+    reason: str
+    entity: str
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Replanned(Event):
+    """A new plan from the perceived state."""
+
+    kind: ClassVar[str] = "replan"
+    cycle: int
+    replans: int
+    motion_plans: tuple[str, ...]
+
+
 EVENTS: dict[str, type[Event]] = {
     cls.kind: cls
     for cls in (
@@ -187,6 +223,9 @@ EVENTS: dict[str, type[Event]] = {
         MotionPlanned,
         TaskNode,
         PlansRanked,
+        CycleExecuted,
+        DivergenceFound,
+        Replanned,
     )
 }
 """Every event class by its kind."""

@@ -1,0 +1,131 @@
+"""``pugu run SCENARIO``: execute the best plan in a world, monitor, replan."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+
+from pugu.cli.options import emit_json, json_option, load, set_option
+from pugu.cli.tracing import finish, run_trace, trace_option
+from pugu.errors import PugError
+from pugu.execution.execute import Execution, Options
+from pugu.execution.worlds import WORLDS, run_in_world
+from pugu.world.noise import parse_noise
+from pugu.world.surprise import parse_surprise
+
+
+def world_option(function: Any) -> Any:
+    """``--world NAME``: the world to execute in."""
+    return click.option(
+        "--world",
+        type=click.Choice(WORLDS),
+        default="builtin",
+        show_default=True,
+        help="The world to execute in.",
+    )(function)
+
+
+def noise_option(function: Any) -> Any:
+    """``--noise SPEC``: actuation and perception noise."""
+    return click.option(
+        "--noise",
+        metavar="SPEC",
+        help="act=0.02,dist=0.01,angle=0.5, or a number scaling that profile.",
+    )(function)
+
+
+def cycle_limit_option(function: Any) -> Any:
+    """``--cycle-limit N``: most cycles an execution may take."""
+    return click.option(
+        "--cycle-limit",
+        type=click.IntRange(1),
+        default=Options().cycle_limit,
+        show_default=True,
+        help="Most cycles an execution may take.",
+    )(function)
+
+
+@click.command("run")
+@click.argument("scenario")
+@world_option
+@noise_option
+@click.option("--seed", type=int, default=0, show_default=True, help="Noise seed.")
+@click.option(
+    "--surprise",
+    "surprises",
+    multiple=True,
+    metavar="SPEC",
+    help="add:ID:x,y,r@CYCLE or move:ID:x,y@CYCLE, world coordinates (repeatable).",
+)
+@cycle_limit_option
+@click.option(
+    "--animate", type=click.Path(path_type=Path), help="Write an animation (GIF)."
+)
+@click.option(
+    "-o", "output", type=click.Path(path_type=Path), help="Write a picture (PNG)."
+)
+@set_option
+@trace_option
+@json_option
+def run_command(
+    scenario: str,
+    world: str,
+    noise: str | None,
+    seed: int,
+    surprises: tuple[str, ...],
+    cycle_limit: int,
+    animate: Path | None,
+    output: Path | None,
+    sets: tuple[str, ...],
+    trace_path: Path | None,
+    as_json: bool,
+) -> int:
+    """Execute SCENARIO's best plan in a world until its goals hold.
+
+    Exit 0 when every goal holds before the cycle limit; 1 otherwise.
+    """
+    if animate is not None and animate.suffix.lower() != ".gif":
+        raise PugError(f"cannot animate to {animate}: expected a name ending in .gif")
+    problem = load(scenario, sets)
+    profile = parse_noise(noise)
+    changes = tuple(parse_surprise(text) for text in surprises)
+    options = Options(cycle_limit=cycle_limit)
+    with run_trace(trace_path, "run", problem) as tracer:
+        result = run_in_world(
+            problem,
+            world,
+            noise=profile,
+            seed=seed,
+            surprises=changes,
+            options=options,
+            tracer=tracer,
+        )
+        stats = {k: v for k, v in summary(result).items() if k != "success"}
+        finish(tracer, "success" if result.success else "failure", stats)
+    if output is not None or animate is not None:
+        from pugu.execution.picture import draw_execution
+
+        draw_execution(problem, result, output, animate)
+    if as_json:
+        emit_json(
+            {"scenario": problem.name, "world": world, **summary(result)}, problem
+        )
+    else:
+        click.echo(
+            f"{problem.name}: {'success' if result.success else 'failure'} in "
+            f"{result.cycles} cycles, {result.collisions} collisions, "
+            f"{result.replans} replans"
+        )
+    return 0 if result.success else 1
+
+
+def summary(result: Execution) -> dict[str, Any]:
+    """The figures of one execution, as JSON values."""
+    return {
+        "success": result.success,
+        "collisions": result.collisions,
+        "cycles": result.cycles,
+        "replans": result.replans,
+    }

@@ -1,0 +1,1 @@
+"""Embodied execution (issue 8): perceive, infer, act, monitor and replan."""
