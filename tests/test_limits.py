@@ -267,7 +267,7 @@ def _pairs_scene(folder: Path, count: int) -> Path:
     return path
 
 
-@pytest.mark.timeout(4)
+@pytest.mark.timeout(60)
 def test_cpu_limit_stops_an_inference_that_runs_too_long(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

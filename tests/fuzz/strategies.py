@@ -49,29 +49,6 @@ PAYLOADS = st.one_of(
 )
 
 
-KNOWN_OVERFLOWS = ("1e308", "-1e308")
-"""Numbers that make a sum of utilities overflow within a short simulation.
-
-The engine campaign found that bug (docs/reliability.md); until it is fixed
-(strict xfail test `test_a_utility_that_overflows_is_an_error_not_an_infinity`
-in tests/test_numeric_faults.py), the default run's engine and command-line
-fuzz tests leave these two values out; the campaigns keep them.
-"""
-
-ENGINE_PAYLOADS = st.one_of(
-    st.sampled_from(
-        [
-            p
-            for p in harness.HUGE + harness.NONFINITE + harness.WEIRD
-            if p not in KNOWN_OVERFLOWS
-        ]
-    ),
-    st.sampled_from(harness.ATOMS),
-    st.text(min_size=1, max_size=6),
-    LONG_ATOMS,
-)
-
-
 def mutations(
     ops: tuple[str, ...] = harness.OPS,
     most: int = 4,

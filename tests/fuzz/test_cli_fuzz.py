@@ -9,13 +9,13 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from fuzz import harness
-from fuzz.strategies import ENGINE_PAYLOADS, PROBLEM_SEEDS, examples, mutations
+from fuzz.strategies import PROBLEM_SEEDS, examples, mutations
 
 
 @examples(200)
 @given(
     seed=st.sampled_from(PROBLEM_SEEDS),
-    edits=mutations(most=2, payloads=ENGINE_PAYLOADS),
+    edits=mutations(most=2),
     command=st.integers(0, len(harness.CLI_COMMANDS) - 1),
 )
 def test_commands_on_mutated_files_fail_cleanly(

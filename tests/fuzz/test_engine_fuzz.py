@@ -12,7 +12,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from fuzz import harness
-from fuzz.strategies import ENGINE_PAYLOADS, PROBLEM_SEEDS, examples, mutations
+from fuzz.strategies import PROBLEM_SEEDS, examples, mutations
 from pugu.errors import PugError
 
 VALUES = st.one_of(
@@ -45,7 +45,7 @@ def scene(draw: st.DrawFn) -> str:
 @examples(200)
 @given(
     seed=st.sampled_from(PROBLEM_SEEDS),
-    edits=mutations(harness.GENTLE_OPS, 2, ENGINE_PAYLOADS),
+    edits=mutations(harness.GENTLE_OPS, 2),
 )
 def test_mutated_problems_run_or_raise_pug_errors(
     seed: harness.Seed, edits: list[harness.Mutation]
