@@ -376,3 +376,24 @@ def scene_bounds(
     if y1 - y0 < 1.0:
         y0, y1 = y0 - 0.5, y1 + 0.5
     return (x0, x1, y0, y1)
+
+
+def mark_motion_plans(axes: Sequence[Axes], lengths: Sequence[int]) -> None:
+    """A dotted line where each motion plan starts, numbered on the top axes.
+
+    `lengths` are the motion plans' numbers of steps, in execution order.
+    """
+    start = 0
+    for number, length in enumerate(lengths, 1):
+        for ax in axes:
+            ax.axvline(start, color="#7f8c8d", linestyle=":", linewidth=0.9)
+        axes[0].annotate(
+            str(number),
+            (start, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(2, 2),
+            textcoords="offset points",
+            fontsize="x-small",
+            color="#515a5a",
+        )
+        start += length

@@ -22,7 +22,13 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from pugu.mind.beliefs import BeliefKey, key_text
-from pugu.plots.figure import OBSTACLE_COLOUR, PATH_COLOURS, TARGET_COLOUR, new_figure
+from pugu.plots.figure import (
+    OBSTACLE_COLOUR,
+    PATH_COLOURS,
+    TARGET_COLOUR,
+    mark_motion_plans,
+    new_figure,
+)
 from pugu.plots.world import Run
 from pugu.processing import EntityAttr
 from pugu.simulate import Step
@@ -41,7 +47,8 @@ def draw_series(run: Run, beliefs: Sequence[BeliefKey], title: str) -> Figure:
     for ax, attr in zip(axes[1:-1], attributes, strict=True):
         _control_row(ax, steps, [c for c in controls if c[2] == attr], xs, attr)
     _utility_row(axes[-1], steps, xs)
-    _boundaries(axes, run)
+    if len(run.segments) >= 2:
+        mark_motion_plans(axes, [len(segment.steps) for segment in run.segments])
     figure.suptitle(title, fontsize="medium")
     figure.supxlabel(_caption(run), fontsize="small")
     return figure
@@ -120,26 +127,6 @@ def _utility_row(ax: Axes, steps: Sequence[Step], xs: list[int]) -> None:
     ax.axhline(0.0, color="#aab7b8", linewidth=0.6)
     ax.set_ylabel("utility")
     _legend(ax)
-
-
-def _boundaries(axes: Sequence[Axes], run: Run) -> None:
-    """A dotted line where each motion plan starts, numbered on the top row."""
-    if len(run.segments) < 2:
-        return
-    start = 0
-    for number, segment in enumerate(run.segments, 1):
-        for ax in axes:
-            ax.axvline(start, color="#7f8c8d", linestyle=":", linewidth=0.9)
-        axes[0].annotate(
-            str(number),
-            (start, 1.0),
-            xycoords=("data", "axes fraction"),
-            xytext=(2, 2),
-            textcoords="offset points",
-            fontsize="x-small",
-            color="#515a5a",
-        )
-        start += len(segment.steps)
 
 
 def _caption(run: Run) -> str:

@@ -22,7 +22,7 @@ from matplotlib.figure import Figure
 
 from pugu.kb.load import Problem
 from pugu.plans import TaskPlan
-from pugu.plots.figure import PATH_COLOURS, new_figure
+from pugu.plots.figure import PATH_COLOURS, mark_motion_plans, new_figure
 from pugu.simulate import Step
 
 Segment = tuple[str, Sequence[Step]]
@@ -54,7 +54,7 @@ def draw_vacuum(
     _positions(position, steps, xs)
     _battery(battery, steps, xs, low_battery)
     _levels(levels, steps, xs)
-    _boundaries((position, battery, levels), segments)
+    mark_motion_plans((position, battery, levels), [len(run) for _, run in segments])
     levels.set_xlabel("simulated state")
     figure.suptitle(title, fontsize="medium")
     figure.supxlabel(_caption(segments), fontsize="small")
@@ -135,24 +135,6 @@ def _levels(ax: Axes, steps: Sequence[Step], xs: list[int]) -> None:
     ax.set_ylim(-0.05, 1.05)
     if lines:
         ax.legend(loc="best", fontsize="small", frameon=False)
-
-
-def _boundaries(axes: Sequence[Axes], segments: Sequence[Segment]) -> None:
-    start = 0
-    for number, (_, run) in enumerate(segments, 1):
-        for ax in axes:
-            ax.axvline(start, color="#aab7b8", linestyle=":", linewidth=1.0)
-        axes[0].annotate(
-            str(number),
-            (start, 1.0),
-            xycoords=("data", "axes fraction"),
-            xytext=(0, 2),
-            textcoords="offset points",
-            ha="center",
-            va="bottom",
-            fontsize="x-small",
-        )
-        start += len(run)
 
 
 def _caption(segments: Sequence[Segment]) -> str:
