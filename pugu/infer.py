@@ -84,9 +84,9 @@ def infer_compiled(
     previous = since.beliefs.by_predicate.get if since is not None else None
     tables = run.tables
     reused: dict[str, tuple[Belief, ...]] = {}
-    rows, ident = run.indexes
-    threshold = settings.satisfaction_threshold
-    floor, limit = settings.inference_threshold, settings.max_beliefs
+    limit = settings.max_beliefs
+    simple: list[Stratum] = []
+    others: list[Stratum] = []
     for stratum in kb.strata:
         if (
             reusable
@@ -105,28 +105,11 @@ def infer_compiled(
                 raise Replay
             continue
         stale.update(stratum.names)
-        if not stratum.simple:
-            run.stratum(stratum)
-            continue
-        for concept in stratum.concepts:  # one pass, no beliefs read
-            name = concept.name
-            table = tables.get(name)
-            if table is None:
-                table = tables[name] = {}
-            size = len(table)
-            concept.code(  # type: ignore[misc]  # simple strata have code
-                rows,
-                ident,
-                None,
-                None,
-                threshold,
-                table,
-                table.get,
-                floor,
-                limit - run.total + size,
-                BELIEF_KIT,
-            )
-            run.total += len(table) - size
+        (simple if stratum.simple else others).append(stratum)
+    if simple:  # first, together: they read no beliefs
+        run.simple(kb, simple)
+    for stratum in others:  # in order, after the simple strata they read
+        run.stratum(stratum)
     if run.total > limit:
         raise Replay
     if not reused:
@@ -161,7 +144,61 @@ class _Run:
         self.settings = settings
         self.tables: dict[str, dict[BeliefKey, Belief]] = {}
         self.total = 0
-        self.indexes = (percepts.rows.get, percepts.by_ident.get)
+        self.indexes = (percepts.rows.get, percepts.tables.get)
+
+    def simple(self, kb: KnowledgeBase, strata: list[Stratum]) -> None:
+        """Run the rules of simple strata: one pass each, no beliefs read."""
+        tables, settings = self.tables, self.settings
+        chosen = {concept.name for stratum in strata for concept in stratum.concepts}
+        given: list[tuple[dict[BeliefKey, Belief], object] | None] = []
+        for concept in kb.simple:
+            if concept.name not in chosen:
+                given.append(None)
+                continue
+            table = tables.get(concept.name)
+            if table is None:
+                table = tables[concept.name] = {}
+            given.append((table, table.get))
+        fused = kb.fused.concepts
+        if fused is None:
+            for concept, pair in zip(kb.simple, given, strict=True):
+                if pair is not None:
+                    self._one(concept, pair[0], None, None)
+            return
+        self.total += fused(
+            *self.indexes,
+            None,
+            None,
+            settings.satisfaction_threshold,
+            given,
+            settings.inference_threshold,
+            settings.max_beliefs - self.total,
+            BELIEF_KIT,
+        )
+
+    def _one(
+        self,
+        concept: Concept,
+        table: dict[BeliefKey, Belief],
+        key: object,
+        predicate: object,
+    ) -> bool:
+        """Run one concept's generated rule into `table`; whether it changed."""
+        settings = self.settings
+        before = len(table)
+        changed: bool = concept.code(  # type: ignore[misc]  # generated rules only
+            *self.indexes,
+            key,
+            predicate,
+            settings.satisfaction_threshold,
+            table,
+            table.get,
+            settings.inference_threshold,
+            settings.max_beliefs - self.total,
+            BELIEF_KIT,
+        )
+        self.total += len(table) - before
+        return changed
 
     def stratum(self, stratum: Stratum) -> None:
         """Run a stratum's rules with snapshots, to a fixpoint if recursive."""
@@ -174,23 +211,13 @@ class _Run:
             changed = False
             for concept in stratum.concepts:
                 table = tables.setdefault(concept.name, {})
-                others = self.total - len(table)
                 if concept.code is None:
+                    before = len(table)
                     scene = Scene(self.percepts, snapshot, threshold)
                     changed |= _apply((concept,), scene, table, settings)
+                    self.total += len(table) - before
                 else:
-                    changed |= concept.code(
-                        *self.indexes,
-                        key,
-                        predicate,
-                        threshold,
-                        table,
-                        table.get,
-                        settings.inference_threshold,
-                        settings.max_beliefs - others,
-                        BELIEF_KIT,
-                    )
-                self.total = others + len(table)
+                    changed |= self._one(concept, table, key, predicate)
                 if self.total > settings.max_beliefs:
                     raise Replay
             if not (changed and stratum.recursive):

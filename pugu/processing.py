@@ -12,8 +12,8 @@ attribute, and added to the percepts.
 Skills and processes run as their generated functions (`pugu.kb.rulebody`);
 ``reference=True`` matches them with `pugu.match.match_rule` instead, and
 when generated code fails the step is replayed that way, so errors are
-reported exactly as before. A percept whose values do not change stays the
-same object, and updates say what changed, for the next inference.
+reported exactly as before. This is the general path; a simulation takes
+`pugu.prediction`'s faster one on percept rows, with the same results.
 
 Entry points: `initial_percepts`, `compute_controls`, `write_controls`,
 `process_changes`, `apply_changes`, and `Processing` (the same, prepared once
@@ -23,9 +23,8 @@ for a problem and a set of intentions, as a simulation uses them).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
-from math import copysign
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
 
 from pugu.errors import PugEvaluationError
 from pugu.kb.load import Problem
@@ -34,16 +33,8 @@ from pugu.lang.syntax import ControlSpec, Value
 from pugu.match import Env, Scene, ground_ids, match_rule, pattern_veracity
 from pugu.mind.beliefs import Percept
 from pugu.mind.intentions import Intention, bind_skill
-from pugu.mind.state import (
-    Changes,
-    Percepts,
-    Replaced,
-    Row,
-    State,
-    deltas_added,
-    values_written,
-)
 from pugu.mind.state import EntityAttr as EntityAttr  # re-exported: engines use it
+from pugu.mind.state import Percepts, State
 
 Found = tuple[float, tuple[tuple[EntityAttr, float], ...]]
 """A skill's mismatch and control values on one cycle."""
@@ -120,7 +111,7 @@ class Processing:
         threshold = self.problem.settings.satisfaction_threshold
         indexes = (
             percepts.rows.get,
-            percepts.by_ident.get,
+            percepts.tables.get,
             beliefs.by_key.get,
             beliefs.by_predicate.get,
             threshold,
@@ -166,71 +157,29 @@ class Processing:
 
     def write(
         self, percepts: Percepts, sums: Mapping[EntityAttr, float]
-    ) -> tuple[Percepts, dict[EntityAttr, float], Changes | None]:
-        """Capped controls written in, the values written, and what changed."""
-        written = self.written(percepts, sums)
-        return written.percepts(), written.values, written.changes
+    ) -> tuple[Percepts, dict[EntityAttr, float]]:
+        """Capped controls written in, and the values written.
 
-    def written(self, percepts: Percepts, sums: Mapping[EntityAttr, float]) -> Written:
-        """Capped controls written in (as `Written`, not yet a percept set)."""
+        Every declared control attribute of every entity of its type is
+        written: the summed value clamped to its cap range, 0 when nothing
+        drove it. A value for an undeclared attribute is written uncapped.
+        """
+        values = self.capped(percepts, sums)
+        for entity_attr, value in sums.items():
+            values.setdefault(entity_attr, value)  # undeclared: no cap
+        return _with_values_checked(percepts, values, add=False), values
+
+    def capped(
+        self, percepts: Percepts, sums: Mapping[EntityAttr, float]
+    ) -> dict[EntityAttr, float]:
+        """The capped value of every declared control attribute, in cap order."""
         values: dict[EntityAttr, float] = {}
-        new: Replaced = {}
-        kinds: set[str] = set()
-        attributes: set[tuple[str, str]] = set()
         for kind, specs in self.caps:
-            for percept in percepts.of_kind(kind):
-                ident, table = percept.ident, percept.table
-                entity: dict[str, float] = {}
-                same = True
+            for ident, _ in percepts.rows.get(kind, ()):
                 for attr, low, high in specs:
                     key = (kind, ident, attr)
-                    value = min(high, max(low, sums.get(key, 0.0)))
-                    values[key] = entity[attr] = value
-                    if same:  # the common case, without a call: a float kept
-                        old = table.get(attr)
-                        same = (
-                            type(old) is float
-                            and type(value) is float
-                            and old == value
-                            and (
-                                value != 0.0
-                                or copysign(1.0, old) == copysign(1.0, value)
-                            )
-                        )
-                if same:
-                    continue
-                found = values_written(percept, entity)
-                if found is not None:
-                    new.setdefault(kind, {})[ident] = found[0]
-                    attributes.update((kind, attr) for attr in found[1])
-                    kinds.update(
-                        [kind] if len(found[0].attrs) != len(percept.attrs) else []
-                    )
-        if any(key not in values for key in sums):
-            for entity_attr, value in sums.items():
-                values.setdefault(entity_attr, value)  # undeclared: no cap
-            return Written(
-                _with_values_checked(percepts, values, add=False), {}, values, None
-            )
-        return Written(percepts, new, values, (frozenset(kinds), frozenset(attributes)))
-
-    def changes_after(self, written: Written, state: State) -> dict[EntityAttr, float]:
-        """`changes` on the percepts of `written`, read through an overlay."""
-        if written.new:
-            try:
-                deltas: dict[EntityAttr, float] = {}
-                beliefs = state.beliefs
-                rows, find = written.rows(), written.finder()
-                indexes = (rows.get, find, beliefs.by_key.get, beliefs.by_predicate.get)
-                threshold = self.problem.settings.satisfaction_threshold
-                for process in self.problem.kb.processes:
-                    if process.code is None:
-                        raise LookupError(process.name)  # take the general path
-                    process.code(*indexes, threshold, deltas, deltas.get)
-                return deltas
-            except Exception:  # the general path reports what went wrong
-                pass
-        return self.changes(written.percepts(), state)
+                    values[key] = min(high, max(low, sums.get(key, 0.0)))
+        return values
 
     def changes(
         self, percepts: Percepts, state: State, reference: bool = False
@@ -273,8 +222,7 @@ def write_controls(
     problem: Problem, percepts: Percepts, sums: Mapping[EntityAttr, float]
 ) -> tuple[Percepts, dict[EntityAttr, float]]:
     """Percepts with capped controls written in, and the values written."""
-    updated, written, _ = Processing.of(problem).write(percepts, sums)
-    return updated, written
+    return Processing.of(problem).write(percepts, sums)
 
 
 def process_changes(
@@ -286,90 +234,7 @@ def process_changes(
 
 def apply_changes(percepts: Percepts, deltas: Mapping[EntityAttr, float]) -> Percepts:
     """Percepts with each delta added to its attribute."""
-    return apply_changes_noting(percepts, deltas)[0]
-
-
-def apply_changes_noting(
-    percepts: Percepts, deltas: Mapping[EntityAttr, float]
-) -> tuple[Percepts, Changes | None]:
-    """`apply_changes`, and what changed in the percepts (None: not known)."""
-    return Written(percepts, {}, {}, (frozenset(), frozenset())).apply(deltas)
-
-
-@dataclass(frozen=True, slots=True)
-class Written:
-    """Controls written into a state's percepts: the new percepts, not yet indexed.
-
-    `base` with the `new` percepts is the percept set the processes see;
-    `changes` is None when the values were written some other way.
-    """
-
-    base: Percepts
-    new: Replaced
-    values: dict[EntityAttr, float]
-    changes: Changes | None
-    _memo: list[object] = field(default_factory=list, compare=False, repr=False)
-    """The finder, once made (the percepts `base` and `new` do not change)."""
-
-    def percepts(self) -> Percepts:
-        """The percept set itself."""
-        return self.base.replacing(self.new)
-
-    def rows(self) -> dict[str, tuple[Row, ...]]:
-        """Percept rows by type, as generated rules read them."""
-        rows = dict(self.base.rows)
-        for kind, group in self.new.items():
-            pick = group.get
-            rows[kind] = tuple(
-                [(p.ident, pick(p.ident, p).table) for p in self.base.of_kind(kind)]
-            )
-        return rows
-
-    def finder(self) -> Callable[[tuple[str, str]], Percept | None]:
-        """A percept by ``(type, id)``: a new one, or else the base's."""
-        if self._memo:
-            return self._memo[0]  # type: ignore[return-value]
-        find = self._finder()
-        self._memo.append(find)
-        return find
-
-    def _finder(self) -> Callable[[tuple[str, str]], Percept | None]:
-        if not self.new:
-            return self.base.by_ident.get
-        flat = dict(self.base.by_ident)  # copied in C: cheaper than a closure
-        for kind, group in self.new.items():
-            for ident, percept in group.items():
-                flat[(kind, ident)] = percept
-        return flat.get
-
-    def added(
-        self, deltas: Mapping[EntityAttr, float]
-    ) -> tuple[Percepts, Changes] | None:
-        """`apply` when every delta adds to a float into a finite value, else None.
-
-        When it gives a result, every changed value is finite.
-        """
-        if self.changes is None:
-            return None
-        new = {kind: dict(group) for kind, group in self.new.items()}
-        attributes: set[tuple[str, str]] = set()
-        if not deltas_added(self.finder(), deltas, new, attributes):
-            return None
-        kinds, written = self.changes
-        return self.base.replacing(new), (kinds, written | attributes)
-
-    def apply(
-        self, deltas: Mapping[EntityAttr, float]
-    ) -> tuple[Percepts, Changes | None]:
-        """The next percepts: deltas added on top, and what changed since `base`."""
-        new = {kind: dict(group) for kind, group in self.new.items()}
-        attributes: set[tuple[str, str]] = set()
-        find = self.finder()
-        if self.changes is None or not deltas_added(find, deltas, new, attributes):
-            percepts = _with_values_checked(self.percepts(), deltas, add=True)
-            return percepts, None
-        kinds, written = self.changes
-        return self.base.replacing(new), (kinds, written | attributes)
+    return _with_values_checked(percepts, deltas, add=True)
 
 
 def _indexes(scene: Scene) -> tuple[object, ...]:
@@ -377,7 +242,7 @@ def _indexes(scene: Scene) -> tuple[object, ...]:
     percepts, beliefs = scene.percepts, scene.beliefs
     return (
         percepts.rows.get,
-        percepts.by_ident.get,
+        percepts.tables.get,
         beliefs.by_key.get,
         beliefs.by_predicate.get,
         scene.threshold,

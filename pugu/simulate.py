@@ -20,20 +20,18 @@ from enum import StrEnum
 from itertools import chain
 
 from pugu.errors import PugError, PugEvaluationError
-from pugu.faults import check_changes, check_controls, check_utility
+from pugu.faults import check_controls, check_utility
 from pugu.infer import infer
 from pugu.kb.load import Problem
 from pugu.lang.syntax import MotiveKind
 from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target, ground_goal
 from pugu.mind.state import Percepts, State
+from pugu.prediction import predict
 from pugu.processing import ActiveIntention, EntityAttr, Processing
 from pugu.trace.events import SimulationFinished, StateSimulated
 from pugu.trace.tracer import NullTracer, Tracer
 from pugu.utility import UtilityEvent, score_state
-
-STILL = 1e-12
-"""Deltas below this in absolute value count as no change."""
 
 
 class Ending(StrEnum):
@@ -190,27 +188,19 @@ def _cycle(
         return Step(index, state, utilities, (), ()), None
     sums, active = processing.controls_fast(state)
     check_controls(sums, active)
-    written = processing.written(state.percepts, sums)
-    deltas = processing.changes_after(written, state)
+    prediction = predict(processing, state, sums)
     step = Step(
         index,
         state,
         utilities,
         active,
-        tuple(sorted(written.values.items())) if record else (),
-        tuple(sorted(deltas.items())) if record else (),
+        tuple(sorted(prediction.written.items())) if record else (),
+        tuple(sorted(prediction.deltas.items())) if record else (),
     )
-    if all(map(STILL.__gt__, map(abs, deltas.values()))):
-        # Every delta is finite and tiny: `check_changes` would pass.
+    if prediction.percepts is None:
         return step, None
-    # Added without a fault, every changed value is finite (`check_changes`
-    # would pass); otherwise that check names the processes at fault.
-    added = written.added(deltas)
-    if added is None:
-        check_changes(problem, written.percepts(), state, deltas)
-        final, changes = written.apply(deltas)
-    else:
-        final, changes = added
+    changes = prediction.changes
+    final = prediction.percepts
     return step, infer(problem.kb, final, settings, since=state, changes=changes)
 
 

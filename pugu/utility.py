@@ -66,20 +66,22 @@ def score_state(
         percepts, beliefs = state.percepts, state.beliefs
         indexes = (
             percepts.rows.get,
-            percepts.by_ident.get,
+            percepts.tables.get,
             beliefs.by_key.get,
             beliefs.by_predicate.get,
             threshold,
         )
         try:
-            scored = []
-            for motive in kb.motives:
-                found: list[tuple[tuple[str, ...], float]] = []
-                if motive.code is None:
-                    found = _values(motive, scene, compiled=False)
-                else:
-                    motive.code(*indexes, found.append)
-                scored.append((motive, found))
+            scored = _fused(kb, indexes) if kb.fused.motives else None
+            if scored is None:
+                scored = []
+                for motive in kb.motives:
+                    found: list[tuple[tuple[str, ...], float]] = []
+                    if motive.code is None:
+                        found = _values(motive, scene, compiled=False)
+                    else:
+                        motive.code(*indexes, found.append)
+                    scored.append((motive, found))
         except Exception:  # the reference path reports what went wrong
             scored = None
     if scored is None:
@@ -96,6 +98,15 @@ def score_state(
     return events
 
 
+def _fused(
+    kb: KnowledgeBase, indexes: tuple[object, ...]
+) -> list[tuple[Motive, list[tuple[tuple[str, ...], float]]]]:
+    """Every motive's values, by the motives' fused function."""
+    found: list[list[tuple[tuple[str, ...], float]]] = [[] for _ in kb.motives]
+    kb.fused.motives(*indexes, [group.append for group in found])  # type: ignore[misc]
+    return list(zip(kb.motives, found, strict=True))
+
+
 def _values(
     motive: Motive, scene: Scene, compiled: bool
 ) -> list[tuple[tuple[str, ...], float]]:
@@ -105,7 +116,7 @@ def _values(
         percepts, beliefs = scene.percepts, scene.beliefs
         motive.code(
             percepts.rows.get,
-            percepts.by_ident.get,
+            percepts.tables.get,
             beliefs.by_key.get,
             beliefs.by_predicate.get,
             scene.threshold,

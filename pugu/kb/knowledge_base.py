@@ -17,11 +17,13 @@ from typing import TypeVar
 
 from pugu.expr.compile import Evaluator, compile_expr
 from pugu.expr.library import FunctionLibrary, build_library
+from pugu.kb import fusion
 from pugu.kb.model import (
     BeliefPattern,
     Concept,
     Condition,
     EntityPattern,
+    GeneratedRule,
     Motive,
     Process,
     Rule,
@@ -35,6 +37,15 @@ from pugu.lang import syntax as syn
 from pugu.lang.syntax import Value
 
 T = TypeVar("T")
+
+
+@dataclass(frozen=True, slots=True)
+class Fused:
+    """Rules of one kind as one generated function each (`pugu.kb.fusion`)."""
+
+    concepts: GeneratedRule | None
+    motives: GeneratedRule | None
+    processes: GeneratedRule | None
 
 
 @dataclass(frozen=True, slots=True)
@@ -52,6 +63,10 @@ class KnowledgeBase:
     by_skill: Mapping[str, Skill] = field(default_factory=dict, repr=False)
     ordered: frozenset[str] = field(default=frozenset(), repr=False)
     """Concepts whose generated rule derives beliefs in key order (strata)."""
+    simple: tuple[Concept, ...] = field(default=(), repr=False)
+    """The concepts of the simple strata, in stratum order."""
+    fused: Fused = field(default_factory=lambda: Fused(None, None, None), repr=False)
+    """`simple`, the motives and the processes, each fused into one function."""
 
     def concept_names(self) -> frozenset[str]:
         """The predicates some concept defines."""
@@ -94,6 +109,10 @@ def compile_knowledge(
         for i, p in enumerate(p for m in modules for p in m.processes)
     )
     strata = stratify(concepts)
+    simple = tuple(c for s in strata if s.simple for c in s.concepts)
+    fused = Fused(
+        fusion.concepts(simple), fusion.motives(motives), fusion.processes(processes)
+    )
     return KnowledgeBase(
         concepts=concepts,
         skills=skills,
@@ -105,6 +124,8 @@ def compile_knowledge(
         strata=strata,
         by_skill=MappingProxyType({s.name: s for s in reversed(skills)}),
         ordered=frozenset().union(*(s.ordered for s in strata)),
+        simple=simple,
+        fused=fused,
     )
 
 
@@ -202,8 +223,9 @@ class _Unit:
         )
         head, rule = self.belief(c.head), self.rule(label, order, c)
         fresh = c.name in self.single and in_key_order(head, rule)
-        code = concept_code(head, rule, c, self.library, self.parameters, fresh)
-        return Concept(c.name, head, rule, veracity, code)
+        made = concept_code(head, rule, c, self.library, self.parameters, fresh)
+        code, text = made if made is not None else (None, None)
+        return Concept(c.name, head, rule, veracity, code, text)
 
     def skill(self, s: syn.SkillDef, order: int) -> Skill:
         label = f"skill {s.name}"
@@ -217,15 +239,18 @@ class _Unit:
         label = f"motive {m.name}"
         function = self.expr(m.function, f"{label} :function")
         head, rule = self.belief(m.head), self.rule(label, order, m)
-        code = motive_code(head, rule, m, self.library, self.parameters)
-        return Motive(m.name, head, rule, function, m.kind, code)
+        made = motive_code(head, rule, m, self.library, self.parameters)
+        code, text = made if made is not None else (None, None)
+        return Motive(m.name, head, rule, function, m.kind, code, text)
 
     def process(self, p: syn.ProcessDef, order: int) -> Process:
         label = f"process {p.name}"
         changes = tuple(self.update(u, f"{label} :changes") for u in p.changes)
         rule = self.rule(label, order, p)
-        code = process_code(rule, p, self.library, self.parameters)
-        return Process(p.name, tuple(v.name for v in p.params), rule, changes, code)
+        made = process_code(rule, p, self.library, self.parameters)
+        code, text = made if made is not None else (None, None)
+        params = tuple(v.name for v in p.params)
+        return Process(p.name, params, rule, changes, code, text)
 
 
 _RuleForm = syn.ConceptDef | syn.SkillDef | syn.MotiveDef | syn.ProcessDef

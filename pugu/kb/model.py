@@ -11,7 +11,7 @@ generated function (`pugu.kb.rulegen`), or None where the reference matcher
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -61,6 +61,20 @@ GeneratedRule = Callable[..., Any]
 
 
 @dataclass(frozen=True, slots=True)
+class RuleText:
+    """A generated rule's source, kept so that rules can be fused into one function.
+
+    `lines` are its body, indented inside the function and starting with the
+    one-pass loop that a failed match leaves; `namespace` holds the
+    generated names the lines use (`pugu.kb.rulegen.fuse`).
+    """
+
+    prologue: tuple[str, ...]
+    lines: tuple[str, ...]
+    namespace: Mapping[str, object]
+
+
+@dataclass(frozen=True, slots=True)
 class Rule:
     """The matching part shared by concepts, skills, motives and processes."""
 
@@ -91,6 +105,7 @@ class Concept:
     rule: Rule
     veracity: Evaluator | None  # None: crisp, veracity 1
     code: GeneratedRule | None = field(default=None, compare=False, repr=False)
+    text: RuleText | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -115,6 +130,7 @@ class Motive:
     function: Evaluator
     kind: MotiveKind
     code: GeneratedRule | None = field(default=None, compare=False, repr=False)
+    text: RuleText | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -126,3 +142,4 @@ class Process:
     rule: Rule
     changes: tuple[Update, ...]
     code: GeneratedRule | None = field(default=None, compare=False, repr=False)
+    text: RuleText | None = field(default=None, compare=False, repr=False)

@@ -26,7 +26,7 @@ from collections.abc import Mapping
 
 from pugu.expr.codegen import constant
 from pugu.expr.library import FunctionLibrary
-from pugu.kb.model import BeliefPattern, GeneratedRule, Rule, Slot
+from pugu.kb.model import BeliefPattern, GeneratedRule, Rule, RuleText, Slot
 from pugu.kb.rulegen import INDEX_ARGS, RuleSource
 from pugu.lang import syntax as syn
 from pugu.lang.syntax import Value
@@ -34,6 +34,9 @@ from pugu.lang.syntax import Value
 RuleForm = syn.ConceptDef | syn.SkillDef | syn.MotiveDef | syn.ProcessDef
 
 _CONCEPT_ARGS = "_F, _Fget, _vt, _maxb, _new"
+
+Generated = tuple[GeneratedRule, RuleText]
+"""A rule's generated function and its text (for `pugu.kb.rulegen.fuse`)."""
 
 
 def _matched(
@@ -72,12 +75,12 @@ def concept_code(
     library: FunctionLibrary,
     params: Mapping[str, Value],
     fresh: bool = False,
-) -> GeneratedRule | None:
+) -> Generated | None:
     """``_rule(INDEX, _F, _Fget, _vt, _maxb, _new) -> changed``.
 
     `_F` is the inference table of the head's predicate (key to belief),
-    `_vt` the inference threshold, `_maxb` the most beliefs `_F` may hold
-    (more asks for the reference path, which reports it) and `_new` the
+    `_vt` the inference threshold, `_maxb` the most new beliefs the call may
+    add (more asks for the reference path, which reports it) and `_new` the
     pieces `Belief` records are built from (`pugu.mind.beliefs.BELIEF_KIT`).
     With `fresh` (the predicate's only rule, which derives each key once:
     `pugu.kb.strata.in_key_order`), `_F` starts empty and nothing is compared.
@@ -89,6 +92,7 @@ def concept_code(
     source.prologue = (
         "_mismatch = 0.0",
         "_ch = False",
+        "_n = 0",
         "_nw, _cls, _sp, _si, _sa, _sv, _st = _new",
     )
     ids = source.ids(head.ids) if possible else None
@@ -129,14 +133,15 @@ def _merge_lines(
         f"    {key} = ({name}, {tuple_})",
     ]
     if fresh:
-        return [*start, f"    {make}", "    if _len(_F) > _maxb: _replay()"]
+        return [*start, f"    {make}", "    _n += 1", "    if _n > _maxb: _replay()"]
     return [
         *start,
         f"    _old = _Fget({key})",
         "    if _old is None:",
         f"        {make}",
         "        _ch = True",
-        "        if _len(_F) > _maxb: _replay()",
+        "        _n += 1",
+        "        if _n > _maxb: _replay()",
         f"    elif {veracity} > _bver(_old):",
         f"        {make}",
         "        _ch = True",
@@ -157,10 +162,10 @@ def _head_attrs(slots: tuple[Slot, ...], source: RuleSource) -> tuple[str, str]:
     return items, table
 
 
-def _finish(source: RuleSource, extra: str, rule: Rule) -> GeneratedRule:
+def _finish(source: RuleSource, extra: str, rule: Rule) -> Generated:
     """Compile `source`; falling off a loop body moves on to the next match."""
     header = f"{INDEX_ARGS}, {extra}" if extra else INDEX_ARGS
-    return source.define(header, rule.label, rule.span)
+    return source.define(header, rule.label, rule.span), source.rule_text()
 
 
 def motive_code(
@@ -169,7 +174,7 @@ def motive_code(
     form: syn.MotiveDef,
     library: FunctionLibrary,
     params: Mapping[str, Value],
-) -> GeneratedRule | None:
+) -> Generated | None:
     """``_rule(INDEX, _emit)``: ``_emit((ids, value))`` for each non-zero value."""
     matched = _matched(rule, form, library, params, "None")
     if matched is None:
@@ -216,7 +221,7 @@ def process_code(
     form: syn.ProcessDef,
     library: FunctionLibrary,
     params: Mapping[str, Value],
-) -> GeneratedRule | None:
+) -> Generated | None:
     """``_rule(INDEX, _D, _Dget)``: each change added to the deltas ``_D``."""
     matched = _matched(rule, form, library, params, "None")
     if matched is None:
@@ -256,7 +261,7 @@ def skill_code(
         return None
     source, possible = matched
     if not possible:
-        return _finish(source, header, rule)
+        return _finish(source, header, rule)[0]
     ids = source.ids(target.ids)
     if ids is None:
         return None
@@ -271,4 +276,4 @@ def skill_code(
         return None
     controls = "(" + "".join(f"({key}, {local}), " for key, local in values) + ")"
     source.emit(f"return (_mismatch, {controls})")
-    return _finish(source, header, rule)
+    return _finish(source, header, rule)[0]

@@ -18,7 +18,8 @@ the namespace), and the code runs with an empty ``__builtins__``.
 
 Every generated function takes, first, the state's indexes:
 ``_Rget(kind, ())`` (percept rows ``(ident, table)`` of a type, sorted by
-id), ``_Iget((kind, ident))`` (one percept), ``_Kget(key)`` (one belief),
+id), ``_Iget((kind, ident))`` (one percept's attribute table),
+``_Kget(key)`` (one belief),
 ``_Pget(predicate, ())`` (a predicate's beliefs, sorted by key) and the
 satisfaction threshold ``_th``. The generated code never reports errors
 itself: an evaluation that fails or gives a value the reference path would
@@ -30,7 +31,7 @@ Entry points: `RuleSource` (used by `pugu.kb.rulebody`), `Replay`.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from operator import attrgetter
 from types import MappingProxyType
@@ -38,7 +39,14 @@ from types import MappingProxyType
 from pugu.expr.builtins import BUILTINS, Emit
 from pugu.expr.codegen import SourceWriter, constant, define
 from pugu.expr.library import FunctionLibrary
-from pugu.kb.model import BeliefPattern, Condition, EntityPattern, GeneratedRule, Slot
+from pugu.kb.model import (
+    BeliefPattern,
+    Condition,
+    EntityPattern,
+    GeneratedRule,
+    RuleText,
+    Slot,
+)
 from pugu.lang.span import Span
 from pugu.lang.syntax import Call, Cond, Expr, If, Value, Var
 
@@ -85,10 +93,10 @@ _HELPERS: Mapping[str, object] = MappingProxyType(
         "_fin": _fin,
         "_num": _num,
         "_replay": _replay,
-        "_ptab": attrgetter("table"),
         "_bver": attrgetter("veracity"),
         "_btab": attrgetter("table"),
         "_bids": attrgetter("ids"),
+        "_ONE": (None,),
     }
 )
 
@@ -99,8 +107,8 @@ class RuleSource:
 
     `variables` maps each bound ``?variable`` to its local; `texts` holds the
     variables known to hold symbols (entity ids), which ids may use as they
-    are. `loops` counts the enclosing loops: failing to match continues the
-    innermost one, or returns `on_fail` outside every loop.
+    are. `loops` counts the enclosing loops, the body's one-pass loop
+    included: failing to match continues the innermost one.
     """
 
     library: FunctionLibrary
@@ -111,8 +119,8 @@ class RuleSource:
     variables: dict[str, str] = field(default_factory=dict)
     texts: set[str] = field(default_factory=set)
     namespace: dict[str, object] = field(default_factory=lambda: dict(_HELPERS))
-    indent: int = 1
-    loops: int = 0
+    indent: int = 2
+    loops: int = 1  # the one-pass loop around the body
     count: int = 0
 
     def fresh(self, prefix: str) -> str:
@@ -126,7 +134,7 @@ class RuleSource:
 
     def fail(self) -> str:
         """The statement that abandons the current partial match."""
-        return "continue" if self.loops else f"return {self.on_fail}"
+        return "continue"
 
     def open_loop(self, header: str) -> None:
         """Start ``for ...:`` and indent its body."""
@@ -161,15 +169,11 @@ class RuleSource:
         slot = pattern.ident
         kind = constant(pattern.kind)
         if slot.var is not None and slot.var in self.variables:
-            found = self.fresh("_w")
-            self.emit(f"{found} = _Iget(({kind}, {self.variables[slot.var]}))")
-            self.emit(f"if {found} is None: {self.fail()}")
-            self.emit(f"{table} = _ptab({found})")
+            self.emit(f"{table} = _Iget(({kind}, {self.variables[slot.var]}))")
+            self.emit(f"if {table} is None: {self.fail()}")
         elif slot.var is None and isinstance(slot.const, str):
-            found = self.fresh("_w")
-            self.emit(f"{found} = _Iget(({kind}, {constant(slot.const)}))")
-            self.emit(f"if {found} is None: {self.fail()}")
-            self.emit(f"{table} = _ptab({found})")
+            self.emit(f"{table} = _Iget(({kind}, {constant(slot.const)}))")
+            self.emit(f"if {table} is None: {self.fail()}")
         elif slot.var is not None:
             self.open_loop(f"for {ident}, {table} in _Rget({kind}, ()):")
             self.bind_variable(slot.var, ident, text=True)
@@ -324,17 +328,60 @@ class RuleSource:
             else:
                 self.emit(f"if not {self.value(expr)}: {self.fail()}")
 
-    def text(self, header: str) -> str:
-        """The function's source: ``def _rule(HEADER):`` and the written lines."""
-        prologue = "".join(f"    {line}\n" for line in self.prologue)
-        body = "".join(f"{line}\n" for line in self.lines)
-        return f"def _rule({header}):\n{prologue}{body}    return {self.on_fail}\n"
+    def rule_text(self) -> RuleText:
+        """The body written so far, inside its one-pass loop, for `fuse`."""
+        return RuleText(
+            self.prologue,
+            ("    for _once in _ONE:", *self.lines),
+            MappingProxyType(dict(self.namespace)),
+        )
 
     def define(self, header: str, label: str, span: Span) -> GeneratedRule:
         """Compile the written function with `header` as its arguments."""
-        defined = define(self.text(header), self.namespace, f"{label} (whole)", span)
-        rule: GeneratedRule = defined["_rule"]
-        return rule
+        return fuse([((), self.rule_text())], header, self.on_fail, label, span)
+
+
+def fuse(
+    parts: Sequence[tuple[tuple[str, ...], RuleText]],
+    header: str,
+    result: str,
+    label: str,
+    span: Span,
+) -> GeneratedRule:
+    """One function ``_rule(HEADER)`` running each rule's body in turn.
+
+    Each part is the lines to run first (at the function's indentation) and
+    the rule's text, which goes at the indentation of the last such line, or
+    under it if it ends with ``:``; the function returns `result`. The
+    rules' locals may share names: each body assigns every local it reads.
+    Prologues are run once, in order, without repeats.
+    """
+    namespace: dict[str, object] = {}
+    prologue: list[str] = []
+    body: list[str] = []
+    for before, text in parts:
+        namespace.update(text.namespace)
+        prologue.extend(line for line in text.prologue if line not in prologue)
+        body.extend(f"    {line}" for line in before)
+        extra = _indentation(before[-1]) if before else ""
+        body.extend(f"{extra}{line}" for line in text.lines)
+    source = "".join(
+        [
+            f"def _rule({header}):\n",
+            *(f"    {line}\n" for line in prologue),
+            *(f"{line}\n" for line in body),
+            f"    return {result}\n",
+        ]
+    )
+    defined = define(source, namespace, f"{label} (whole)", span)
+    rule: GeneratedRule = defined["_rule"]
+    return rule
+
+
+def _indentation(line: str) -> str:
+    """The indentation of the line after `line`."""
+    leading = line[: len(line) - len(line.lstrip(" "))]
+    return f"{leading}    " if line.endswith(":") else leading
 
 
 def _boolean(expr: Expr) -> bool:

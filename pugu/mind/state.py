@@ -5,20 +5,20 @@ by type (so that a rule over a robot and an object costs O(objects), not
 O(entities squared)) and by ``(type, id)``; its beliefs are indexed by key
 and by predicate. Successor states are new objects.
 
-The indexes generated rules read (`pugu.kb.rulegen`) are built with the
-state: `Percepts.rows` gives each type's ``(id, attribute table)`` pairs.
-Successive percept sets of a simulation share every percept that did not
-change (`Percepts.replacing`), and `percept_changes`, `deltas_added` and
-`values_written` say exactly which values changed, so that inference can
-reuse what does not depend on them.
+The indexes generated rules read (`pugu.kb.rulegen`) are the substance of
+a percept set: `Percepts.rows` gives each type's ``(id, attribute table)``
+pairs and `Percepts.tables` a table by ``(type, id)``; the `Percept` records
+are made from them on demand. Successive percept sets of a simulation share
+the tables of entities that did not change (`pugu.prediction`), and
+`percept_changes` says which values changed, so that inference can reuse
+what does not depend on them.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator, Mapping, Set
+from collections.abc import Iterable, Iterator, Mapping, Set
 from dataclasses import dataclass, field
 from itertools import chain
-from math import copysign as _copysign
 from operator import attrgetter
 
 from pugu.lang.syntax import Value
@@ -28,29 +28,40 @@ Row = tuple[str, Mapping[str, Value]]
 """A percept as generated rules read it: its id and its attribute table."""
 
 _KIND_IDENT = attrgetter("kind", "ident")
-_IDENT = attrgetter("ident")
-_TABLE = attrgetter("table")
 
 
-@dataclass(frozen=True, slots=True)
+Rows = Mapping[str, tuple[Row, ...]]
+"""Percept rows by type, each type's sorted by id."""
+
+
 class Percepts:
-    """An immutable set of percepts with indexes by type and by (type, id)."""
+    """An immutable set of percepts with indexes by type and by (type, id).
 
-    items: tuple[Percept, ...]
-    by_kind: Mapping[str, tuple[Percept, ...]] = field(compare=False, repr=False)
-    by_ident: Mapping[tuple[str, str], Percept] = field(compare=False, repr=False)
-    rows: Mapping[str, tuple[Row, ...]] = field(
-        default_factory=dict, compare=False, repr=False
-    )
+    Its substance is `rows` (each type's ``(id, attribute table)`` pairs,
+    sorted by id, types in sorted order) and `tables` (a table by ``(type,
+    id)``), which is what generated rules read. The `Percept` records
+    (`items`, `by_kind`, `by_ident`) are made from them when first asked
+    for, so a simulation step that nobody inspects never builds them. The
+    tables must not change once they are in a percept set. Two sets are
+    equal when their percepts are.
+    """
+
+    __slots__ = ("_by_ident", "_by_kind", "_hash", "_items", "rows", "tables")
+
+    def __init__(
+        self, rows: Rows, tables: Mapping[tuple[str, str], Mapping[str, Value]]
+    ):
+        self.rows = rows
+        self.tables = tables
+        self._by_kind: dict[str, tuple[Percept, ...]] | None = None
+        self._by_ident: dict[tuple[str, str], Percept] | None = None
+        self._items: tuple[Percept, ...] | None = None
+        self._hash: int | None = None
 
     @staticmethod
     def of(percepts: Iterable[Percept]) -> Percepts:
         """Index `percepts`, sorted by type then id."""
-        return Percepts.of_sorted(tuple(sorted(percepts, key=_KIND_IDENT)))
-
-    @staticmethod
-    def of_sorted(items: tuple[Percept, ...]) -> Percepts:
-        """Index `items`, which are already sorted by type then id."""
+        items = tuple(sorted(percepts, key=_KIND_IDENT))
         kinds: dict[str, list[Percept]] = {}
         for percept in items:
             group = kinds.get(percept.kind)
@@ -58,36 +69,54 @@ class Percepts:
                 kinds[percept.kind] = [percept]
             else:
                 group.append(percept)
-        return Percepts(
-            items,
-            {kind: tuple(group) for kind, group in kinds.items()},
-            {(p.kind, p.ident): p for p in items},
+        made = Percepts(
             {kind: tuple((p.ident, p.table) for p in g) for kind, g in kinds.items()},
+            {(p.kind, p.ident): p.table for p in items},
         )
+        made._by_kind = {kind: tuple(group) for kind, group in kinds.items()}
+        made._items = items
+        return made
 
-    def replacing(self, new: Mapping[str, Mapping[str, Percept]]) -> Percepts:
-        """These percepts with new versions of some (by type, then id).
+    @property
+    def by_kind(self) -> Mapping[str, tuple[Percept, ...]]:
+        """The percepts of each type, sorted by id."""
+        found = self._by_kind
+        if found is None:
+            found = self._by_kind = {
+                kind: tuple(_percept(kind, ident, table) for ident, table in group)
+                for kind, group in self.rows.items()
+            }
+        return found
 
-        Every percept in `new` must replace one of the same type and id here;
-        only the indexes of the types that change are rebuilt.
-        """
-        if not new:
-            return self
-        by_kind, rows = dict(self.by_kind), dict(self.rows)
-        by_ident = dict(self.by_ident)
-        for kind, changed in new.items():
-            old = by_kind[kind]
-            if len(changed) == len(old):  # every percept of the type changed
-                group = tuple(map(changed.__getitem__, map(_IDENT, old)))
-            else:
-                get = changed.get
-                group = tuple([get(p.ident, p) for p in old])
-            by_kind[kind] = group
-            rows[kind] = tuple(zip(map(_IDENT, group), map(_TABLE, group), strict=True))
-            for ident, percept in changed.items():
-                by_ident[(kind, ident)] = percept
-        items = tuple(chain.from_iterable(by_kind.values()))
-        return Percepts(items, by_kind, by_ident, rows)
+    @property
+    def by_ident(self) -> Mapping[tuple[str, str], Percept]:
+        """The percept of each ``(type, id)``."""
+        found = self._by_ident
+        if found is None:
+            found = self._by_ident = {(p.kind, p.ident): p for p in self.items}
+        return found
+
+    @property
+    def items(self) -> tuple[Percept, ...]:
+        """Every percept, sorted by type then id."""
+        found = self._items
+        if found is None:
+            found = self._items = tuple(chain.from_iterable(self.by_kind.values()))
+        return found
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Percepts):
+            return NotImplemented
+        return self is other or self.items == other.items
+
+    def __hash__(self) -> int:
+        found = self._hash
+        if found is None:
+            found = self._hash = hash(self.items)
+        return found
+
+    def __repr__(self) -> str:
+        return f"Percepts({self.items!r})"
 
     def of_kind(self, kind: str) -> tuple[Percept, ...]:
         """Every percept of type `kind`, sorted by id."""
@@ -96,6 +125,11 @@ class Percepts:
     def get(self, kind: str, ident: str) -> Percept | None:
         """The percept of type `kind` with id `ident`, if present."""
         return self.by_ident.get((kind, ident))
+
+
+def _percept(kind: str, ident: str, table: Mapping[str, Value]) -> Percept:
+    """The record of one row (its attributes sorted by name)."""
+    return new_percept(kind, ident, tuple(sorted(table.items())), table)
 
 
 @dataclass(frozen=True, slots=True)
@@ -226,88 +260,3 @@ def percept_changes(old: Percepts, new: Percepts) -> Changes | None:
             if value is not now and not same_value(value, now):
                 attributes.add((before.kind, name))
     return frozenset(kinds), frozenset(attributes)
-
-
-def grouped(
-    values: Mapping[EntityAttr, float],
-) -> dict[tuple[str, str], dict[str, float]]:
-    """Entity-attribute values grouped by entity, ``(type, id)``, in order."""
-    found: dict[tuple[str, str], dict[str, float]] = {}
-    for (kind, ident, attr), value in values.items():
-        entity = found.get((kind, ident))
-        if entity is None:
-            found[(kind, ident)] = {attr: value}
-        else:
-            entity[attr] = value
-    return found
-
-
-def deltas_added(
-    find: Callable[[tuple[str, str]], Percept | None],
-    deltas: Mapping[EntityAttr, float],
-    new: Replaced,
-    attributes: set[tuple[str, str]],
-) -> bool:
-    """Add `deltas` to the percepts `find` gives, into `new` and `attributes`.
-
-    A percept whose values all stay the same is left out. Returns False,
-    having changed nothing it was given, when a delta names an unknown
-    entity or a missing or non-float attribute, or a sum is not finite.
-    """
-    # Each entity's sums, its merged table made only when a value changes.
-    found: dict[tuple[str, str], list[Percept | dict[str, Value] | None]] = {}
-    changed: list[tuple[str, str]] = []
-    for (kind, ident, attr), delta in deltas.items():
-        entity = (kind, ident)
-        entry = found.get(entity)
-        if entry is None:
-            percept = find(entity)
-            if percept is None:
-                return False
-            entry = found[entity] = [percept, None]
-        table = entry[0].table  # type: ignore[union-attr]
-        old = table.get(attr)
-        if type(old) is not float or type(delta) is not float:
-            return False
-        total = old + delta
-        if total - total != 0.0:
-            return False
-        if total == old and (
-            total != 0.0 or _copysign(1.0, total) == _copysign(1.0, old)
-        ):
-            continue
-        merged = entry[1]
-        if merged is None:
-            merged = entry[1] = dict(table)
-        merged[attr] = total  # type: ignore[index]
-        changed.append((kind, attr))
-    for (kind, ident), (_, merged) in found.items():
-        if merged is not None:
-            items = tuple(merged.items())  # type: ignore[union-attr]
-            percept = new_percept(kind, ident, items, merged)  # type: ignore[arg-type]
-            group = new.get(kind)
-            if group is None:
-                new[kind] = {ident: percept}
-            else:
-                group[ident] = percept
-    attributes.update(changed)
-    return True
-
-
-def values_written(
-    percept: Percept, values: Mapping[str, float]
-) -> tuple[Percept, list[str]] | None:
-    """`percept` with `values` written in and the names that differ, or None.
-
-    None when every value is the same (`same_value`) as the one it has.
-    """
-    table = percept.table
-    differ = [a for a, v in values.items() if not same_value(table.get(a, ""), v)]
-    if not differ:
-        return None
-    merged = dict(table)
-    merged.update(values)
-    if len(merged) != len(percept.attrs):  # a new attribute: sort the names
-        return Percept.make(percept.kind, percept.ident, merged), differ
-    items = tuple(merged.items())
-    return new_percept(percept.kind, percept.ident, items, merged), differ

@@ -1,0 +1,71 @@
+"""Rules of one kind fused into one generated function (performance, issue 7).
+
+A simulation cycle calls every concept of the simple strata, every motive
+and every process; calling one generated function per rule costs more than
+many rules' matching. `pugu.kb.rulegen.fuse` puts their bodies, in order,
+into one function with the same arguments and the same effects as calling
+each rule's own function in turn:
+
+* `concepts` runs the given concepts (those of the simple strata, which read
+  no beliefs), each into its own table; a table given as None skips its
+  concept (its stratum's beliefs are reused), and it returns how many new
+  beliefs it added;
+* `motives` emits each motive's values through its own appender;
+* `processes` adds every process's changes to one set of deltas.
+
+Each is None when some rule has no generated function or the fused source
+is too large for the compiler; engines then call the rules one by one.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from pugu.errors import PugResourceError
+from pugu.kb.model import Concept, GeneratedRule, Motive, Process, RuleText
+from pugu.kb.rulegen import INDEX_ARGS, fuse
+
+
+def concepts(rules: Sequence[Concept]) -> GeneratedRule | None:
+    """``_rule(INDEX, _Fs, _vt, _maxb, _new) -> new beliefs``.
+
+    ``_Fs[i]`` is ``(table, table.get)`` for rule ``i`` or None to skip it.
+    """
+    parts: list[tuple[tuple[str, ...], RuleText | None]] = []
+    for index, rule in enumerate(rules):
+        before = (
+            f"_Fp = _Fs[{index}]",
+            "if _Fp is not None:",
+            "    _F, _Fget = _Fp",
+        )
+        parts.append((before, rule.text))
+    return _fused(parts, rules, "_Fs, _vt, _maxb, _new", "_n", "concepts")
+
+
+def motives(rules: Sequence[Motive]) -> GeneratedRule | None:
+    """``_rule(INDEX, _Es)``: motive ``i`` emits through ``_Es[i]``."""
+    parts = [((f"_emit = _Es[{i}]",), rule.text) for i, rule in enumerate(rules)]
+    return _fused(parts, rules, "_Es", "None", "motives")
+
+
+def processes(rules: Sequence[Process]) -> GeneratedRule | None:
+    """``_rule(INDEX, _D, _Dget)``: every process's changes added to ``_D``."""
+    parts = [((), rule.text) for rule in rules]
+    return _fused(parts, rules, "_D, _Dget", "None", "processes")
+
+
+def _fused(
+    parts: Sequence[tuple[tuple[str, ...], RuleText | None]],
+    rules: Sequence[Concept] | Sequence[Motive] | Sequence[Process],
+    extra: str,
+    result: str,
+    label: str,
+) -> GeneratedRule | None:
+    texts = [(before, text) for before, text in parts if text is not None]
+    if not parts or len(texts) < len(parts):
+        return None
+    span = rules[0].rule.span
+    try:
+        return fuse(texts, f"{INDEX_ARGS}, {extra}", result, label, span)
+    except PugResourceError:
+        return None

@@ -1,0 +1,214 @@
+"""Predicting the next state (paper 4.3) as a mental simulation does it, fast.
+
+`predict` gives what state processing (`pugu.processing`) gives for one
+cycle: the capped controls written, the summed process changes, and the
+next percept set. It works on percept rows: a table is copied only for an
+entity whose values change, the records of unchanged entities are shared,
+and it notes which types and attributes changed so that inference can reuse
+what does not depend on them (`pugu.infer`). Anything unusual (an
+undeclared control, a process left to the reference matcher, a change that
+names an unknown entity or a non-numeric attribute, a sum that is not
+finite, generated code that fails) takes the general path of
+`pugu.processing`, which reports errors where they arise.
+
+Entry point: `predict`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from math import copysign
+
+from pugu.faults import check_changes
+from pugu.lang.syntax import Value
+from pugu.mind.state import Changes, EntityAttr, Percepts, Row, State
+from pugu.processing import Processing, apply_changes
+
+STILL = 1e-12
+"""Deltas below this in absolute value count as no change."""
+
+_MISSING = object()
+
+Tables = dict[tuple[str, str], dict[str, Value]]
+"""New attribute tables by ``(type, id)``, not yet in a percept set."""
+
+
+@dataclass(frozen=True, slots=True)
+class Prediction:
+    """One cycle's state processing.
+
+    `percepts` is None when nothing changes (every delta below `STILL`);
+    `changes` says what differs from the state's percepts (None: not known).
+    """
+
+    written: dict[EntityAttr, float]
+    deltas: dict[EntityAttr, float]
+    percepts: Percepts | None
+    changes: Changes | None
+
+
+def predict(
+    processing: Processing, state: State, sums: Mapping[EntityAttr, float]
+) -> Prediction:
+    """Write the capped controls, run the processes and add their changes."""
+    try:
+        found = _on_rows(processing, state, sums)
+    except Exception:  # the general path reports what went wrong
+        found = None
+    return found if found is not None else _general(processing, state, sums)
+
+
+def _general(
+    processing: Processing, state: State, sums: Mapping[EntityAttr, float]
+) -> Prediction:
+    percepts, written = processing.write(state.percepts, sums)
+    deltas = processing.changes(percepts, state)
+    if _still(deltas):
+        return Prediction(written, deltas, None, None)
+    check_changes(processing.problem, percepts, state, deltas)
+    return Prediction(written, deltas, apply_changes(percepts, deltas), None)
+
+
+def _still(deltas: Mapping[EntityAttr, float]) -> bool:
+    return all(map(STILL.__gt__, map(abs, deltas.values())))
+
+
+def _on_rows(
+    processing: Processing, state: State, sums: Mapping[EntityAttr, float]
+) -> Prediction | None:
+    percepts = state.percepts
+    kinds: set[str] = set()
+    attributes: set[tuple[str, str]] = set()
+    fresh: Tables = {}
+    written = _written(processing, percepts, sums, fresh, kinds, attributes)
+    if written is None:
+        return None
+    tables = dict(percepts.tables)
+    tables.update(fresh)
+    rows = _rows(percepts.rows, fresh, {kind for kind, _ in fresh})
+    deltas = _deltas(processing, state, rows, tables)
+    if deltas is None:
+        return None
+    if _still(deltas):
+        return Prediction(written, deltas, None, None)
+    copied: Tables = {}
+    if not _added(deltas, tables, fresh, copied, attributes):
+        return None
+    tables.update(copied)
+    final = Percepts(_rows(rows, copied, {kind for kind, _ in copied}), tables)
+    return Prediction(written, deltas, final, (frozenset(kinds), frozenset(attributes)))
+
+
+def _written(
+    processing: Processing,
+    percepts: Percepts,
+    sums: Mapping[EntityAttr, float],
+    fresh: Tables,
+    kinds: set[str],
+    attributes: set[tuple[str, str]],
+) -> dict[EntityAttr, float] | None:
+    """The capped controls, written into `fresh` copies; None if one is undeclared."""
+    written: dict[EntityAttr, float] = {}
+    for kind, specs in processing.caps:
+        for ident, table in percepts.rows.get(kind, ()):
+            copy: dict[str, Value] | None = None
+            for attr, low, high in specs:
+                key = (kind, ident, attr)
+                value = written[key] = min(high, max(low, sums.get(key, 0.0)))
+                old = table.get(attr, _MISSING)
+                if _same(old, value):
+                    continue
+                if copy is None:
+                    copy = fresh[(kind, ident)] = dict(table)
+                copy[attr] = value
+                attributes.add((kind, attr))
+                if old is _MISSING:
+                    kinds.add(kind)  # a new attribute name
+    if len(written) < len(sums) and any(key not in written for key in sums):
+        return None
+    return written
+
+
+def _same(old: object, value: float) -> bool:
+    """Whether a float written equals the float there, zeros of one sign."""
+    return (
+        type(old) is float
+        and old == value
+        and (value != 0.0 or copysign(1.0, old) == copysign(1.0, value))
+    )
+
+
+def _rows(
+    rows: Mapping[str, tuple[Row, ...]], fresh: Tables, kinds: set[str]
+) -> dict[str, tuple[Row, ...]]:
+    """`rows` with the tables in `fresh` (of types `kinds`) in their entities' place."""
+    found = dict(rows)
+    pick = fresh.get
+    for kind in kinds:
+        found[kind] = tuple(
+            [(ident, pick((kind, ident), table)) for ident, table in rows[kind]]
+        )
+    return found
+
+
+def _deltas(
+    processing: Processing,
+    state: State,
+    rows: Mapping[str, tuple[Row, ...]],
+    tables: Mapping[tuple[str, str], Mapping[str, Value]],
+) -> dict[EntityAttr, float] | None:
+    """Every process's summed changes by generated code; None if one has none."""
+    beliefs = state.beliefs
+    threshold = processing.problem.settings.satisfaction_threshold
+    deltas: dict[EntityAttr, float] = {}
+    indexes = (rows.get, tables.get, beliefs.by_key.get, beliefs.by_predicate.get)
+    kb = processing.problem.kb
+    if kb.fused.processes is not None:
+        kb.fused.processes(*indexes, threshold, deltas, deltas.get)
+        return deltas
+    for process in kb.processes:
+        if process.code is None:
+            return None
+        process.code(*indexes, threshold, deltas, deltas.get)
+    return deltas
+
+
+def _added(
+    deltas: Mapping[EntityAttr, float],
+    tables: Mapping[tuple[str, str], Mapping[str, Value]],
+    fresh: Tables,
+    copied: Tables,
+    attributes: set[tuple[str, str]],
+) -> bool:
+    """Add `deltas` into the tables; False where the general path must.
+
+    That is when a delta names an unknown entity or a missing or non-float
+    attribute, or a sum is not finite. The tables in `fresh` (the controls
+    written) are changed in place: nothing outside this prediction has them.
+    Any other table that changes is copied first, into `copied`.
+    """
+    for (kind, ident, attr), delta in deltas.items():
+        entity = (kind, ident)
+        table = fresh.get(entity)
+        if table is None:
+            table = copied.get(entity)
+        if table is None:
+            found = tables.get(entity)
+            if found is None:
+                return False
+            old = found.get(attr)
+        else:
+            old = table.get(attr)
+        if type(old) is not float or type(delta) is not float:
+            return False
+        total = old + delta
+        if total - total != 0.0:
+            return False
+        if total == old and _same(old, total):
+            continue
+        if table is None:
+            table = copied[entity] = dict(found)  # type: ignore[arg-type]
+        table[attr] = total
+        attributes.add((kind, attr))
+    return True
