@@ -11,7 +11,7 @@ names an unknown entity or a non-numeric attribute, a sum that is not
 finite, generated code that fails) takes the general path of
 `pugu.processing`, which reports errors where they arise.
 
-Entry point: `predict`.
+Entry points: `predict`, and `on_rows` (its fast path alone).
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ def predict(
 ) -> Prediction:
     """Write the capped controls, run the processes and add their changes."""
     try:
-        found = _on_rows(processing, state, sums)
+        found = on_rows(processing, state, sums)
     except Exception:  # the general path reports what went wrong
         found = None
     return found if found is not None else _general(processing, state, sums)
@@ -74,9 +74,10 @@ def _still(deltas: Mapping[EntityAttr, float]) -> bool:
     return all(map(STILL.__gt__, map(abs, deltas.values())))
 
 
-def _on_rows(
+def on_rows(
     processing: Processing, state: State, sums: Mapping[EntityAttr, float]
 ) -> Prediction | None:
+    """`predict` on percept rows; None (or an exception) where the general path must."""
     percepts = state.percepts
     kinds: set[str] = set()
     attributes: set[tuple[str, str]] = set()

@@ -19,19 +19,20 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from itertools import chain
 
+from pugu.cycle import Cycle, next_step
+from pugu.cycle import Step as Step  # re-exported: planners and faces use it
 from pugu.errors import PugError, PugEvaluationError
-from pugu.faults import check_controls, check_utility
+from pugu.faults import check_utility
 from pugu.infer import infer
 from pugu.kb.load import Problem
 from pugu.lang.syntax import MotiveKind
 from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target, ground_goal
 from pugu.mind.state import Percepts, State
-from pugu.prediction import predict
-from pugu.processing import ActiveIntention, EntityAttr, Processing
-from pugu.trace.events import SimulationFinished, StateSimulated
+from pugu.processing import Processing
+from pugu.trace.events import SimulationFinished
 from pugu.trace.tracer import NullTracer, Tracer
-from pugu.utility import UtilityEvent, score_state
+from pugu.utility import UtilityEvent
 
 
 class Ending(StrEnum):
@@ -40,42 +41,6 @@ class Ending(StrEnum):
     SATISFIED = "satisfied"
     STEP_LIMIT = "step_limit"
     STILL = "no_change"
-
-
-@dataclass(frozen=True, slots=True)
-class Step:
-    """One simulated cycle: the state, its utilities and what the agent did."""
-
-    index: int
-    state: State
-    utilities: tuple[UtilityEvent, ...]
-    active: tuple[ActiveIntention, ...]
-    controls: tuple[tuple[EntityAttr, float], ...]
-    changes: tuple[tuple[EntityAttr, float], ...] = ()
-
-    def event(self, simulation: int) -> StateSimulated:
-        """This step as a trace event of simulation number `simulation`."""
-        return StateSimulated(
-            simulation=simulation,
-            step=self.index,
-            beliefs=tuple(b.to_json() for b in self.state.beliefs),
-            active=tuple(
-                {
-                    "intention": a.intention.text(),
-                    "mismatch": a.mismatch,
-                    "controls": [_attr_json(k, v) for k, v in a.controls],
-                }
-                for a in self.active
-            ),
-            controls=tuple(_attr_json(k, v) for k, v in self.controls),
-            changes=tuple(_attr_json(k, v) for k, v in self.changes),
-            utilities=tuple(e.to_json() for e in self.utilities),
-        )
-
-
-def _attr_json(entity_attr: EntityAttr, value: float) -> dict[str, object]:
-    kind, ident, attr = entity_attr
-    return {"type": kind, "id": ident, "attribute": attr, "value": value}
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -150,6 +115,7 @@ def _steps(
     goals = frozenset(g.key for g in problem_goals(problem))
     done = set(achieved)
     processing = Processing.of(problem, intentions)
+    fast = Cycle.of(problem, intentions)
     index = 0 if resume is None else resume[1]
     try:
         state: State | None
@@ -158,7 +124,9 @@ def _steps(
         else:
             state = resume[0]
         while state is not None:
-            step, state = _cycle(processing, state, index, target, goals, done, record)
+            step, state = next_step(
+                fast, processing, state, index, target, goals, done, record
+            )
             yield step
             index += 1
     except PugEvaluationError as error:
@@ -166,42 +134,6 @@ def _steps(
         raise PugEvaluationError(
             f"{error.message} (at step {index} of simulating {where})", error.span
         ) from None
-
-
-def _cycle(
-    processing: Processing,
-    state: State,
-    index: int,
-    target: Target,
-    goals: frozenset[BeliefKey],
-    done: set[BeliefKey],
-    record: bool,
-) -> tuple[Step, State | None]:
-    """One cycle: score, test the target, act, predict; None when it ends."""
-    problem = processing.problem
-    settings = problem.settings
-    threshold = settings.satisfaction_threshold
-    utilities = tuple(score_state(problem.kb, state, index, threshold, goals, done))
-    if state.satisfied(target.key, threshold, target.negated) or (
-        index + 1 >= settings.step_limit
-    ):
-        return Step(index, state, utilities, (), ()), None
-    sums, active = processing.controls_fast(state)
-    check_controls(sums, active)
-    prediction = predict(processing, state, sums)
-    step = Step(
-        index,
-        state,
-        utilities,
-        active,
-        tuple(sorted(prediction.written.items())) if record else (),
-        tuple(sorted(prediction.deltas.items())) if record else (),
-    )
-    if prediction.percepts is None:
-        return step, None
-    changes = prediction.changes
-    final = prediction.percepts
-    return step, infer(problem.kb, final, settings, since=state, changes=changes)
 
 
 def problem_goals(problem: Problem) -> tuple[Target, ...]:

@@ -1,0 +1,180 @@
+"""The prepared simulation cycle (`pugu.cycle.Cycle`) against the general path.
+
+`Cycle` runs the fused rules with everything looked up once per trajectory;
+`general_cycle` calls the engines' entry points. Every trajectory, plan,
+trace and error must be the same whichever runs: here the general path is
+forced by making `Cycle.of` give None.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from test_numeric_faults import problem as faulty
+from test_rule_codegen import (
+    compiled,
+    knowledge,
+    problem,
+    reference_or_error,
+    scenes,
+)
+
+from pugu import cycle
+from pugu.cli import main
+from pugu.domains import resolve
+from pugu.infer import infer
+from pugu.kb.load import Problem, load_problem
+from pugu.mind.intentions import Intention, Target
+from pugu.mind.state import Percepts
+from pugu.processing import initial_percepts
+from pugu.settings import Settings
+from pugu.simulate import trajectory
+from pugu.task import plan_task
+from pugu.trace.tracer import ListTracer
+
+SCENARIOS = [
+    "rover/navigation",
+    "rover/obstacles",
+    "rover/delivery",
+    "rover/selection",
+    "vacuum/doorway",
+    "vacuum/recharge",
+]
+
+
+def general(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Make every simulation take the general path."""
+    monkeypatch.setattr(cycle.Cycle, "of", staticmethod(lambda *_: None))
+
+
+def both(monkeypatch: pytest.MonkeyPatch, run: Callable[[], Any]) -> tuple[Any, Any]:
+    """`run()` with the prepared cycle, then on the general path."""
+    fast = run()
+    with monkeypatch.context() as patched:
+        general(patched)
+        slow = run()
+    return fast, slow
+
+
+def planned(problem: Problem) -> Any:
+    tracer = ListTracer()
+    result = plan_task(problem, tracer)
+    plans = [
+        [
+            (m.intentions, m.steps, m.utility, m.final, m.negative)
+            for m in p.motion_plans
+        ]
+        for p in result.plans
+    ]
+    stats = dataclasses.replace(result.stats, seconds=0.0)
+    return result.status, plans, stats, tracer.events
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_plans_and_traces_are_the_same_on_both_paths(
+    name: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    loaded = load_problem(resolve(name))
+    fast, slow = both(monkeypatch, lambda: planned(loaded))
+    assert fast[0].value == "solved"
+    assert fast == slow
+
+
+def test_the_rover_takes_the_prepared_cycle() -> None:
+    """The shipped rover knowledge is all generated: no step falls back."""
+    loaded = load_problem(resolve("rover/obstacles"))
+    prepared = cycle.Cycle.of(loaded, (Intention("move-to", ("R1", "O3")),))
+    assert prepared is not None and prepared.concepts is not None
+
+
+def test_a_fallback_cycle_gives_the_same_steps(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A prepared cycle that fails at some steps is replayed there."""
+    loaded = load_problem(resolve("rover/obstacles"))
+    start = infer(loaded.kb, initial_percepts(loaded), loaded.settings)
+    intentions = [
+        Intention("move-to", ("R1", "O3")),
+        Intention("avoid-on-left", ("R1", "O1")),
+    ]
+    target = Target(("robot-at", ("R1", "O3")), False)
+    real = cycle.Cycle.run
+    calls: list[int] = []
+
+    def flaky(self: cycle.Cycle, *args: Any) -> Any:
+        calls.append(args[1])
+        if args[1] % 3 == 1:
+            raise RuntimeError("replay this cycle")
+        return real(self, *args)
+
+    def steps() -> list[Any]:
+        return list(trajectory(loaded, start.percepts, intentions, target))
+
+    expected = steps()
+    monkeypatch.setattr(cycle.Cycle, "run", flaky)
+    assert steps() == expected
+    assert len(calls) == len(expected) > 30
+
+
+@pytest.mark.parametrize(
+    "part",
+    [
+        {"function": "(/ 1.0 (- ?d 4.0))"},  # a motive, at step 4
+        {"change": "1e308", "distance": "1e308"},  # an attribute overflows
+        {"change": "(- 0.0 (/ 1.0 (- ?d 4.0)))"},  # a process, at step 1
+    ],
+)
+def test_a_fault_is_reported_alike(
+    part: dict[str, str],
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """A fault inside a prepared cycle is reported as the general path reports it."""
+    path = faulty(tmp_path, **part)
+
+    def errors() -> tuple[int, str]:
+        code = main(["simulate", str(path), "--intention", "(go R1 O1)"])
+        return code, capsys.readouterr().err
+
+    fast, slow = both(monkeypatch, errors)
+    assert fast[0] == 2 and "at step" in fast[1]
+    assert fast == slow
+
+
+@settings(
+    max_examples=60,
+    deadline=None,
+    suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow],
+)
+@given(knowledge(), scenes(), st.sampled_from([0.99, 0.5, 0.0]))
+def test_random_knowledge_simulates_alike(
+    source: str, scene: Percepts, satisfied: float
+) -> None:
+    tick = "((tick) :elements ((blob ^id ?b ^x ?x)) :changes ((blob ^id ?b ^x 0.5)))"
+    if "(processes " in source:  # every blob with ^x moves: a trajectory
+        source = source.replace("(processes ", f"(processes {tick} ", 1)
+    else:
+        source += f"\n(processes {tick})"
+    kb = compiled(source)
+    chosen = Settings(satisfaction_threshold=satisfied, step_limit=12)
+    random = problem(kb, chosen)
+    skills = list(kb.skills)
+    ids = [p.ident for p in scene.items]
+    intentions = [Intention(s.name, (ids[0], ids[-1])) for s in skills] or [
+        Intention("none", ())
+    ]  # an intention without a skill does nothing
+    target = Target(("c0", ("none", "none")), False)  # never reached
+
+    def steps() -> Any:
+        return reference_or_error(
+            lambda: list(trajectory(random, scene, intentions, target))
+        )
+
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        fast, slow = both(monkeypatch, steps)
+    assert repr(fast) == repr(slow)
