@@ -26,10 +26,18 @@ from pugu.mind.state import Percepts
 from pugu.processing import EntityAttr, initial_percepts
 from pugu.world.environment import Place, Truth
 from pugu.world.noise import NONE, Noise
+from pugu.world.percepts import (
+    REACH,
+    actuated,
+    gripped,
+    is_held,
+    number,
+    perceive,
+    placed,
+    radius_of,
+    wrap,
+)
 from pugu.world.surprise import Surprise
-
-REACH = 0.25
-"""How far beyond the robot's radius a sensor can be grasped (grip process)."""
 
 
 @dataclass(slots=True)
@@ -44,13 +52,11 @@ class _Body:
 
     @property
     def radius(self) -> float:
-        value = self.attrs.get("radius", 0.0)
-        return float(value) if isinstance(value, int | float) else 0.0
+        return radius_of(self.attrs)
 
     @property
     def held(self) -> bool:
-        value = self.attrs.get("held", 0.0)
-        return isinstance(value, int | float) and value >= 0.5
+        return is_held(self.attrs)
 
 
 class BuiltinWorld:
@@ -77,16 +83,8 @@ class BuiltinWorld:
         self._touch()
 
     def _add(self, percept: Percept) -> None:
-        attrs = dict(percept.attrs)
-        distance = _number(attrs.pop("distance", 0.0))
-        angle = math.radians(_number(attrs.pop("angle", 0.0)))
-        body = _Body(
-            percept.kind,
-            percept.ident,
-            distance * math.cos(angle),
-            distance * math.sin(angle),
-            attrs,
-        )
+        x, y, attrs = placed(percept)
+        body = _Body(percept.kind, percept.ident, x, y, attrs)
         if percept.kind == "robot" and self.robot is None:
             self.robot = body
         else:
@@ -119,17 +117,11 @@ class BuiltinWorld:
         return Percepts.of(made)
 
     def _perceive(self, body: _Body, noisy: bool) -> Percept:
-        dx, dy = body.x - self.x, body.y - self.y
-        distance = math.hypot(dx, dy)
-        angle = _wrap(math.degrees(math.atan2(dy, dx)) - self.heading)
-        if body.held or distance < 1e-9:
-            distance, angle = 0.0, 0.0
-        elif noisy:
-            distance = max(0.0, distance + self.random.gauss(0.0, self.noise.dist))
-            angle = _wrap(angle + self.random.gauss(0.0, self.noise.angle))
-        values = dict(body.attrs)
-        values.update(distance=distance, angle=angle)
-        return Percept.make(body.kind, body.ident, values)
+        offset = (body.x - self.x, body.y - self.y)
+        noise = self.noise if noisy else None
+        return perceive(
+            body.kind, body.ident, body.attrs, offset, self.heading, noise, self.random
+        )
 
     def act(self, controls: Mapping[EntityAttr, float]) -> None:
         """One cycle: grip, translate, rotate, carry, then note contacts."""
@@ -145,7 +137,7 @@ class BuiltinWorld:
             rad = math.radians(self.heading)
             self.x += move * math.cos(rad)
             self.y += move * math.sin(rad)
-            self.heading = _wrap(self.heading + turn)
+            self.heading = wrap(self.heading + turn)
             for body in self.bodies:
                 if body.held:
                     body.x, body.y = self.x, self.y
@@ -156,20 +148,19 @@ class BuiltinWorld:
         self._touch()
 
     def _actuated(self, value: float) -> float:
-        if self.noise.act == 0.0 or value == 0.0:
-            return value
-        return value * (1.0 + self.random.gauss(0.0, self.noise.act))
+        return actuated(value, self.noise, self.random)
 
     def _grip(self, controls: Mapping[EntityAttr, float]) -> None:
         assert self.robot is not None
         for body in self.bodies:
             rate = controls.get((body.kind, body.ident, "grip-rate"), 0.0)
-            held = _number(body.attrs.get("held", 0.0))
+            held = number(body.attrs.get("held", 0.0))
             if rate == 0.0 or "held" not in body.attrs:
                 continue
             distance = math.hypot(body.x - self.x, body.y - self.y)
-            if rate < 0.0 or distance <= self.robot.radius + REACH:
-                body.attrs["held"] = held + max(-held, min(1.0 - held, rate))
+            new = gripped(held, rate, distance, self.robot.radius + REACH)
+            if new is not None:
+                body.attrs["held"] = new
 
     def apply(self, surprise: Surprise) -> None:
         """Add or move an obstacle now."""
@@ -196,16 +187,3 @@ class BuiltinWorld:
         }
         self._collisions += len(now - self._contacts)
         self._contacts = now
-
-
-def _number(value: Value | None) -> float:
-    return float(value) if isinstance(value, int | float) else 0.0
-
-
-def _wrap(angle: float) -> float:
-    """An angle brought into (-180, 180]."""
-    return (
-        angle - 360.0 * math.floor((angle + 180.0) / 360.0)
-        if angle <= -180.0 or angle > 180.0
-        else angle
-    )
