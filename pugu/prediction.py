@@ -77,48 +77,77 @@ def _still(deltas: Mapping[EntityAttr, float]) -> bool:
 def on_rows(
     processing: Processing, state: State, sums: Mapping[EntityAttr, float]
 ) -> Prediction | None:
-    """`predict` on percept rows; None (or an exception) where the general path must."""
+    """`predict` on percept rows; None (or an exception) where the general path must.
+
+    Written as few calls as the work allows: it runs on every simulated step.
+    """
     percepts = state.percepts
     kinds: set[str] = set()
     attributes: set[tuple[str, str]] = set()
     fresh: Tables = {}
-    written = _written(processing, percepts, sums, fresh, kinds, attributes)
+    rows = dict(percepts.rows)
+    written = _written(processing, rows, sums, fresh, kinds, attributes)
     if written is None:
         return None
     tables = dict(percepts.tables)
     tables.update(fresh)
-    rows = _rows(percepts.rows, fresh, {kind for kind, _ in fresh})
-    deltas = _deltas(processing, state, rows, tables)
-    if deltas is None:
+    beliefs = state.beliefs
+    deltas: dict[EntityAttr, float] = {}
+    processes = processing.problem.kb.fused.processes
+    if processes is None:
         return None
+    processes(
+        rows.get,
+        tables.get,
+        beliefs.by_key.get,
+        beliefs.by_predicate.get,
+        processing.problem.settings.satisfaction_threshold,
+        deltas,
+        deltas.get,
+    )
     if _still(deltas):
         return Prediction(written, deltas, None, None)
-    copied: Tables = {}
-    if not _added(deltas, tables, fresh, copied, attributes):
+    copied = _added(deltas, tables, fresh, attributes)
+    if copied is None:
         return None
-    tables.update(copied)
-    final = Percepts(_rows(rows, copied, {kind for kind, _ in copied}), tables)
-    return Prediction(written, deltas, final, (frozenset(kinds), frozenset(attributes)))
+    pick = tables.get
+    for kind in copied:
+        rows[kind] = tuple([(ident, pick((kind, ident))) for ident, _ in rows[kind]])  # type: ignore[misc]
+    return Prediction(written, deltas, Percepts(rows, tables), (kinds, attributes))
 
 
 def _written(
     processing: Processing,
-    percepts: Percepts,
+    rows: dict[str, tuple[Row, ...]],
     sums: Mapping[EntityAttr, float],
     fresh: Tables,
     kinds: set[str],
     attributes: set[tuple[str, str]],
 ) -> dict[EntityAttr, float] | None:
-    """The capped controls, written into `fresh` copies; None if one is undeclared."""
+    """The capped controls, written into copies of the rows that change.
+
+    Each copied table goes into `fresh` and `rows`. None when a value is
+    for an undeclared control.
+    """
     written: dict[EntityAttr, float] = {}
     for kind, specs in processing.caps:
-        for ident, table in percepts.rows.get(kind, ()):
+        group = rows.get(kind)
+        if not group:
+            continue
+        made: list[Row] | None = None
+        for position, (ident, table) in enumerate(group):
             copy: dict[str, Value] | None = None
             for attr, low, high in specs:
                 key = (kind, ident, attr)
-                value = written[key] = min(high, max(low, sums.get(key, 0.0)))
+                value = sums.get(key, 0.0)
+                value = value if value > low else low  # max(low, value)
+                value = written[key] = value if value < high else high  # min(high, ..)
                 old = table.get(attr, _MISSING)
-                if _same(old, value):
+                if (
+                    type(old) is float
+                    and old == value
+                    and (value != 0.0 or copysign(1.0, old) == copysign(1.0, value))
+                ):
                     continue
                 if copy is None:
                     copy = fresh[(kind, ident)] = dict(table)
@@ -126,6 +155,11 @@ def _written(
                 attributes.add((kind, attr))
                 if old is _MISSING:
                     kinds.add(kind)  # a new attribute name
+            if copy is not None:
+                made = list(group) if made is None else made
+                made[position] = (ident, copy)
+        if made is not None:
+            rows[kind] = tuple(made)
     if len(written) < len(sums) and any(key not in written for key in sums):
         return None
     return written
@@ -140,76 +174,38 @@ def _same(old: object, value: float) -> bool:
     )
 
 
-def _rows(
-    rows: Mapping[str, tuple[Row, ...]], fresh: Tables, kinds: set[str]
-) -> dict[str, tuple[Row, ...]]:
-    """`rows` with the tables in `fresh` (of types `kinds`) in their entities' place."""
-    found = dict(rows)
-    pick = fresh.get
-    for kind in kinds:
-        found[kind] = tuple(
-            [(ident, pick((kind, ident), table)) for ident, table in rows[kind]]
-        )
-    return found
-
-
-def _deltas(
-    processing: Processing,
-    state: State,
-    rows: Mapping[str, tuple[Row, ...]],
-    tables: Mapping[tuple[str, str], Mapping[str, Value]],
-) -> dict[EntityAttr, float] | None:
-    """Every process's summed changes by generated code; None if one has none."""
-    beliefs = state.beliefs
-    threshold = processing.problem.settings.satisfaction_threshold
-    deltas: dict[EntityAttr, float] = {}
-    indexes = (rows.get, tables.get, beliefs.by_key.get, beliefs.by_predicate.get)
-    kb = processing.problem.kb
-    if kb.fused.processes is not None:
-        kb.fused.processes(*indexes, threshold, deltas, deltas.get)
-        return deltas
-    for process in kb.processes:
-        if process.code is None:
-            return None
-        process.code(*indexes, threshold, deltas, deltas.get)
-    return deltas
-
-
 def _added(
     deltas: Mapping[EntityAttr, float],
-    tables: Mapping[tuple[str, str], Mapping[str, Value]],
+    tables: dict[tuple[str, str], Mapping[str, Value]],
     fresh: Tables,
-    copied: Tables,
     attributes: set[tuple[str, str]],
-) -> bool:
-    """Add `deltas` into the tables; False where the general path must.
+) -> set[str] | None:
+    """Add `deltas` into `tables`; the types whose rows need new tables, or None.
 
-    That is when a delta names an unknown entity or a missing or non-float
-    attribute, or a sum is not finite. The tables in `fresh` (the controls
-    written) are changed in place: nothing outside this prediction has them.
-    Any other table that changes is copied first, into `copied`.
+    None where the general path must: a delta names an unknown entity or a
+    missing or non-float attribute, or a sum is not finite. The tables in
+    `fresh` (the controls written) are changed in place: nothing outside
+    this prediction has them. Any other table that changes is copied first.
     """
+    copied: set[str] = set()
     for (kind, ident, attr), delta in deltas.items():
         entity = (kind, ident)
         table = fresh.get(entity)
-        if table is None:
-            table = copied.get(entity)
-        if table is None:
-            found = tables.get(entity)
-            if found is None:
-                return False
-            old = found.get(attr)
-        else:
-            old = table.get(attr)
+        found = tables.get(entity) if table is None else table
+        if found is None:
+            return None
+        old = found.get(attr)
         if type(old) is not float or type(delta) is not float:
-            return False
+            return None
         total = old + delta
         if total - total != 0.0:
-            return False
+            return None
         if total == old and _same(old, total):
             continue
         if table is None:
-            table = copied[entity] = dict(found)  # type: ignore[arg-type]
+            table = fresh[entity] = dict(found)
+            tables[entity] = table
+            copied.add(kind)
         table[attr] = total
         attributes.add((kind, attr))
-    return True
+    return copied

@@ -116,6 +116,7 @@ class RuleSource:
     on_fail: str
     prologue: tuple[str, ...] = ("_mismatch = 0.0",)
     lines: list[str] = field(default_factory=list)
+    hoisted: list[str] = field(default_factory=list)  # run first: rows by type
     variables: dict[str, str] = field(default_factory=dict)
     texts: set[str] = field(default_factory=set)
     namespace: dict[str, object] = field(default_factory=lambda: dict(_HELPERS))
@@ -135,6 +136,18 @@ class RuleSource:
     def fail(self) -> str:
         """The statement that abandons the current partial match."""
         return "continue"
+
+    def rows_of(self, kind: str) -> str:
+        """A local holding the percept rows of type `kind`, read once per call.
+
+        Its name is the hexadecimal of the type's UTF-8 bytes, so that rules
+        fused into one function share it.
+        """
+        local = f"_k{kind.encode().hex()}"
+        line = f"{local} = _Rget({constant(kind)}, ())"
+        if line not in self.hoisted:
+            self.hoisted.append(line)
+        return local
 
     def open_loop(self, header: str) -> None:
         """Start ``for ...:`` and indent its body."""
@@ -175,7 +188,7 @@ class RuleSource:
             self.emit(f"{table} = _Iget(({kind}, {constant(slot.const)}))")
             self.emit(f"if {table} is None: {self.fail()}")
         elif slot.var is not None:
-            self.open_loop(f"for {ident}, {table} in _Rget({kind}, ()):")
+            self.open_loop(f"for {ident}, {table} in {self.rows_of(pattern.kind)}:")
             self.bind_variable(slot.var, ident, text=True)
         else:
             return False  # no ^id, or a numeric one: never equals an id
@@ -331,7 +344,7 @@ class RuleSource:
     def rule_text(self) -> RuleText:
         """The body written so far, inside its one-pass loop, for `fuse`."""
         return RuleText(
-            self.prologue,
+            (*self.prologue, *self.hoisted),
             ("    for _once in _ONE:", *self.lines),
             MappingProxyType(dict(self.namespace)),
         )

@@ -227,7 +227,7 @@ class State:
 EntityAttr = tuple[str, str, str]
 """An entity attribute: ``(type, id, attribute)``."""
 
-Changes = tuple[frozenset[str], frozenset[tuple[str, str]]]
+Changes = tuple[Set[str], Set[tuple[str, str]]]
 """What differs between two percept sets: the types whose attribute names
 changed, and the ``(type, attribute)`` pairs whose values changed."""
 
