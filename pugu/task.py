@@ -13,37 +13,35 @@ with more motion plans than the limit are dropped; the search stops after
 enough solutions, or at the node or CPU-time limit. Plans are ranked by
 average utility (utility over the sum of motion-plan steps).
 
-Entry point: `plan_task`.
+Skill retrieval is `pugu.retrieval`, ranking `pugu.ranking`. Entry point:
+`plan_task`.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
-from typing import Any
 
 from pugu.infer import infer
 from pugu.kb.load import Problem
-from pugu.kb.model import BeliefPattern, Rule, Skill
-from pugu.lang.syntax import MotiveKind, Value
-from pugu.match import Scene, ground_ids, match_rule
-from pugu.mind.beliefs import BeliefKey, key_text
+from pugu.kb.model import Rule
+from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target, target_of
 from pugu.mind.state import State
 from pugu.motion import Simulations, plan_motion
 from pugu.plans import (
-    MotionPlan,
     PlanNode,
     PlanResult,
     PlanStatus,
     Role,
     SearchStats,
-    TaskPlan,
 )
 from pugu.processing import initial_percepts
+from pugu.ranking import rank
+from pugu.retrieval import retrieve
 from pugu.simulate import problem_goals
-from pugu.trace.events import PlansRanked, TaskNode, source_summary
+from pugu.trace.events import TaskNode
 from pugu.trace.tracer import NullTracer, Tracer
 
 
@@ -166,7 +164,8 @@ def plan_task(problem: Problem, tracer: Tracer | None = None) -> PlanResult:
                 break
     except _LimitReached as reached:
         limit = reached.limit
-    plans = _rank(search, complete or partial)
+    chosen = complete or partial
+    plans = rank(problem, tracer, [(s.node, s.complete) for s in chosen])
     status = _status(limit, complete, partial)
     stats = SearchStats(
         nodes=search.nodes,
@@ -186,80 +185,6 @@ def _status(
     if complete:
         return PlanStatus.SOLVED
     return PlanStatus.PARTIAL if partial else PlanStatus.NO_PLAN
-
-
-def _rank(search: _Search, solutions: list[_Solution]) -> tuple[TaskPlan, ...]:
-    seen: set[tuple[tuple[Intention, ...], ...]] = set()
-    plans: list[TaskPlan] = []
-    for solution in solutions:
-        motions = solution.node.motion_plans()
-        signature = tuple(m.intentions for m in motions)
-        if signature in seen:
-            continue
-        seen.add(signature)
-        plans.append(
-            TaskPlan(
-                root=solution.node,
-                utility=sum(m.utility for m in motions),
-                steps=sum(m.steps for m in motions),
-                complete=solution.complete,
-            )
-        )
-    plans.sort(
-        key=lambda p: (
-            -p.average_utility,
-            p.steps,
-            [_intention_order(search, m.primary) for m in p.motion_plans],
-        )
-    )
-    if search.tracer.active:
-        search.tracer.emit(
-            PlansRanked(
-                plans=tuple(
-                    {
-                        "rank": rank,
-                        "complete": p.complete,
-                        "average_utility": p.average_utility,
-                        "utility": p.utility,
-                        "steps": p.steps,
-                        "motion_plans": [
-                            [i.text() for i in m.intentions] for m in p.motion_plans
-                        ],
-                        "motion_details": [
-                            _motion_json(search, m) for m in p.motion_plans
-                        ],
-                    }
-                    for rank, p in enumerate(plans, 1)
-                )
-            )
-        )
-    return tuple(plans)
-
-
-def _motion_json(search: _Search, motion: MotionPlan) -> dict[str, Any]:
-    """A ranked motion plan's outcome: what it achieved and what it cost."""
-    achieved = sorted(motion.achieved_after - motion.achieved_before)
-    motives = [m for m in search.problem.kb.motives if m.kind is MotiveKind.ACHIEVEMENT]
-    return {
-        "target": motion.target.text(),
-        "steps": motion.steps,
-        "utility": motion.utility,
-        "achieved": [
-            {
-                "goal": key_text(key),
-                "motives": [m.name for m in motives if m.head.predicate == key[0]],
-            }
-            for key in achieved
-        ],
-        "negative_sources": source_summary(e.to_json() for e in motion.negative),
-    }
-
-
-def _intention_order(
-    search: _Search, intention: Intention
-) -> tuple[int, tuple[str, ...]]:
-    skill = search.problem.kb.skill(intention.skill)
-    return (skill.rule.order if skill else -1, intention.args)
 
 
 def _solve(search: _Search, focus: _Focus) -> Iterator[_Solution]:
@@ -286,7 +211,8 @@ def _solve(search: _Search, focus: _Focus) -> Iterator[_Solution]:
     for goal in focus.goals:
         if search.satisfied(focus.state, goal):
             continue
-        for intention, conditions in _retrieve(search, focus.state, goal):
+        found_here = retrieve(search.problem, focus.state, goal, search.applicable)
+        for intention, conditions in found_here:
             for solution in _try(search, focus, intention, conditions):
                 found = True
                 yield solution
@@ -303,65 +229,6 @@ def _loop(search: _Search, focus: _Focus) -> str | None:
         if focus.role is Role.DOWN and ancestor_goals == goals:
             return "goal loop: same goals as an ancestor"
     return None
-
-
-def _retrieve(
-    search: _Search, state: State, goal: Target
-) -> Iterator[tuple[Intention, tuple[Target, ...]]]:
-    """Skills whose target unifies with `goal`, bound by matching the state."""
-    problem = search.problem
-    scene = Scene(
-        state.percepts, state.beliefs, problem.settings.satisfaction_threshold
-    )
-    for skill in problem.kb.skills_for(goal.key[0]):
-        if skill.target.negated != goal.negated:
-            continue
-        env = _unify(skill.target, goal.key[1])
-        if env is None:
-            continue
-        seen: list[Intention] = []
-        for match in match_rule(_applicability(search, skill), scene, env):
-            args = tuple(str(match.get(p, "")) for p in skill.params)
-            intention = Intention(skill.name, args)
-            if "" in args or intention in seen:
-                continue
-            seen.append(intention)
-            yield intention, _conditions(skill, match)
-
-
-def _unify(pattern: BeliefPattern, ids: tuple[str, ...]) -> dict[str, Value] | None:
-    if len(pattern.ids) != len(ids):
-        return None
-    env: dict[str, Value] = {}
-    for slot, name in zip(pattern.ids, ids, strict=True):
-        if slot.var is None:
-            if slot.const != name:
-                return None
-        elif env.setdefault(slot.var, name) != name:
-            return None
-    return env
-
-
-def _applicability(search: _Search, skill: Skill) -> Rule:
-    """The skill's rule without its belief conditions: elements, tests, binds."""
-    rule = search.applicable.get(skill.name)
-    if rule is None:
-        kept = tuple(
-            c for c in skill.rule.conditions if not isinstance(c, BeliefPattern)
-        )
-        rule = replace(skill.rule, conditions=kept)
-        search.applicable[skill.name] = rule
-    return rule
-
-
-def _conditions(skill: Skill, env: Mapping[str, Value]) -> tuple[Target, ...]:
-    targets: list[Target] = []
-    for condition in skill.rule.conditions:
-        if isinstance(condition, BeliefPattern):
-            ids = ground_ids(condition.ids, env)
-            if ids is not None:
-                targets.append(Target((condition.predicate, ids), condition.negated))
-    return tuple(targets)
 
 
 def _child(

@@ -1,4 +1,4 @@
-"""Result files are replaced whole or not at all (`pugu.cli.files`).
+"""Result files are replaced whole or not at all (`pugu.files`).
 
 A write that fails part way (the test hook stops it after N bytes, as a
 full disk would) leaves the old file as it was and no temporary file; a
@@ -18,8 +18,8 @@ from pathlib import Path
 import pytest
 
 from pugu.cli import main
-from pugu.cli.files import CHUNK, WriteAborted, write_atomic
 from pugu.errors import PugScenarioError
+from pugu.files import CHUNK, WriteAborted, write_atomic
 
 OLD = "old content\n"
 
@@ -86,7 +86,7 @@ def test_an_unwritable_place_is_a_located_error(tmp_path: Path) -> None:
 
 KILL = """
 import os, sys
-from pugu.cli import files
+from pugu import files
 real = os.write
 def dying(fd, data):
     real(fd, bytes(data[:10]))

@@ -28,11 +28,11 @@ from typing import Any
 import click
 from rich.console import Console
 
-from pugu.cli.files import write_atomic
 from pugu.cli.options import emit_json, inputs, json_option, load
 from pugu.cli.plot import parse_intention_set
 from pugu.cli.replay import primary_target
 from pugu.errors import PugError
+from pugu.files import write_atomic
 from pugu.kb.load import Problem
 from pugu.plans import PlanResult, PlanStatus
 from pugu.plots.world import Motion, Run, World, motions_of, place_run, world_of

@@ -15,10 +15,10 @@ from pathlib import Path
 import click
 
 from pugu.cli import EXIT_OK, EXIT_PROBLEMS
-from pugu.cli.files import write_atomic
 from pugu.cli.options import emit_json, json_option
 from pugu.domains import resolve
 from pugu.errors import PugScenarioError
+from pugu.files import write_atomic
 from pugu.lang.build import build_document
 from pugu.lang.printer import format_file
 from pugu.lang.reader import read_file

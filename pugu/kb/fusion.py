@@ -23,7 +23,8 @@ from collections.abc import Sequence
 
 from pugu.errors import PugResourceError
 from pugu.kb.model import Concept, GeneratedRule, Motive, Process, RuleText
-from pugu.kb.rulegen import INDEX_ARGS, fuse
+from pugu.kb.rulegen import INDEX_ARGS
+from pugu.kb.ruletext import fuse
 
 
 def concepts(rules: Sequence[Concept]) -> GeneratedRule | None:

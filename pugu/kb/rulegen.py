@@ -31,13 +31,13 @@ Entry points: `RuleSource` (used by `pugu.kb.rulebody`), `Replay`.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from operator import attrgetter
 from types import MappingProxyType
 
 from pugu.expr.builtins import BUILTINS, Emit
-from pugu.expr.codegen import SourceWriter, constant, define
+from pugu.expr.codegen import SourceWriter, constant
 from pugu.expr.library import FunctionLibrary
 from pugu.kb.model import (
     BeliefPattern,
@@ -47,6 +47,7 @@ from pugu.kb.model import (
     RuleText,
     Slot,
 )
+from pugu.kb.ruletext import fuse
 from pugu.lang.span import Span
 from pugu.lang.syntax import Call, Cond, Expr, If, Value, Var
 
@@ -352,49 +353,6 @@ class RuleSource:
     def define(self, header: str, label: str, span: Span) -> GeneratedRule:
         """Compile the written function with `header` as its arguments."""
         return fuse([((), self.rule_text())], header, self.on_fail, label, span)
-
-
-def fuse(
-    parts: Sequence[tuple[tuple[str, ...], RuleText]],
-    header: str,
-    result: str,
-    label: str,
-    span: Span,
-) -> GeneratedRule:
-    """One function ``_rule(HEADER)`` running each rule's body in turn.
-
-    Each part is the lines to run first (at the function's indentation) and
-    the rule's text, which goes at the indentation of the last such line, or
-    under it if it ends with ``:``; the function returns `result`. The
-    rules' locals may share names: each body assigns every local it reads.
-    Prologues are run once, in order, without repeats.
-    """
-    namespace: dict[str, object] = {}
-    prologue: list[str] = []
-    body: list[str] = []
-    for before, text in parts:
-        namespace.update(text.namespace)
-        prologue.extend(line for line in text.prologue if line not in prologue)
-        body.extend(f"    {line}" for line in before)
-        extra = _indentation(before[-1]) if before else ""
-        body.extend(f"{extra}{line}" for line in text.lines)
-    source = "".join(
-        [
-            f"def _rule({header}):\n",
-            *(f"    {line}\n" for line in prologue),
-            *(f"{line}\n" for line in body),
-            f"    return {result}\n",
-        ]
-    )
-    defined = define(source, namespace, f"{label} (whole)", span)
-    rule: GeneratedRule = defined["_rule"]
-    return rule
-
-
-def _indentation(line: str) -> str:
-    """The indentation of the line after `line`."""
-    leading = line[: len(line) - len(line.lstrip(" "))]
-    return f"{leading}    " if line.endswith(":") else leading
 
 
 def _boolean(expr: Expr) -> bool:

@@ -1,6 +1,6 @@
 """Writing pictures safely: the whole new file or the old one, never half.
 
-Figures are rendered in memory and written with `pugu.cli.files.write_atomic`
+Figures are rendered in memory and written with `pugu.files.write_atomic`
 (a temporary file beside the destination, then a rename). An animation is
 rendered by Pillow into a private temporary folder first (Pillow picks the
 format from the file name) and then written the same way. A folder that does
@@ -17,8 +17,8 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
-from pugu.cli.files import write_atomic
 from pugu.errors import PugError
+from pugu.files import write_atomic
 
 PICTURE_FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
 """The picture formats ``-o`` accepts, by file extension."""

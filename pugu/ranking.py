@@ -1,0 +1,103 @@
+"""Ranking task plans (paper 4.1): by average utility over their motion plans.
+
+A plan's average utility is its utility over the sum of its motion plans'
+steps. The ranking is also reported to the tracer, with what each motion
+plan achieved and the sources of its negative utility.
+
+Entry point: `rank`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from pugu.kb.load import Problem
+from pugu.lang.syntax import MotiveKind
+from pugu.mind.beliefs import key_text
+from pugu.mind.intentions import Intention
+from pugu.plans import MotionPlan, PlanNode, TaskPlan
+from pugu.trace.events import PlansRanked, source_summary
+from pugu.trace.tracer import Tracer
+
+
+def rank(
+    problem: Problem, tracer: Tracer, solutions: Sequence[tuple[PlanNode, bool]]
+) -> tuple[TaskPlan, ...]:
+    """Distinct plans, best average utility first, with a `PlansRanked` event.
+
+    Each solution is a plan tree and whether it is complete. Plans with the
+    same motion plans are counted once; ties go to fewer steps, then to the
+    skills' order in the knowledge file.
+    """
+    seen: set[tuple[tuple[Intention, ...], ...]] = set()
+    plans: list[TaskPlan] = []
+    for node, complete in solutions:
+        motions = node.motion_plans()
+        signature = tuple(m.intentions for m in motions)
+        if signature in seen:
+            continue
+        seen.add(signature)
+        plans.append(
+            TaskPlan(
+                root=node,
+                utility=sum(m.utility for m in motions),
+                steps=sum(m.steps for m in motions),
+                complete=complete,
+            )
+        )
+    plans.sort(
+        key=lambda p: (
+            -p.average_utility,
+            p.steps,
+            [_intention_order(problem, m.primary) for m in p.motion_plans],
+        )
+    )
+    if tracer.active:
+        tracer.emit(
+            PlansRanked(
+                plans=tuple(
+                    {
+                        "rank": rank,
+                        "complete": p.complete,
+                        "average_utility": p.average_utility,
+                        "utility": p.utility,
+                        "steps": p.steps,
+                        "motion_plans": [
+                            [i.text() for i in m.intentions] for m in p.motion_plans
+                        ],
+                        "motion_details": [
+                            _motion_json(problem, m) for m in p.motion_plans
+                        ],
+                    }
+                    for rank, p in enumerate(plans, 1)
+                )
+            )
+        )
+    return tuple(plans)
+
+
+def _motion_json(problem: Problem, motion: MotionPlan) -> dict[str, Any]:
+    """A ranked motion plan's outcome: what it achieved and what it cost."""
+    achieved = sorted(motion.achieved_after - motion.achieved_before)
+    motives = [m for m in problem.kb.motives if m.kind is MotiveKind.ACHIEVEMENT]
+    return {
+        "target": motion.target.text(),
+        "steps": motion.steps,
+        "utility": motion.utility,
+        "achieved": [
+            {
+                "goal": key_text(key),
+                "motives": [m.name for m in motives if m.head.predicate == key[0]],
+            }
+            for key in achieved
+        ],
+        "negative_sources": source_summary(e.to_json() for e in motion.negative),
+    }
+
+
+def _intention_order(
+    problem: Problem, intention: Intention
+) -> tuple[int, tuple[str, ...]]:
+    skill = problem.kb.skill(intention.skill)
+    return (skill.rule.order if skill else -1, intention.args)
