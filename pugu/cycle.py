@@ -8,10 +8,8 @@ with identical results:
 * `Cycle`, prepared once per trajectory: the fused motives, concepts and
   processes (`pugu.kb.fusion`), the intentions' generated skills, thresholds
   and limits are looked up once. When every concept reads percepts only
-  (simple strata) it infers with the fused concepts itself, taking the
-  previous state's beliefs for each stratum whose inputs did not change;
-  otherwise it calls `pugu.infer`. `Cycle.of` is None when some rule has no
-  generated code.
+  (simple strata) it infers with `pugu.succession`; otherwise it calls
+  `pugu.infer`. `Cycle.of` is None when some rule has no generated code.
 * `general_cycle`, which calls the engines' entry points and reports every
   error where it arises.
 
@@ -31,16 +29,14 @@ from pugu.kb.load import Problem
 from pugu.kb.model import GeneratedRule
 from pugu.kb.rulegen import Replay
 from pugu.lang.syntax import MotiveKind
-from pugu.mind.beliefs import BELIEF_KIT, Belief, BeliefKey
+from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target
-from pugu.mind.state import Beliefs, Changes, EntityAttr, Percepts, State
+from pugu.mind.state import Changes, EntityAttr, Percepts, State
 from pugu.prediction import on_rows, predict
 from pugu.processing import ActiveIntention, Processing
+from pugu.succession import Succession
 from pugu.trace.events import StateSimulated
 from pugu.utility import UtilityEvent, score_state
-
-Tables = dict[str, dict[BeliefKey, Belief]]
-"""Beliefs by predicate, each table by key (never changed once in a state)."""
 
 Found = tuple[float, tuple[tuple[EntityAttr, float], ...]]
 """A skill's mismatch and control values."""
@@ -137,14 +133,6 @@ def next_step(
     return general_cycle(processing, state, index, target, goals, done, record)
 
 
-@dataclass(frozen=True, slots=True)
-class _Stratum:
-    """A stratum's predicates and the percept inputs its patterns read."""
-
-    names: tuple[str, ...]
-    reads: frozenset[object]
-
-
 @dataclass(slots=True)
 class Cycle:
     """One trajectory's cycle with its rules and settings looked up once."""
@@ -152,11 +140,7 @@ class Cycle:
     processing: Processing
     motives: GeneratedRule
     skills: tuple[tuple[Intention, GeneratedRule], ...]
-    concepts: GeneratedRule | None  # None: infer with `pugu.infer`
-    strata: tuple[_Stratum, ...]
-    names: tuple[str, ...]  # the predicate of each fused concept, in order
-    last: tuple[State, Tables] | None = None
-    """The state the last cycle inferred here, with its beliefs by predicate."""
+    succession: Succession | None  # None: infer with `pugu.infer`
 
     @staticmethod
     def of(problem: Problem, intentions: Sequence[Intention]) -> Cycle | None:
@@ -171,19 +155,8 @@ class Cycle:
             or len(skills) < len(processing.skills)
         ):
             return None
-        simple = all(s.simple for s in kb.strata)
-        strata = tuple(
-            _Stratum(tuple(sorted(s.names)), frozenset([*s.kinds, *s.attributes]))
-            for s in kb.strata
-        )
-        return Cycle(
-            processing,
-            fused.motives,
-            skills,
-            fused.concepts if simple else None,
-            strata,
-            tuple(c.name for c in kb.simple),
-        )
+        succession = Succession.of(kb, problem.settings)
+        return Cycle(processing, fused.motives, skills, succession)
 
     def run(
         self,
@@ -279,58 +252,8 @@ class Cycle:
         self, state: State, percepts: Percepts, changes: Changes | None
     ) -> State:
         """The next state: by the fused concepts when they are all simple."""
+        if self.succession is not None and changes is not None:
+            return self.succession.next(state, percepts, changes)
         problem = self.processing.problem
-        if self.concepts is None or changes is None:
-            return infer(
-                problem.kb, percepts, problem.settings, since=state, changes=changes
-            )
-        tables, given, reused = self._tables(state, changes)
-        settings = problem.settings
-        if reused > settings.max_beliefs:
-            raise Replay  # `pugu.infer` reports it
-        self.concepts(
-            percepts.rows.get,
-            percepts.tables.get,
-            None,
-            None,
-            settings.satisfaction_threshold,
-            given,
-            settings.inference_threshold,
-            settings.max_beliefs - reused,
-            BELIEF_KIT,
-        )
-        following = State(percepts, Beliefs.of_tables(tables, problem.kb.ordered))
-        self.last = (following, tables)
-        return following
-
-    def _tables(
-        self, state: State, changes: Changes
-    ) -> tuple[Tables, list[tuple[dict[BeliefKey, Belief], object] | None], int]:
-        """The next state's tables: reused where a stratum's inputs did not change.
-
-        Also the fused concepts' argument (a table to fill, or None to skip)
-        and how many beliefs were reused.
-        """
-        kinds, attributes = changes
-        last = self.last
-        previous = last[1] if last is not None and last[0] is state else None
-        tables: Tables = {}
-        reused = 0
-        for stratum in self.strata:
-            if (
-                previous is not None
-                and stratum.reads.isdisjoint(kinds)
-                and stratum.reads.isdisjoint(attributes)
-            ):
-                for name in stratum.names:
-                    table = tables[name] = previous[name]
-                    reused += len(table)
-                continue
-            for name in stratum.names:
-                tables[name] = {}
-        given: list[tuple[dict[BeliefKey, Belief], object] | None] = []
-        for name in self.names:
-            table = tables[name]
-            fill = previous is None or table is not previous[name]
-            given.append((table, table.get) if fill else None)
-        return tables, given, reused
+        kb, settings = problem.kb, problem.settings
+        return infer(kb, percepts, settings, since=state, changes=changes)

@@ -150,27 +150,23 @@ class _Run:
         """Run the rules of simple strata: one pass each, no beliefs read."""
         tables, settings = self.tables, self.settings
         chosen = {concept.name for stratum in strata for concept in stratum.concepts}
-        given: list[tuple[dict[BeliefKey, Belief], object] | None] = []
-        for concept in kb.simple:
-            if concept.name not in chosen:
-                given.append(None)
-                continue
-            table = tables.get(concept.name)
-            if table is None:
-                table = tables[concept.name] = {}
-            given.append((table, table.get))
+        for name in chosen:
+            if name not in tables:
+                tables[name] = {}
+        fill = tuple(concept.name in chosen for concept in kb.simple)
         fused = kb.fused.concepts
         if fused is None:
-            for concept, pair in zip(kb.simple, given, strict=True):
-                if pair is not None:
-                    self._one(concept, pair[0], None, None)
+            for concept, run in zip(kb.simple, fill, strict=True):
+                if run:
+                    self._one(concept, tables[concept.name], None, None)
             return
         self.total += fused(
             *self.indexes,
             None,
             None,
             settings.satisfaction_threshold,
-            given,
+            tables,
+            fill,
             settings.inference_threshold,
             settings.max_beliefs - self.total,
             BELIEF_KIT,
@@ -192,7 +188,6 @@ class _Run:
             predicate,
             settings.satisfaction_threshold,
             table,
-            table.get,
             settings.inference_threshold,
             settings.max_beliefs - self.total,
             BELIEF_KIT,

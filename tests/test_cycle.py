@@ -90,7 +90,7 @@ def test_the_rover_takes_the_prepared_cycle() -> None:
     """The shipped rover knowledge is all generated: no step falls back."""
     loaded = load_problem(resolve("rover/obstacles"))
     prepared = cycle.Cycle.of(loaded, (Intention("move-to", ("R1", "O3")),))
-    assert prepared is not None and prepared.concepts is not None
+    assert prepared is not None and prepared.succession is not None
 
 
 def test_a_fallback_cycle_gives_the_same_steps(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -7,9 +7,9 @@ into one function with the same arguments and the same effects as calling
 each rule's own function in turn:
 
 * `concepts` runs the given concepts (those of the simple strata, which read
-  no beliefs), each into its own table; a table given as None skips its
-  concept (its stratum's beliefs are reused), and it returns how many new
-  beliefs it added;
+  no beliefs), each into its predicate's table, those not chosen skipped
+  (their stratum's beliefs are reused), and it returns how many new beliefs
+  it added;
 * `motives` emits each motive's values through its own appender;
 * `processes` adds every process's changes to one set of deltas.
 
@@ -22,25 +22,23 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from pugu.errors import PugResourceError
+from pugu.expr.codegen import constant
 from pugu.kb.model import Concept, GeneratedRule, Motive, Process, RuleText
 from pugu.kb.rulegen import INDEX_ARGS
 from pugu.kb.ruletext import fuse
 
 
 def concepts(rules: Sequence[Concept]) -> GeneratedRule | None:
-    """``_rule(INDEX, _Fs, _vt, _maxb, _new) -> new beliefs``.
+    """``_rule(INDEX, _T, _fill, _vt, _maxb, _new) -> new beliefs``.
 
-    ``_Fs[i]`` is ``(table, table.get)`` for rule ``i`` or None to skip it.
+    Rule ``i`` runs when ``_fill[i]`` is true, into the table
+    ``_T[predicate]``.
     """
     parts: list[tuple[tuple[str, ...], RuleText | None]] = []
     for index, rule in enumerate(rules):
-        before = (
-            f"_Fp = _Fs[{index}]",
-            "if _Fp is not None:",
-            "    _F, _Fget = _Fp",
-        )
+        before = (f"if _fill[{index}]:", f"    _F = _T[{constant(rule.name)}]")
         parts.append((before, rule.text))
-    return _fused(parts, rules, "_Fs, _vt, _maxb, _new", "_n", "concepts")
+    return _fused(parts, rules, "_T, _fill, _vt, _maxb, _new", "_n", "concepts")
 
 
 def motives(rules: Sequence[Motive]) -> GeneratedRule | None:

@@ -33,7 +33,7 @@ from pugu.lang.syntax import Value
 
 RuleForm = syn.ConceptDef | syn.SkillDef | syn.MotiveDef | syn.ProcessDef
 
-_CONCEPT_ARGS = "_F, _Fget, _vt, _maxb, _new"
+_CONCEPT_ARGS = "_F, _vt, _maxb, _new"
 
 Generated = tuple[GeneratedRule, RuleText]
 """A rule's generated function and its text (for `pugu.kb.rulegen.fuse`)."""
@@ -76,7 +76,7 @@ def concept_code(
     params: Mapping[str, Value],
     fresh: bool = False,
 ) -> Generated | None:
-    """``_rule(INDEX, _F, _Fget, _vt, _maxb, _new) -> changed``.
+    """``_rule(INDEX, _F, _vt, _maxb, _new) -> changed``.
 
     `_F` is the inference table of the head's predicate (key to belief),
     `_vt` the inference threshold, `_maxb` the most new beliefs the call may
@@ -136,7 +136,7 @@ def _merge_lines(
         return [*start, f"    {make}", "    _n += 1", "    if _n > _maxb: _replay()"]
     return [
         *start,
-        f"    _old = _Fget({key})",
+        f"    _old = _dget(_F, {key})",
         "    if _old is None:",
         f"        {make}",
         "        _ch = True",

@@ -98,6 +98,7 @@ _HELPERS: Mapping[str, object] = MappingProxyType(
         "_btab": attrgetter("table"),
         "_bids": attrgetter("ids"),
         "_ONE": (None,),
+        "_dget": dict.get,
     }
 )
 
