@@ -30,8 +30,8 @@ from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target, ground_goal
 from pugu.mind.state import Percepts, State
 from pugu.processing import Processing
-from pugu.trace.events import SimulationFinished
-from pugu.trace.tracer import NullTracer, Tracer
+from pugu.trace.events import SimulationFinished, TraceLevel
+from pugu.trace.tracer import NullTracer, Tracer, wants
 from pugu.utility import UtilityEvent
 
 
@@ -197,7 +197,7 @@ def simulate(
     `number` to tell simulations apart. With `shared`, the steps another run
     shares with this one are taken from it instead of simulated again.
     """
-    record = tracer is not None and tracer.active
+    record = tracer is not None and wants(tracer, TraceLevel.ALL)
     steps: Iterable[Step]
     if shared is None:
         steps = _steps(problem, start, intentions, target, achieved, record=record)
@@ -232,6 +232,7 @@ def summarize(
 ) -> Simulation:
     """The `Simulation` summary of `steps`, tracing each step on the way."""
     tracer = tracer or NullTracer()
+    states = wants(tracer, TraceLevel.ALL)
     utility = 0.0
     negative: list[UtilityEvent] = []
     done = set(achieved)
@@ -245,7 +246,7 @@ def summarize(
                 done.add(event.key)
             if event.value < 0:
                 negative.append(event)
-        if tracer.active:
+        if states:
             tracer.emit(step.event(number))
     assert kept, "a trajectory always holds its start state"
     last = kept[-1]
@@ -261,7 +262,7 @@ def summarize(
         achieved=frozenset(done),
         trajectory=tuple(kept),
     )
-    if tracer.active:
+    if wants(tracer, TraceLevel.SIM):
         tracer.emit(result.event(number))
     return result
 

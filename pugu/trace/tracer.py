@@ -4,8 +4,9 @@
 `ListTracer` keeps them for tests, and `JsonlTracer` writes one JSON object
 per line, each line written whole and flushed, so a trace read while a run
 is still going never holds half an event. The last two take a
-`TraceLevel` and keep only the events at or below it (`keeps`): the engines
-emit everything and never know the level.
+`TraceLevel` and keep only the events at or below it (`keeps`); engines
+ask `wants` before building events that are costly to make (every
+simulated state, every simulation), and emit the rest.
 """
 
 from __future__ import annotations
@@ -32,6 +33,17 @@ class Tracer(Protocol):
 def keeps(level: TraceLevel, event: Event) -> bool:
     """Whether a trace at `level` records `event`."""
     return event.level.rank <= level.rank
+
+
+def wants(tracer: Tracer, level: TraceLevel) -> bool:
+    """Whether `tracer` keeps events of `level`, so that they are worth building.
+
+    A tracer without a ``level`` attribute keeps every event it is sent.
+    """
+    if not tracer.active:
+        return False
+    kept: TraceLevel = getattr(tracer, "level", TraceLevel.ALL)
+    return level.rank <= kept.rank
 
 
 class NullTracer:
