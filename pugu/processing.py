@@ -103,38 +103,6 @@ class Processing:
                 pass
         return self._controls(scene, compiled=False)
 
-    def controls_fast(
-        self, state: State
-    ) -> tuple[dict[EntityAttr, float], tuple[ActiveIntention, ...]]:
-        """`controls` (not the reference), with fewer calls when all are generated."""
-        percepts, beliefs = state.percepts, state.beliefs
-        threshold = self.problem.settings.satisfaction_threshold
-        indexes = (
-            percepts.rows.get,
-            percepts.tables.get,
-            beliefs.by_key.get,
-            beliefs.by_predicate.get,
-            threshold,
-        )
-        sums: dict[EntityAttr, float] = {}
-        active: list[ActiveIntention] = []
-        try:
-            for intention, skill in self.skills:
-                if skill.code is None:
-                    break  # some skill is matched: the general path
-                found = skill.code(*indexes, *intention.args)
-                if found is None:
-                    continue
-                mismatch, values = found
-                for entity_attr, value in values:
-                    sums[entity_attr] = sums.get(entity_attr, 0.0) + value
-                active.append(ActiveIntention(intention, mismatch, values))
-            else:
-                return sums, tuple(active)
-        except Exception:  # the reference path reports what went wrong
-            return self._controls(Scene(percepts, beliefs, threshold), compiled=False)
-        return self.controls(state)
-
     def _controls(
         self, scene: Scene, compiled: bool
     ) -> tuple[dict[EntityAttr, float], tuple[ActiveIntention, ...]]:
