@@ -10,8 +10,9 @@ with identical results:
   and limits are looked up once. When every concept reads percepts only
   (simple strata) it infers with `pugu.succession`; otherwise it calls
   `pugu.infer`. `Cycle.of` is None when some rule has no generated code.
-* `general_cycle`, which calls the engines' entry points and reports every
-  error where it arises.
+* `general_cycle`, which calls the engines' entry points (each tries its
+  generated code, then the reference matcher) and reports every error where
+  it arises.
 
 `next_step` runs a cycle the first way when it can. Any exception there
 replays the cycle the second way: a `Cycle` changes nothing it is given

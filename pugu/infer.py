@@ -8,7 +8,9 @@ one belief per key (predicate and ids): the highest veracity wins, and on a
 tie the earlier rule in the knowledge file. A recursive stratum repeats until
 nothing changes.
 
-Each concept runs as its generated function (`pugu.kb.rulebody`). Given the
+Each concept runs as its generated function (`pugu.kb.rulebody`); the
+concepts of the simple strata (which read no beliefs) run first, fused into
+one function (`pugu.kb.fusion`), then the other strata in order. Given the
 previous state of a trajectory (`since`), a stratum none of whose inputs
 changed (the percept attributes and beliefs its patterns read) keeps its
 beliefs from that state instead of being matched again. The reference path

@@ -160,8 +160,8 @@ def _written(
                 made[position] = (ident, copy)
         if made is not None:
             rows[kind] = tuple(made)
-    if len(written) < len(sums) and any(key not in written for key in sums):
-        return None
+    if any(key not in written for key in sums):
+        return None  # an undeclared control or an unknown entity
     return written
 
 

@@ -9,6 +9,7 @@ forced by making `Cycle.of` give None.
 from __future__ import annotations
 
 import dataclasses
+import pickle
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -25,11 +26,15 @@ from test_rule_codegen import (
     scenes,
 )
 
-from pugu import cycle
+from pugu import cycle, prediction
 from pugu.cli import main
 from pugu.domains import resolve
 from pugu.infer import infer
+from pugu.kb.knowledge_base import compile_knowledge
 from pugu.kb.load import Problem, load_problem
+from pugu.lang.build import build_document
+from pugu.lang.reader import read_text
+from pugu.mind.beliefs import Percept
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import Percepts
 from pugu.processing import initial_percepts
@@ -49,8 +54,9 @@ SCENARIOS = [
 
 
 def general(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Make every simulation take the general path."""
+    """Make every simulation take the general path, without row prediction."""
     monkeypatch.setattr(cycle.Cycle, "of", staticmethod(lambda *_: None))
+    monkeypatch.setattr(prediction, "on_rows", lambda *_: None)
 
 
 def both(monkeypatch: pytest.MonkeyPatch, run: Callable[[], Any]) -> tuple[Any, Any]:
@@ -83,7 +89,25 @@ def test_plans_and_traces_are_the_same_on_both_paths(
     loaded = load_problem(resolve(name))
     fast, slow = both(monkeypatch, lambda: planned(loaded))
     assert fast[0].value == "solved"
-    assert fast == slow
+    assert repr(fast) == repr(slow)  # repr tells -0.0 from 0.0
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_no_cycle_of_a_shipped_scenario_falls_back(
+    name: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The prepared cycle handles every step the planner simulates."""
+    calls: list[int] = []
+    real = cycle.general_cycle
+
+    def counted(*args: Any) -> Any:
+        calls.append(args[2])
+        return real(*args)
+
+    monkeypatch.setattr(cycle, "general_cycle", counted)
+    monkeypatch.setattr(prediction, "_general", None)  # would fail if reached
+    assert plan_task(load_problem(resolve(name))).status.value == "solved"
+    assert calls == []
 
 
 def test_the_rover_takes_the_prepared_cycle() -> None:
@@ -118,6 +142,58 @@ def test_a_fallback_cycle_gives_the_same_steps(monkeypatch: pytest.MonkeyPatch) 
     monkeypatch.setattr(cycle.Cycle, "run", flaky)
     assert steps() == expected
     assert len(calls) == len(expected) > 30
+
+
+CONTROLS = """
+(concepts
+  ((far ^id (?a ?b)) :elements ((blob ^id ?a ^x ?x) (blob ^id ?b))
+   :veracity (/ ?x 10.0)))
+(skills
+  ((push ?a ?b) :elements ((blob ^id ?a) (blob ^id ?b))
+   :control ((blob ^id {who} ^{what} 1.0)) :target (far ^id (?a ?b))))
+(processes
+  ((drift ?a) :elements ((blob ^id ?a ^y ?y)) :changes ((blob ^id ?a ^x ?y))))
+"""
+
+
+@pytest.mark.parametrize(
+    ("who", "what"), [("?a", "z"), ("B9", "y")], ids=["undeclared", "unknown"]
+)
+def test_a_control_outside_the_caps_is_handled_as_the_general_path_does(
+    who: str, what: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """An undeclared attribute is written uncapped; an unknown entity is an error."""
+    document = build_document(read_text(CONTROLS.format(who=who, what=what)))
+    kb = compile_knowledge([document.module], {})
+    chosen = Settings(step_limit=6)
+    made = problem(kb, chosen)
+    scene = Percepts.of(
+        [
+            Percept.make("blob", "B1", {"x": 0.0, "y": 1.0}),
+            Percept.make("blob", "B2", {"x": 0.0, "y": 1.0}),
+        ]
+    )
+    intentions = [Intention("push", ("B1", "B2"))]
+    target = Target(("far", ("B1", "B2")), False)
+
+    def steps() -> str:
+        found = reference_or_error(
+            lambda: list(trajectory(made, scene, intentions, target))
+        )
+        return repr(found)
+
+    fast, slow = both(monkeypatch, steps)
+    assert fast == slow
+    assert ("'z'" in fast) if what == "z" else ("not in the state" in fast)
+
+
+def test_percept_sets_pickle_without_their_hash() -> None:
+    loaded = load_problem(resolve("rover/obstacles"))
+    percepts = initial_percepts(loaded)
+    hash(percepts)
+    copy = pickle.loads(pickle.dumps(percepts))
+    assert copy._hash is None  # a hash is valid in one process only
+    assert copy == percepts and hash(copy) == hash(percepts)
 
 
 @pytest.mark.parametrize(

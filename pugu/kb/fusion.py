@@ -2,7 +2,7 @@
 
 A simulation cycle calls every concept of the simple strata, every motive
 and every process; calling one generated function per rule costs more than
-many rules' matching. `pugu.kb.rulegen.fuse` puts their bodies, in order,
+many rules' matching. `pugu.kb.ruletext.fuse` puts their bodies, in order,
 into one function with the same arguments and the same effects as calling
 each rule's own function in turn:
 
@@ -14,7 +14,8 @@ each rule's own function in turn:
 * `processes` adds every process's changes to one set of deltas.
 
 Each is None when some rule has no generated function or the fused source
-is too large for the compiler; engines then call the rules one by one.
+is too large for the compiler; engines then call the rules one by one. No
+rules of a kind fuse into a function that does nothing.
 """
 
 from __future__ import annotations
@@ -61,10 +62,21 @@ def _fused(
     label: str,
 ) -> GeneratedRule | None:
     texts = [(before, text) for before, text in parts if text is not None]
-    if not parts or len(texts) < len(parts):
+    if len(texts) < len(parts):
         return None
+    if not parts:
+        return _no_rules_concepts if result == "_n" else _no_rules
     span = rules[0].rule.span
     try:
         return fuse(texts, f"{INDEX_ARGS}, {extra}", result, label, span)
     except PugResourceError:
         return None
+
+
+def _no_rules(*_: object) -> None:
+    """The fused function of no motives or no processes: nothing to do."""
+
+
+def _no_rules_concepts(*_: object) -> int:
+    """The fused function of no concepts: no new beliefs."""
+    return 0

@@ -66,7 +66,7 @@ class RuleText:
 
     `lines` are its body, indented inside the function and starting with the
     one-pass loop that a failed match leaves; `namespace` holds the
-    generated names the lines use (`pugu.kb.rulegen.fuse`).
+    generated names the lines use (`pugu.kb.ruletext.fuse`).
     """
 
     prologue: tuple[str, ...]

@@ -36,7 +36,7 @@ RuleForm = syn.ConceptDef | syn.SkillDef | syn.MotiveDef | syn.ProcessDef
 _CONCEPT_ARGS = "_F, _vt, _maxb, _new"
 
 Generated = tuple[GeneratedRule, RuleText]
-"""A rule's generated function and its text (for `pugu.kb.rulegen.fuse`)."""
+"""A rule's generated function and its text (for `pugu.kb.ruletext.fuse`)."""
 
 
 def _matched(

@@ -118,6 +118,10 @@ class Percepts:
     def __repr__(self) -> str:
         return f"Percepts({self.items!r})"
 
+    def __reduce__(self) -> tuple[type[Percepts], tuple[Rows, object]]:
+        # Only the substance: a cached hash is valid in this process alone.
+        return (Percepts, (dict(self.rows), dict(self.tables)))
+
     def of_kind(self, kind: str) -> tuple[Percept, ...]:
         """Every percept of type `kind`, sorted by id."""
         return self.by_kind.get(kind, ())
@@ -230,9 +234,6 @@ EntityAttr = tuple[str, str, str]
 Changes = tuple[Set[str], Set[tuple[str, str]]]
 """What differs between two percept sets: the types whose attribute names
 changed, and the ``(type, attribute)`` pairs whose values changed."""
-
-Replaced = dict[str, dict[str, Percept]]
-"""New versions of some percepts, by type, then id (see `Percepts.replacing`)."""
 
 
 def percept_changes(old: Percepts, new: Percepts) -> Changes | None:
