@@ -137,7 +137,7 @@ def test_the_example_in_docs_sweeps_md_is_a_valid_sweep_file(tmp_path: Path) -> 
 
 
 BAD_SPECS = [
-    ('job = "run"\nscenarios = ["rover/navigation"]\n', 1, 1, "unknown job 'run'"),
+    ('job = "fly"\nscenarios = ["rover/navigation"]\n', 1, 1, "unknown job 'fly'"),
     ('scenarios = ["rover/navigation"\n', 2, 1, "bad TOML"),
     ('scenarios = ["rover/navigation", "rover/nope"]\n', 1, 34, "rover/nope"),
     ('scenarios = ["rover/navigation"]\nseed = [1]\n', 2, 1, "unknown key 'seed'"),
@@ -196,7 +196,9 @@ def test_a_missing_sweep_file_names_the_shipped_ones(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     assert main(["sweep", "no/such.toml"]) == 2
-    assert "expected a path or one of rover/rover" in capsys.readouterr().err
+    assert "expected a path or one of rover/evaluate, rover/rover" in (
+        capsys.readouterr().err
+    )
 
 
 # Running

@@ -10,7 +10,9 @@ pugu version and turns any error into an ``error`` outcome, so a failing
 cell is recorded and never stops a sweep.
 
 `JOBS` is the registry: the ``job`` a sweep file names is a key of it, and
-adding a job (``run`` or ``evaluate`` in a world) is one entry.
+adding a job is one entry. ``plan`` plans; ``run`` executes the best plan
+once in a world, with the cell's seed for the noise (a sweep over seeds is
+an evaluation, cell by cell).
 """
 
 from __future__ import annotations
@@ -22,8 +24,10 @@ from typing import Any
 from pugu import __version__
 from pugu.domains import resolve
 from pugu.errors import PugError
+from pugu.execution.worlds import run_in_world
 from pugu.kb.load import load_problem, read_documents
 from pugu.task import plan_task
+from pugu.world.noise import parse_noise
 
 Overrides = tuple[tuple[str, str], ...]
 """A cell's ``--set`` overrides: ``(name, value text)`` pairs sorted by name."""
@@ -69,8 +73,41 @@ def plan_job(scenario: str, overrides: Overrides, seed: int) -> Outcome:
     }
 
 
+EXECUTION_KEYS = ("noise", "world")
+"""Overrides the ``run`` job reads itself (as ``pugu run --noise/--world``)."""
+
+
+def run_job(scenario: str, overrides: Overrides, seed: int) -> Outcome:
+    """One execution of the best plan in a world: success, collisions, cycles.
+
+    The overrides ``world`` (default ``builtin``) and ``noise`` (a
+    ``--noise`` value; default none) choose the world and its noise, drawn
+    from `seed`; the others are settings and parameters. ``plans`` counts the
+    plans made (the first and every replan), ``steps`` the cycles executed,
+    ``status`` is ``success`` or ``failure``.
+    """
+    chosen = dict(pair for pair in overrides if pair[0] in EXECUTION_KEYS)
+    rest = tuple(pair for pair in overrides if pair[0] not in EXECUTION_KEYS)
+    problem = load_problem(resolve(scenario), rest)
+    noise = parse_noise(chosen.get("noise"))
+    result = run_in_world(
+        problem, chosen.get("world", "builtin"), noise=noise, seed=seed
+    )
+    return {
+        "status": "success" if result.success else "failure",
+        "message": None,
+        "plans": 1 + result.replans,
+        "average_utility": None,
+        "steps": result.cycles,
+        "success": 1.0 if result.success else 0.0,
+        "collisions": result.collisions,
+        "inputs": [{"file": f.path.name, "sha256": f.sha256} for f in problem.files],
+    }
+
+
 JOBS: dict[str, Job] = {
     "plan": plan_job,
+    "run": run_job,
 }
 """Every job a sweep file may name."""
 

@@ -31,7 +31,7 @@ from pugu.errors import PugError
 from pugu.kb.load import load_problem
 from pugu.lang.span import Source, Span
 from pugu.settings import SETTINGS
-from pugu.sweep.jobs import JOBS, Overrides
+from pugu.sweep.jobs import EXECUTION_KEYS, JOBS, Overrides
 from pugu.sweep.locate import Locator
 
 MAX_CELLS = 1_000_000
@@ -141,7 +141,8 @@ def load_sweep(argument: str) -> Sweep:
             f"the sweep has {count} cells: expected at most {MAX_CELLS}",
             locate.table("grid"),
         )
-    _check_names(scenarios, _override_spans(grid, cases, locate))
+    extra = EXECUTION_KEYS if job == "run" else ()
+    _check_names(scenarios, _override_spans(grid, cases, locate), extra)
     cells = tuple(
         Cell(entry, target, tuple(sorted((*case, *combo))), seed, job)
         for entry, target in scenarios
@@ -328,12 +329,14 @@ def _value_text(name: str, value: object, span: Span) -> str:
 
 
 def _check_names(
-    scenarios: Sequence[tuple[str, str]], spans: Mapping[str, Span]
+    scenarios: Sequence[tuple[str, str]],
+    spans: Mapping[str, Span],
+    extra: Sequence[str] = (),
 ) -> None:
-    """Every override names a setting or a parameter of every scenario."""
+    """Every override names a setting, a parameter of every scenario or `extra`."""
     for entry, target in scenarios:
         problem = load_problem(resolve(target))
-        known = [*SETTINGS, *sorted(problem.settings.parameters)]
+        known = [*SETTINGS, *sorted(problem.settings.parameters), *extra]
         for name, span in spans.items():
             if name not in known:
                 raise SweepSpecError(
