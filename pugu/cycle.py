@@ -33,8 +33,9 @@ from pugu.lang.syntax import MotiveKind
 from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import Changes, EntityAttr, Percepts, State
-from pugu.prediction import on_rows, predict
+from pugu.prediction import Prediction, on_rows, predict
 from pugu.processing import ActiveIntention, Processing
+from pugu.settings import Settings
 from pugu.succession import Succession
 from pugu.trace.events import StateSimulated
 from pugu.utility import UtilityEvent, score_state
@@ -93,26 +94,38 @@ def general_cycle(
     settings = problem.settings
     threshold = settings.satisfaction_threshold
     utilities = tuple(score_state(problem.kb, state, index, threshold, goals, done))
-    if state.satisfied(target.key, threshold, target.negated) or (
-        index + 1 >= settings.step_limit
-    ):
+    if _ends(state, index, target, settings):
         return Step(index, state, utilities, (), ()), None
     sums, active = processing.controls(state)
     check_controls(sums, active)
     prediction = predict(processing, state, sums)
-    step = Step(
-        index,
-        state,
-        utilities,
-        active,
-        tuple(sorted(prediction.written.items())) if record else (),
-        tuple(sorted(prediction.deltas.items())) if record else (),
-    )
+    step = _step(index, state, utilities, active, prediction, record)
     if prediction.percepts is None:
         return step, None
     changes = prediction.changes
     final = prediction.percepts
     return step, infer(problem.kb, final, settings, since=state, changes=changes)
+
+
+def _ends(state: State, index: int, target: Target, settings: Settings) -> bool:
+    """Whether the simulation stops at this state: target reached, or step limit."""
+    threshold = settings.satisfaction_threshold
+    reached = state.satisfied(target.key, threshold, target.negated)
+    return reached or index + 1 >= settings.step_limit
+
+
+def _step(
+    index: int,
+    state: State,
+    utilities: tuple[UtilityEvent, ...],
+    active: tuple[ActiveIntention, ...],
+    prediction: Prediction,
+    record: bool,
+) -> Step:
+    """The step record; controls and changes, sorted, only when `record`."""
+    written = tuple(sorted(prediction.written.items())) if record else ()
+    deltas = tuple(sorted(prediction.deltas.items())) if record else ()
+    return Step(index, state, utilities, active, written, deltas)
 
 
 def next_step(
@@ -172,23 +185,14 @@ class Cycle:
         settings = self.processing.problem.settings
         threshold = settings.satisfaction_threshold
         achieved, utilities = self._score(state, index, threshold, goals, done)
-        if state.satisfied(target.key, threshold, target.negated) or (
-            index + 1 >= settings.step_limit
-        ):
+        if _ends(state, index, target, settings):
             done.update(achieved)
             return Step(index, state, utilities, (), ()), None
         sums, active = self._controls(state, threshold)
         prediction = on_rows(self.processing, state, sums)
         if prediction is None:
             raise Replay  # the general path predicts this state
-        step = Step(
-            index,
-            state,
-            utilities,
-            active,
-            tuple(sorted(prediction.written.items())) if record else (),
-            tuple(sorted(prediction.deltas.items())) if record else (),
-        )
+        step = _step(index, state, utilities, active, prediction, record)
         following = None
         if prediction.percepts is not None:
             following = self._infer(state, prediction.percepts, prediction.changes)
