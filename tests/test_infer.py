@@ -5,7 +5,7 @@ from rover import rover, start_state
 
 from pugu.infer import infer
 from pugu.mind.beliefs import Percept
-from pugu.mind.state import Percepts
+from pugu.mind.state import Percepts, percept_changes
 
 
 def test_paper_worked_numbers_for_robot_at_and_robot_oblique() -> None:
@@ -84,3 +84,41 @@ def test_beliefs_are_sorted_and_one_per_key() -> None:
     keys = [b.key for b in state.beliefs]
     assert keys == sorted(keys)
     assert len(keys) == len(set(keys))
+
+
+# ------------------------------------------------ what changed between states
+
+
+def _blobs(**values: dict[str, float | str]) -> Percepts:
+    return Percepts.of(
+        [Percept.make("blob", name, attrs) for name, attrs in values.items()]
+    )
+
+
+def test_percept_changes_name_the_attributes_whose_values_changed() -> None:
+    before = _blobs(B1={"x": 1.0, "y": 0.0}, B2={"x": 2.0})
+    assert percept_changes(before, before) == (frozenset(), frozenset())
+    moved = _blobs(B1={"x": 1.5, "y": 0.0}, B2={"x": 2.0})
+    assert percept_changes(before, moved) == (frozenset(), {("blob", "x")})
+    signed = _blobs(B1={"x": 1.0, "y": -0.0}, B2={"x": 2.0})  # -0.0 is a change
+    assert percept_changes(before, signed) == (frozenset(), {("blob", "y")})
+    renamed = _blobs(B1={"x": 1.0, "z": 0.0}, B2={"x": 2.0})
+    assert percept_changes(before, renamed) == ({"blob"}, frozenset())
+    assert percept_changes(before, _blobs(B1={"x": 1.0, "y": 0.0})) is None
+    assert percept_changes(before, _blobs(B1={"x": 1.0}, B3={"x": 2.0})) is None
+
+
+def test_incremental_inference_with_found_changes_equals_a_fresh_one() -> None:
+    problem = rover("obstacles")
+    state = start_state(problem)
+    moved = Percepts.of(
+        [
+            p.replaced({"distance": float(p.attr("distance") or 0.0) - 0.5})
+            if p.kind == "object"
+            else p
+            for p in state.percepts.items
+        ]
+    )
+    again = infer(problem.kb, moved, problem.settings, since=state)
+    fresh = infer(problem.kb, moved, problem.settings)
+    assert [b.to_json() for b in again.beliefs] == [b.to_json() for b in fresh.beliefs]

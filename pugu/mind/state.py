@@ -240,24 +240,29 @@ def percept_changes(old: Percepts, new: Percepts) -> Changes | None:
     """What differs from `old` to `new`, or None if their entities differ.
 
     Values compare exactly (`same_value`): ``0.0`` and ``-0.0`` differ,
-    since a rule may carry either into a belief.
+    since a rule may carry either into a belief. Tables shared by the two
+    sets are not compared.
     """
-    if len(old.items) != len(new.items):
+    if list(old.rows) != list(new.rows):
         return None
     kinds: set[str] = set()
     attributes: set[tuple[str, str]] = set()
-    for before, after in zip(old.items, new.items, strict=True):
-        if before is after:
+    for kind, group in old.rows.items():
+        others = new.rows[kind]
+        if group is others:
             continue
-        if before.kind != after.kind or before.ident != after.ident:
+        if len(group) != len(others):
             return None
-        if len(before.attrs) != len(after.attrs):
-            kinds.add(before.kind)
-            continue
-        for (name, value), (other, now) in zip(before.attrs, after.attrs, strict=True):
-            if name != other:
-                kinds.add(before.kind)
-                break
-            if value is not now and not same_value(value, now):
-                attributes.add((before.kind, name))
+        for (ident, table), (other, now) in zip(group, others, strict=True):
+            if ident != other:
+                return None
+            if table is now:
+                continue
+            if table.keys() != now.keys():
+                kinds.add(kind)  # attribute names changed
+                continue
+            for name, value in table.items():
+                after = now[name]
+                if value is not after and not same_value(value, after):
+                    attributes.add((kind, name))
     return frozenset(kinds), frozenset(attributes)
