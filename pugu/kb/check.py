@@ -57,6 +57,8 @@ W208  negated-percept        ``(not (TYPE ...))`` on a percept type, which
 W209  unknown-entity         a goal naming an entity no percept has
 W210  missing-head-attribute a pattern asking a concept for an attribute
                              its head does not give
+W211  negated-attribute      an attribute in ``(not (CONCEPT ...))``, which
+                             is not matched: negation tests the ids alone
 ====  =====================  ==============================================
 """
 
@@ -286,9 +288,25 @@ def _check_belief(pattern: Pattern, where: str, index: Index) -> list[Diagnostic
                 span,
             )
         )
-    if not pattern.negated:
+    if pattern.negated:
+        out.extend(_check_negated_attributes(pattern, where))
+    else:
         out.extend(_check_head_attributes(pattern, where, rules))
     return out
+
+
+def _check_negated_attributes(pattern: Pattern, where: str) -> list[Diagnostic]:
+    """A negated pattern's attributes are not matched: say so where each is."""
+    return [
+        warning(
+            "W211",
+            f"^{attr} in (not ({pattern.name} ...)) in {where} is not matched: a "
+            "negated pattern holds when no belief with its ids holds, whatever "
+            "its attributes: expected the ids alone",
+            name_span(pattern.span, f"^{attr}"),
+        )
+        for attr, _ in pattern.attrs
+    ]
 
 
 def _check_head_attributes(

@@ -236,6 +236,16 @@ KNOWLEDGE_CASES = [
         BASE + concept(":conditions ((robot-at ^id (?r ?o) ^angle ?x))"),
         ["W210"],
     ),
+    (
+        "negated-attribute",
+        BASE + concept(":conditions ((not (robot-at ^id (?r ?o) ^distance 1.0)))"),
+        ["W211"],
+    ),
+    (
+        "negated-ids-alone",
+        BASE + concept(":conditions ((not (robot-at ^id (?r ?o))))"),
+        [],
+    ),
 ]
 
 
