@@ -81,6 +81,9 @@ def test_a_report_gives_the_success_rate_by_noise(
     groups = json.loads(capsys.readouterr().out)["groups"]
     assert [g["values"] for g in groups] == [{"noise": "0"}, {"noise": "1"}]
     assert all(g["means"]["success"] == 1.0 and g["cells"] == 4 for g in groups)
+    png = tmp_path / "success.png"  # the default metric: what run cells measure
+    assert main(["sweep", "report", str(db), "--x", "noise", "--plot", str(png)]) == 0
+    assert png.read_bytes().startswith(b"\x89PNG")
 
 
 def test_world_and_noise_are_not_settings_of_a_plan_sweep(tmp_path: Path) -> None:

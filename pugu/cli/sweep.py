@@ -16,7 +16,7 @@ import importlib
 import os
 import sys
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from concurrent.futures import Executor
 from pathlib import Path
 from typing import Any
@@ -43,7 +43,7 @@ from pugu.sweep.report import (
 )
 from pugu.sweep.runner import NullObserver, SweepObserver, SweepOutcome, run_sweep
 from pugu.sweep.spec import Sweep, load_sweep
-from pugu.sweep.store import open_store
+from pugu.sweep.store import CellRow, open_store
 
 SHOWN_ERRORS = 10
 """Most errored cells the run summary lists (the report shows them all)."""
@@ -254,9 +254,10 @@ def _print_outcome(sweep: Sweep, outcome: SweepOutcome, db: Path, where: str) ->
 @click.option(
     "--metric",
     type=click.Choice(list(METRICS)),
-    default="average_utility",
-    show_default=True,
-    help="What the plot shows.",
+    default=None,
+    help="What the plot shows (default: the first of "
+    + ", ".join(METRICS)
+    + " that the cells measured: average utility for plan jobs, success for run).",
 )
 @click.option(
     "--csv",
@@ -271,7 +272,7 @@ def report_command(
     by: tuple[str, ...],
     plot_path: Path | None,
     x_name: str | None,
-    metric: str,
+    metric: str | None,
     csv_path: Path | None,
     as_json: bool,
 ) -> int:
@@ -286,7 +287,8 @@ def report_command(
         from pugu.sweep.plot import plot_png
 
         x = x_name or _default_x(rows, by)
-        _write_atomic(plot_path, plot_png(rows, x, metric, by))
+        shown = metric or _default_metric(rows)
+        _write_atomic(plot_path, plot_png(rows, x, shown, by))
     if csv_path is not None:
         _write_atomic(csv_path, csv_text(rows).encode("utf-8"))
     if as_json:
@@ -300,6 +302,14 @@ def report_command(
     console = Console(width=None if sys.stdout.isatty() else 160)
     console.print(group_table(group_rows(rows, by), by) if by else cell_table(rows))
     return 0
+
+
+def _default_metric(rows: Sequence[CellRow]) -> str:
+    """The first metric some cell measured (average utility when none did)."""
+    for name in METRICS:
+        if any(getattr(row, name) is not None for row in rows):
+            return name
+    return "average_utility"
 
 
 def _default_x(rows: list[Any], by: tuple[str, ...]) -> str:

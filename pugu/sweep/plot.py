@@ -56,6 +56,8 @@ def plot_png(
     axes.set_xlabel(x)
     axes.set_ylabel(f"mean {METRICS[metric]}")
     axes.set_title(f"{METRICS[metric]} against {x}")
+    if metric == "success":
+        axes.set_ylim(-0.05, 1.05)  # a rate: the whole range, always
     axes.grid(True, alpha=0.3)
     axes.legend(fontsize="small", loc="center left", bbox_to_anchor=(1.02, 0.5))
     buffer = io.BytesIO()
