@@ -254,3 +254,11 @@ def test_random_knowledge_simulates_alike(
     with pytest.MonkeyPatch.context() as monkeypatch:
         fast, slow = both(monkeypatch, steps)
     assert repr(fast) == repr(slow)
+
+
+def test_a_percept_set_cannot_be_given_other_rows() -> None:
+    percepts = initial_percepts(load_problem(resolve("rover/navigation")))
+    with pytest.raises(AttributeError):
+        percepts.rows = {}  # type: ignore[misc]
+    with pytest.raises(AttributeError):
+        percepts.tables = {}  # type: ignore[misc]

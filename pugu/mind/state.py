@@ -46,13 +46,13 @@ class Percepts:
     equal when their percepts are.
     """
 
-    __slots__ = ("_by_ident", "_by_kind", "_hash", "_items", "rows", "tables")
+    __slots__ = ("_by_ident", "_by_kind", "_hash", "_items", "_rows", "_tables")
 
     def __init__(
         self, rows: Rows, tables: Mapping[tuple[str, str], Mapping[str, Value]]
     ):
-        self.rows = rows
-        self.tables = tables
+        self._rows = rows
+        self._tables = tables
         self._by_kind: dict[str, tuple[Percept, ...]] | None = None
         self._by_ident: dict[tuple[str, str], Percept] | None = None
         self._items: tuple[Percept, ...] | None = None
@@ -78,13 +78,23 @@ class Percepts:
         return made
 
     @property
+    def rows(self) -> Rows:
+        """Each type's ``(id, attribute table)`` pairs, sorted by id."""
+        return self._rows
+
+    @property
+    def tables(self) -> Mapping[tuple[str, str], Mapping[str, Value]]:
+        """The attribute table of each ``(type, id)``."""
+        return self._tables
+
+    @property
     def by_kind(self) -> Mapping[str, tuple[Percept, ...]]:
         """The percepts of each type, sorted by id."""
         found = self._by_kind
         if found is None:
             found = self._by_kind = {
                 kind: tuple(_percept(kind, ident, table) for ident, table in group)
-                for kind, group in self.rows.items()
+                for kind, group in self._rows.items()
             }
         return found
 
@@ -120,7 +130,7 @@ class Percepts:
 
     def __reduce__(self) -> tuple[type[Percepts], tuple[Rows, object]]:
         # Only the substance: a cached hash is valid in this process alone.
-        return (Percepts, (dict(self.rows), dict(self.tables)))
+        return (Percepts, (dict(self._rows), dict(self._tables)))
 
     def of_kind(self, kind: str) -> tuple[Percept, ...]:
         """Every percept of type `kind`, sorted by id."""
