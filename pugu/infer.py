@@ -29,7 +29,7 @@ from types import MappingProxyType
 
 from pugu.errors import PugEvaluationError, PugResourceError
 from pugu.kb.knowledge_base import KnowledgeBase
-from pugu.kb.model import Concept
+from pugu.kb.model import Concept, GeneratedRule
 from pugu.kb.rulegen import Replay
 from pugu.kb.strata import Stratum
 from pugu.lang.syntax import Value
@@ -77,6 +77,12 @@ def infer_compiled(
 
     Exposed for the differential tests; engines call `infer`.
     """
+    if (
+        since is None
+        and kb.fused.concepts is not None
+        and len(kb.simple) == len(kb.concepts)
+    ):
+        return _all_simple(kb, percepts, settings, kb.fused.concepts)
     if since is not None and changes is None:
         changes = percept_changes(since.percepts, percepts)
     run = _Run(percepts, settings)
@@ -134,6 +140,26 @@ def infer_compiled(
         by_key.update(table)
         by_predicate[name] = group
     return State(percepts, Beliefs(by_key, by_predicate))
+
+
+def _all_simple(
+    kb: KnowledgeBase, percepts: Percepts, settings: Settings, fused: GeneratedRule
+) -> State:
+    """A fresh closure when every concept is simple: one call of the fused rules."""
+    tables: dict[str, dict[BeliefKey, Belief]] = {c.name: {} for c in kb.simple}
+    fused(
+        percepts.rows.get,
+        percepts.tables.get,
+        None,
+        None,
+        settings.satisfaction_threshold,
+        tables,
+        (True,) * len(kb.simple),
+        settings.inference_threshold,
+        settings.max_beliefs,
+        BELIEF_KIT,
+    )
+    return State(percepts, Beliefs.of_tables(tables, kb.ordered))
 
 
 class _Run:

@@ -93,7 +93,7 @@ def concept_code(
         "_mismatch = 0.0",
         "_ch = False",
         "_n = 0",
-        "_nw, _cls, _sp, _si, _sa, _sv, _st = _new",
+        "_nw, _cls = _new",
     )
     ids = source.ids(head.ids) if possible else None
     if ids is None:
@@ -123,8 +123,7 @@ def _merge_lines(
     key, made, tuple_ = source.fresh("_w"), source.fresh("_w"), source.fresh("_w")
     name = constant(head.predicate)
     make = (
-        f"{made} = _nw(_cls); _sp({made}, {name}); _si({made}, {tuple_}); "
-        f"_sa({made}, {items}); _sv({made}, {veracity}); _st({made}, {table}); "
+        f"{made} = _nw(_cls, ({name}, {tuple_}, {items}, {veracity}, {table})); "
         f"_F[{key}] = {made}"
     )
     start = [

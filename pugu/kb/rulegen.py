@@ -33,7 +33,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
-from operator import attrgetter
+from operator import itemgetter
 from types import MappingProxyType
 
 from pugu.expr.builtins import BUILTINS, Emit
@@ -94,9 +94,9 @@ _HELPERS: Mapping[str, object] = MappingProxyType(
         "_fin": _fin,
         "_num": _num,
         "_replay": _replay,
-        "_bver": attrgetter("veracity"),
-        "_btab": attrgetter("table"),
-        "_bids": attrgetter("ids"),
+        "_bver": itemgetter(3),  # a Belief's fields, by position
+        "_btab": itemgetter(4),
+        "_bids": itemgetter(1),
         "_ONE": (None,),
         "_dget": dict.get,
     }

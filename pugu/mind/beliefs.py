@@ -73,15 +73,72 @@ class Percept:
         return {"type": self.kind, "id": self.ident, "attributes": dict(self.attrs)}
 
 
-@dataclass(frozen=True, slots=True)
-class Belief:
-    """An inferred relation with its veracity: ``(robot-at ^id (R1 O1))``."""
+_TNEW = tuple.__new__
 
-    predicate: str
-    ids: tuple[str, ...]
-    attrs: tuple[tuple[str, Value], ...]
-    veracity: float
-    table: Mapping[str, Value] = field(compare=False, repr=False, hash=False)
+_BeliefFields = tuple[
+    str, tuple[str, ...], tuple[tuple[str, Value], ...], float, Mapping[str, Value]
+]
+
+
+class Belief(_BeliefFields):
+    """An inferred relation with its veracity: ``(robot-at ^id (R1 O1))``.
+
+    A tuple of ``(predicate, ids, attrs, veracity, table)`` with named
+    fields: inference makes thousands per state, and a tuple is made in one
+    call. The table is the attributes' dictionary view; equality compares
+    every field (equal attributes give equal tables) and the hash leaves the
+    table out.
+    """
+
+    __slots__ = ()
+
+    def __new__(
+        cls,
+        predicate: str,
+        ids: tuple[str, ...],
+        attrs: tuple[tuple[str, Value], ...],
+        veracity: float,
+        table: Mapping[str, Value],
+    ) -> Belief:
+        """A belief from its fields (see `Belief.make` for the usual way)."""
+        return _TNEW(cls, (predicate, ids, attrs, veracity, table))
+
+    def __getnewargs__(self) -> _BeliefFields:
+        return (self[0], self[1], self[2], self[3], self[4])
+
+    def __hash__(self) -> int:
+        return hash((self[0], self[1], self[2], self[3]))
+
+    def __repr__(self) -> str:
+        return (
+            f"Belief(predicate={self[0]!r}, ids={self[1]!r}, attrs={self[2]!r}, "
+            f"veracity={self[3]!r})"
+        )
+
+    @property
+    def predicate(self) -> str:
+        """The concept's name."""
+        return self[0]
+
+    @property
+    def ids(self) -> tuple[str, ...]:
+        """The entity ids it relates."""
+        return self[1]
+
+    @property
+    def attrs(self) -> tuple[tuple[str, Value], ...]:
+        """Its attributes as ``(name, value)`` pairs sorted by name."""
+        return self[2]
+
+    @property
+    def veracity(self) -> float:
+        """How true it is, in [0, 1]."""
+        return self[3]
+
+    @property
+    def table(self) -> Mapping[str, Value]:
+        """Its attributes by name."""
+        return self[4]
 
     @staticmethod
     def make(
@@ -133,10 +190,6 @@ _NEW = object.__new__
 _SET_KIND, _SET_IDENT, _SET_PATTRS, _SET_PTABLE = (
     Percept.__dict__[name].__set__ for name in ("kind", "ident", "attrs", "table")
 )
-_SET_PREDICATE, _SET_IDS, _SET_BATTRS, _SET_VERACITY, _SET_BTABLE = (
-    Belief.__dict__[name].__set__
-    for name in ("predicate", "ids", "attrs", "veracity", "table")
-)
 
 
 def new_percept(
@@ -168,23 +221,10 @@ def new_belief(
 
     `attrs` must be sorted by name and `table` be their dictionary.
     """
-    belief: Belief = _NEW(Belief)
-    _SET_PREDICATE(belief, predicate)
-    _SET_IDS(belief, ids)
-    _SET_BATTRS(belief, attrs)
-    _SET_VERACITY(belief, veracity)
-    _SET_BTABLE(belief, table)
+    belief: Belief = _TNEW(Belief, (predicate, ids, attrs, veracity, table))
     return belief
 
 
-BELIEF_KIT = (
-    _NEW,
-    Belief,
-    _SET_PREDICATE,
-    _SET_IDS,
-    _SET_BATTRS,
-    _SET_VERACITY,
-    _SET_BTABLE,
-)
-"""What generated concept code builds beliefs with: ``object.__new__``, the
-class and the setters of its fields in order (as `new_belief` uses them)."""
+BELIEF_KIT = (_TNEW, Belief)
+"""What generated concept code builds beliefs with: ``tuple.__new__`` and the
+class, called as ``new(Belief, (predicate, ids, attrs, veracity, table))``."""
