@@ -88,7 +88,7 @@ class Succession:
             limit - reused,
             BELIEF_KIT,
         )
-        following = State(percepts, self._beliefs(tables))
+        following = State(percepts, Beliefs.in_order(tables, self.order))
         self.last = (following, tables)
         return following
 
@@ -135,21 +135,3 @@ class Succession:
         )
         self.plans[stale] = plan
         return plan
-
-    def _beliefs(self, tables: Tables) -> Beliefs:
-        """The tables as one belief set (`Beliefs.of_tables`, names known)."""
-        by_key: dict[BeliefKey, Belief] = {}
-        by_predicate: dict[str, tuple[Belief, ...]] = {}
-        for name, ordered in self.order:
-            table = tables[name]
-            if not table:
-                continue
-            if ordered or len(table) == 1:
-                by_key.update(table)
-                by_predicate[name] = tuple(table.values())
-                continue
-            keys = sorted(table)
-            group = tuple(map(table.__getitem__, keys))
-            by_key.update(zip(keys, group, strict=True))
-            by_predicate[name] = group
-        return Beliefs(by_key, by_predicate)

@@ -175,13 +175,25 @@ class Beliefs:
         The tables of `ordered` predicates already hold their keys in sorted
         order; the others are sorted (in one pass when they nearly are).
         """
+        order = [(predicate, predicate in ordered) for predicate in sorted(tables)]
+        return Beliefs.in_order(tables, order)
+
+    @staticmethod
+    def in_order(
+        tables: Mapping[str, Mapping[BeliefKey, Belief]],
+        order: Iterable[tuple[str, bool]],
+    ) -> Beliefs:
+        """`of_tables` with the predicates given sorted, each with its `ordered` flag.
+
+        Every predicate of `tables` must be in `order`.
+        """
         by_key: dict[BeliefKey, Belief] = {}
         by_predicate: dict[str, tuple[Belief, ...]] = {}
-        for predicate in sorted(tables):
+        for predicate, ordered in order:
             table = tables[predicate]
             if not table:
                 continue
-            if predicate in ordered or len(table) == 1:
+            if ordered or len(table) == 1:
                 by_key.update(table)
                 by_predicate[predicate] = tuple(table.values())
                 continue
