@@ -21,12 +21,11 @@ until it returns.
 
 from __future__ import annotations
 
-from collections.abc import Sequence, Set
+from collections.abc import Set
 from dataclasses import dataclass
 
 from pugu.faults import check_controls
 from pugu.infer import infer
-from pugu.kb.load import Problem
 from pugu.kb.model import GeneratedRule
 from pugu.kb.rulegen import Replay
 from pugu.lang.syntax import MotiveKind
@@ -34,14 +33,11 @@ from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import Changes, EntityAttr, Percepts, State
 from pugu.prediction import Prediction, on_rows, predict
-from pugu.processing import ActiveIntention, Processing
+from pugu.processing import ActiveIntention, Found, Processing, add_controls
 from pugu.settings import Settings
 from pugu.succession import Succession
 from pugu.trace.events import StateSimulated
 from pugu.utility import UtilityEvent, score_state
-
-Found = tuple[float, tuple[tuple[EntityAttr, float], ...]]
-"""A skill's mismatch and control values."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -157,10 +153,10 @@ class Cycle:
     succession: Succession | None  # None: infer with `pugu.infer`
 
     @staticmethod
-    def of(problem: Problem, intentions: Sequence[Intention]) -> Cycle | None:
+    def of(processing: Processing) -> Cycle | None:
         """The prepared cycle, or None where only the general path can run."""
+        problem = processing.problem
         kb = problem.kb
-        processing = Processing.of(problem, intentions)
         skills = tuple((i, s.code) for i, s in processing.skills if s.code)
         fused = kb.fused
         if (
@@ -244,12 +240,8 @@ class Cycle:
             found: Found | None = code(
                 rows, tables, key, predicate, threshold, *intention.args
             )
-            if found is None:
-                continue
-            mismatch, values = found
-            for entity_attr, value in values:
-                sums[entity_attr] = sums.get(entity_attr, 0.0) + value
-            active.append(ActiveIntention(intention, mismatch, values))
+            if found is not None:
+                add_controls(intention, found, sums, active)
         check_controls(sums, active)
         return sums, tuple(active)
 

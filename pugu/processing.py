@@ -115,12 +115,8 @@ class Processing:
                 found = skill.code(*indexes, *intention.args)
             else:
                 found = _skill_by_matching(skill, scene, intention)
-            if found is None:
-                continue
-            mismatch, values = found
-            for entity_attr, value in values:
-                sums[entity_attr] = sums.get(entity_attr, 0.0) + value
-            active.append(ActiveIntention(intention, mismatch, values))
+            if found is not None:
+                add_controls(intention, found, sums, active)
         return sums, tuple(active)
 
     def write(
@@ -173,6 +169,19 @@ class Processing:
                 for entity_attr, value in _evaluate_updates(process.changes, env, 0.0):
                     deltas[entity_attr] = deltas.get(entity_attr, 0.0) + value
         return deltas
+
+
+def add_controls(
+    intention: Intention,
+    found: Found,
+    sums: dict[EntityAttr, float],
+    active: list[ActiveIntention],
+) -> None:
+    """Add an applying intention's control values to `sums`; note it in `active`."""
+    mismatch, values = found
+    for entity_attr, value in values:
+        sums[entity_attr] = sums.get(entity_attr, 0.0) + value
+    active.append(ActiveIntention(intention, mismatch, values))
 
 
 def compute_controls(

@@ -115,7 +115,7 @@ def _steps(
     goals = frozenset(g.key for g in problem_goals(problem))
     done = set(achieved)
     processing = Processing.of(problem, intentions)
-    fast = Cycle.of(problem, intentions)
+    fast = Cycle.of(processing)
     index = 0 if resume is None else resume[1]
     try:
         state: State | None

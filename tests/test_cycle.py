@@ -37,7 +37,7 @@ from pugu.lang.reader import read_text
 from pugu.mind.beliefs import Percept
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import Percepts
-from pugu.processing import initial_percepts
+from pugu.processing import Processing, initial_percepts
 from pugu.settings import Settings
 from pugu.simulate import trajectory
 from pugu.task import plan_task
@@ -113,7 +113,8 @@ def test_no_cycle_of_a_shipped_scenario_falls_back(
 def test_the_rover_takes_the_prepared_cycle() -> None:
     """The shipped rover knowledge is all generated: no step falls back."""
     loaded = load_problem(resolve("rover/obstacles"))
-    prepared = cycle.Cycle.of(loaded, (Intention("move-to", ("R1", "O3")),))
+    intentions = (Intention("move-to", ("R1", "O3")),)
+    prepared = cycle.Cycle.of(Processing.of(loaded, intentions))
     assert prepared is not None and prepared.succession is not None
 
 

@@ -15,7 +15,6 @@ import contextlib
 import importlib
 import os
 import sys
-import tempfile
 from collections.abc import Iterator, Sequence
 from concurrent.futures import Executor
 from pathlib import Path
@@ -26,6 +25,7 @@ from rich.console import Console
 
 from pugu.cli.options import emit_json, json_option
 from pugu.errors import PugError
+from pugu.files import write_atomic
 from pugu.sweep.pool import LocalPool
 from pugu.sweep.progress import ProgressDisplay
 from pugu.sweep.report import (
@@ -288,9 +288,9 @@ def report_command(
 
         x = x_name or _default_x(rows, by)
         shown = metric or _default_metric(rows)
-        _write_atomic(plot_path, plot_png(rows, x, shown, by))
+        write_atomic(plot_path, plot_png(rows, x, shown, by))
     if csv_path is not None:
-        _write_atomic(csv_path, csv_text(rows).encode("utf-8"))
+        write_atomic(csv_path, csv_text(rows))
     if as_json:
         body: dict[str, Any] = {"db": str(db), "by": list(by)}
         if by:
@@ -318,26 +318,3 @@ def _default_x(rows: list[Any], by: tuple[str, ...]) -> str:
         if name in names or name == "seed":
             return name
     raise PugError("nothing to plot against: the cells have no overrides; give --x")
-
-
-def _write_atomic(path: Path, data: bytes) -> None:
-    """Write `data` to a temporary file beside `path`, then rename it over."""
-    try:
-        handle, temporary = tempfile.mkstemp(
-            dir=path.parent, prefix=f".{path.name}.", suffix=".tmp"
-        )
-    except OSError as error:
-        raise PugError(f"cannot write {path}: {error.strerror}") from None
-    try:
-        with os.fdopen(handle, "wb") as stream:
-            stream.write(data)
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    except BaseException as error:
-        with contextlib.suppress(OSError):
-            os.unlink(temporary)
-        if isinstance(error, OSError):
-            raise PugError(f"cannot write {path}: {error.strerror}") from None
-        raise

@@ -71,12 +71,10 @@ def _fin(value: object) -> Value:
 
 def _num(value: object) -> float:
     """`_fin` for a value that must be a number (a veracity, utility, control)."""
-    if isinstance(value, str):
+    found = _fin(value)
+    if isinstance(found, str):
         raise Replay
-    number = float(value)  # type: ignore[arg-type]
-    if number - number != 0.0:
-        raise Replay
-    return number
+    return found
 
 
 def _replay() -> None:

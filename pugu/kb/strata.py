@@ -18,6 +18,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
+from pugu.kb.check_graph import components
 from pugu.kb.model import BeliefPattern, Concept, EntityPattern, Rule
 
 
@@ -109,45 +110,13 @@ def dependencies(concepts: Sequence[Concept]) -> dict[str, set[str]]:
     return graph
 
 
-def components(graph: Mapping[str, set[str]], order: Sequence[str]) -> list[list[str]]:
-    """Strongly connected components of `graph` (iterative Tarjan), any order."""
-    index: dict[str, int] = {}
-    low: dict[str, int] = {}
-    stack: list[str] = []
-    on_stack: set[str] = set()
-    found: list[list[str]] = []
-    for root in order:
-        if root in index:
-            continue
-        work = [(root, iter(sorted(graph[root])))]
-        index[root] = low[root] = len(index)
-        stack.append(root)
-        on_stack.add(root)
-        while work:
-            node, children = work[-1]
-            child = next(children, None)
-            if child is not None:
-                if child not in index:
-                    index[child] = low[child] = len(index)
-                    stack.append(child)
-                    on_stack.add(child)
-                    work.append((child, iter(sorted(graph[child]))))
-                elif child in on_stack:
-                    low[node] = min(low[node], index[child])
-                continue
-            work.pop()
-            if work:
-                low[work[-1][0]] = min(low[work[-1][0]], low[node])
-            if low[node] == index[node]:
-                group: list[str] = []
-                while True:
-                    member = stack.pop()
-                    on_stack.discard(member)
-                    group.append(member)
-                    if member == node:
-                        break
-                found.append(group)
-    return found
+def groups_of(graph: Mapping[str, set[str]], order: Sequence[str]) -> list[list[str]]:
+    """The strongly connected components of `graph`, members in `order`."""
+    number = components(graph)
+    found: dict[int, list[str]] = {}
+    for name in order:
+        found.setdefault(number[name], []).append(name)
+    return list(found.values())
 
 
 def stratify(concepts: Sequence[Concept]) -> tuple[Stratum, ...]:
@@ -157,7 +126,7 @@ def stratify(concepts: Sequence[Concept]) -> tuple[Stratum, ...]:
         first.setdefault(concept.name, concept.rule.order)
     graph = dependencies(concepts)
     order = sorted(first, key=first.__getitem__)
-    groups = components(graph, order)
+    groups = groups_of(graph, order)
     done: set[str] = set()
     strata: list[Stratum] = []
     pending = sorted(groups, key=lambda g: min(first[n] for n in g))

@@ -149,7 +149,7 @@ class Belief(_BeliefFields):
     ) -> Belief:
         """A belief with its attributes sorted by name."""
         items = tuple(sorted(attrs.items()))
-        return new_belief(predicate, ids, items, veracity, dict(items))
+        return _TNEW(Belief, (predicate, ids, items, veracity, dict(items)))
 
     @property
     def key(self) -> BeliefKey:
@@ -208,21 +208,6 @@ def new_percept(
     _SET_PATTRS(percept, attrs)
     _SET_PTABLE(percept, table)
     return percept
-
-
-def new_belief(
-    predicate: str,
-    ids: tuple[str, ...],
-    attrs: tuple[tuple[str, Value], ...],
-    veracity: float,
-    table: Mapping[str, Value],
-) -> Belief:
-    """The `Belief` that `Belief.make` gives, from fields in canonical form.
-
-    `attrs` must be sorted by name and `table` be their dictionary.
-    """
-    belief: Belief = _TNEW(Belief, (predicate, ids, attrs, veracity, table))
-    return belief
 
 
 BELIEF_KIT = (_TNEW, Belief)
