@@ -2,49 +2,46 @@
 
 A cycle scores the state with the motives, tests the primary target,
 computes the intentions' controls, predicts the next state
-(`pugu.prediction`) and infers its beliefs. There are two ways to run one,
-with identical results:
+(`pugu.prediction`) and infers its beliefs. There are two ways to run
+cycles, with identical results:
 
-* `Cycle`, prepared once per trajectory: the fused motives, concepts and
-  processes (`pugu.kb.fusion`), the intentions' generated skills, thresholds
-  and limits are looked up once. When every concept reads percepts only
-  (simple strata) it infers with `pugu.succession`; otherwise it calls
-  `pugu.infer`. `Cycle.of` is None when some rule has no generated code.
+* `Loop`: the knowledge base's generated simulation loop (`pugu.kb.loop`),
+  which runs cycle after cycle in one generator with every rule inlined
+  but the skills. `Loop.of` is None when some rule has no generated code.
 * `general_cycle`, which calls the engines' entry points (each tries its
   generated code, then the reference matcher) and reports every error where
   it arises.
 
-`next_step` runs a cycle the first way when it can. Any exception there
-replays the cycle the second way: a `Cycle` changes nothing it is given
-until it returns.
+`cycles` runs the loop when it can. Any exception there replays that
+cycle the second way (the loop changes nothing it is given until it yields
+a cycle) and starts the loop again from the state after it.
 """
 
 from __future__ import annotations
 
-from collections.abc import Set
+from collections.abc import Iterator, Set
 from dataclasses import dataclass
+from functools import partial
+from typing import NamedTuple
 
 from pugu.faults import check_controls
 from pugu.infer import infer
+from pugu.kb.load import Problem
 from pugu.kb.model import GeneratedRule
-from pugu.kb.rulegen import Replay
-from pugu.lang.syntax import MotiveKind
-from pugu.mind.beliefs import BeliefKey
+from pugu.mind.beliefs import BELIEF_KIT, BeliefKey
 from pugu.mind.intentions import Intention, Target
-from pugu.mind.state import Changes, EntityAttr, Percepts, State
-from pugu.prediction import Prediction, on_rows, predict
-from pugu.processing import ActiveIntention, Found, Processing, add_controls
+from pugu.mind.state import Beliefs, Changes, EntityAttr, Percepts, State
+from pugu.prediction import Prediction, predict
+from pugu.processing import ActiveIntention, Processing
 from pugu.settings import Settings
-from pugu.succession import Succession
 from pugu.trace.events import StateSimulated
 from pugu.utility import UtilityEvent, score_state
 
 
-@dataclass(frozen=True, slots=True)
-class Step:
+class Step(NamedTuple):
     """One simulated cycle: the state, its utilities and what the agent did."""
 
-    index: int
+    index: int  # type: ignore[assignment]  # the step's number, not tuple.index
     state: State
     utilities: tuple[UtilityEvent, ...]
     active: tuple[ActiveIntention, ...]
@@ -124,8 +121,7 @@ def _step(
     return Step(index, state, utilities, active, written, deltas)
 
 
-def next_step(
-    fast: Cycle | None,
+def cycles(
     processing: Processing,
     state: State,
     index: int,
@@ -133,40 +129,50 @@ def next_step(
     goals: Set[BeliefKey],
     done: set[BeliefKey],
     record: bool,
-) -> tuple[Step, State | None]:
-    """One cycle, by `fast` when given and it succeeds, else `general_cycle`."""
-    if fast is not None:
-        try:
-            return fast.run(state, index, target, goals, done, record)
-        except Exception:  # the general path gives the same or reports the error
-            pass
-    return general_cycle(processing, state, index, target, goals, done, record)
+) -> Iterator[Step]:
+    """Every cycle from `state` (at step `index`) to the end of the simulation.
+
+    Cycles run in the generated loop (`Loop`) when the knowledge has one;
+    a cycle it cannot finish is replayed by `general_cycle`, and the loop
+    starts again from the state after it.
+    """
+    loop = Loop.of(processing)
+    current: State | None = state
+    while current is not None:
+        if loop is not None:
+            try:
+                run = loop.run(current, index, target, goals, done, record)
+                for step, after in run:
+                    yield step
+                    current, index = after, index + 1
+                return
+            except Exception:  # the general path gives the same or reports the error
+                pass
+        assert current is not None  # the loop ends after its last cycle
+        step, current = general_cycle(
+            processing, current, index, target, goals, done, record
+        )
+        yield step
+        index += 1
 
 
-@dataclass(slots=True)
-class Cycle:
-    """One trajectory's cycle with its rules and settings looked up once."""
+@dataclass(frozen=True, slots=True)
+class Loop:
+    """The generated simulation loop (`pugu.kb.loop`) for one trajectory."""
 
     processing: Processing
-    motives: GeneratedRule
-    skills: tuple[tuple[Intention, GeneratedRule], ...]
-    succession: Succession | None  # None: infer with `pugu.infer`
+    code: GeneratedRule
+    skills: tuple[tuple[Intention, GeneratedRule, tuple[str, ...]], ...]
 
     @staticmethod
-    def of(processing: Processing) -> Cycle | None:
-        """The prepared cycle, or None where only the general path can run."""
-        problem = processing.problem
-        kb = problem.kb
-        skills = tuple((i, s.code) for i, s in processing.skills if s.code)
-        fused = kb.fused
-        if (
-            fused.motives is None
-            or fused.processes is None
-            or len(skills) < len(processing.skills)
-        ):
+    def of(processing: Processing) -> Loop | None:
+        """The loop, or None where only the general path can run."""
+        kb = processing.problem.kb
+        code = kb.fused.loop
+        skills = tuple((i, s.code, i.args) for i, s in processing.skills if s.code)
+        if code is None or len(skills) < len(processing.skills):
             return None
-        succession = Succession.of(kb, problem.settings)
-        return Cycle(processing, fused.motives, skills, succession)
+        return Loop(processing, code, skills)
 
     def run(
         self,
@@ -176,81 +182,42 @@ class Cycle:
         goals: Set[BeliefKey],
         done: set[BeliefKey],
         record: bool,
-    ) -> tuple[Step, State | None]:
-        """One cycle (as `general_cycle`); `done` changes only when it returns."""
-        settings = self.processing.problem.settings
-        threshold = settings.satisfaction_threshold
-        achieved, utilities = self._score(state, index, threshold, goals, done)
-        if _ends(state, index, target, settings):
-            done.update(achieved)
-            return Step(index, state, utilities, (), ()), None
-        sums, active = self._controls(state, threshold)
-        prediction = on_rows(self.processing, state, sums)
-        if prediction is None:
-            raise Replay  # the general path predicts this state
-        step = _step(index, state, utilities, active, prediction, record)
-        following = None
-        if prediction.percepts is not None:
-            following = self._infer(state, prediction.percepts, prediction.changes)
-        done.update(achieved)
-        return step, following
-
-    def _score(
-        self,
-        state: State,
-        index: int,
-        threshold: float,
-        goals: Set[BeliefKey],
-        done: Set[BeliefKey],
-    ) -> tuple[list[BeliefKey], tuple[UtilityEvent, ...]]:
-        """The state's utilities and the goals it achieves (not yet in `done`)."""
-        percepts, beliefs = state.percepts, state.beliefs
-        motives = self.processing.problem.kb.motives
-        found: list[list[tuple[tuple[str, ...], float]]] = [[] for _ in motives]
-        self.motives(
-            percepts.rows.get,
-            percepts.tables.get,
-            beliefs.by_key.get,
-            beliefs.by_predicate.get,
-            threshold,
-            [group.append for group in found],
-        )
-        achieved: list[BeliefKey] = []
-        events: list[UtilityEvent] = []
-        for motive, values in zip(motives, found, strict=True):
-            for ids, value in values:
-                key = (motive.head.predicate, ids)
-                if motive.kind is MotiveKind.ACHIEVEMENT:
-                    if key not in goals or key in done or key in achieved:
-                        continue
-                    achieved.append(key)
-                events.append(UtilityEvent(index, motive.name, key, value, motive.kind))
-        return achieved, tuple(events)
-
-    def _controls(
-        self, state: State, threshold: float
-    ) -> tuple[dict[EntityAttr, float], tuple[ActiveIntention, ...]]:
-        """Summed (uncapped) control values and the intentions that applied."""
-        percepts, beliefs = state.percepts, state.beliefs
-        rows, tables = percepts.rows.get, percepts.tables.get
-        key, predicate = beliefs.by_key.get, beliefs.by_predicate.get
-        sums: dict[EntityAttr, float] = {}
-        active: list[ActiveIntention] = []
-        for intention, code in self.skills:
-            found: Found | None = code(
-                rows, tables, key, predicate, threshold, *intention.args
-            )
-            if found is not None:
-                add_controls(intention, found, sums, active)
-        check_controls(sums, active)
-        return sums, tuple(active)
-
-    def _infer(
-        self, state: State, percepts: Percepts, changes: Changes | None
-    ) -> State:
-        """The next state: by the fused concepts when they are all simple."""
-        if self.succession is not None and changes is not None:
-            return self.succession.next(state, percepts, changes)
+    ) -> Iterator[tuple[Step, State | None]]:
+        """The loop's cycles from `state`; `done` changes as each is yielded."""
         problem = self.processing.problem
-        kb, settings = problem.kb, problem.settings
-        return infer(kb, percepts, settings, since=state, changes=changes)
+        settings = problem.settings
+        kit = (
+            Step,
+            State,
+            Percepts,
+            Beliefs,
+            UtilityEvent,
+            ActiveIntention,
+            check_controls,
+        )
+        loop: Iterator[tuple[Step, State | None]] = self.code(
+            state,
+            index,
+            settings.step_limit,
+            target.key,
+            target.negated,
+            goals,
+            done,
+            record,
+            self.skills,
+            self.processing.caps,
+            settings.satisfaction_threshold,
+            settings.inference_threshold,
+            settings.max_beliefs,
+            BELIEF_KIT,
+            partial(_infer, problem),
+            kit,
+        )
+        return loop
+
+
+def _infer(
+    problem: Problem, percepts: Percepts, since: State, changes: Changes
+) -> State:
+    """The next state of knowledge that is not all simple (`pugu.infer`)."""
+    return infer(problem.kb, percepts, problem.settings, since=since, changes=changes)

@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from pugu.errors import PugEvaluationError
 from pugu.kb.load import Problem
@@ -40,8 +41,7 @@ Found = tuple[float, tuple[tuple[EntityAttr, float], ...]]
 """A skill's mismatch and control values on one cycle."""
 
 
-@dataclass(frozen=True, slots=True)
-class ActiveIntention:
+class ActiveIntention(NamedTuple):
     """An intention that applied on a cycle, with its mismatch and controls."""
 
     intention: Intention

@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from itertools import chain
 
-from pugu.cycle import Cycle, next_step
 from pugu.cycle import Step as Step  # re-exported: planners and faces use it
+from pugu.cycle import cycles
 from pugu.errors import PugError, PugEvaluationError
 from pugu.faults import check_utility
 from pugu.infer import infer
@@ -115,18 +115,13 @@ def _steps(
     goals = frozenset(g.key for g in problem_goals(problem))
     done = set(achieved)
     processing = Processing.of(problem, intentions)
-    fast = Cycle.of(processing)
     index = 0 if resume is None else resume[1]
     try:
-        state: State | None
         if resume is None:
             state = infer(problem.kb, start, problem.settings)
         else:
             state = resume[0]
-        while state is not None:
-            step, state = next_step(
-                fast, processing, state, index, target, goals, done, record
-            )
+        for step in cycles(processing, state, index, target, goals, done, record):
             yield step
             index += 1
     except PugEvaluationError as error:

@@ -17,7 +17,7 @@ Entry point: `score_state`.
 from __future__ import annotations
 
 from collections.abc import Set
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from pugu.errors import PugEvaluationError
 from pugu.kb.knowledge_base import KnowledgeBase
@@ -28,8 +28,7 @@ from pugu.mind.beliefs import BeliefKey, key_text
 from pugu.mind.state import State
 
 
-@dataclass(frozen=True, slots=True, order=True)
-class UtilityEvent:
+class UtilityEvent(NamedTuple):
     """A motive's contribution at one step of a trajectory."""
 
     step: int

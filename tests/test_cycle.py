@@ -1,9 +1,9 @@
-"""The prepared simulation cycle (`pugu.cycle.Cycle`) against the general path.
+"""The generated simulation loop (`pugu.cycle.Loop`) against the general path.
 
-`Cycle` runs the fused rules with everything looked up once per trajectory;
-`general_cycle` calls the engines' entry points. Every trajectory, plan,
-trace and error must be the same whichever runs: here the general path is
-forced by making `Cycle.of` give None.
+`Loop` runs whole cycles in the knowledge base's generated loop
+(`pugu.kb.loop`); `general_cycle` calls the engines' entry points. Every
+trajectory, plan, trace and error must be the same whichever runs: here the
+general path is forced by making `Loop.of` give None.
 """
 
 from __future__ import annotations
@@ -55,7 +55,7 @@ SCENARIOS = [
 
 def general(monkeypatch: pytest.MonkeyPatch) -> None:
     """Make every simulation take the general path, without row prediction."""
-    monkeypatch.setattr(cycle.Cycle, "of", staticmethod(lambda *_: None))
+    monkeypatch.setattr(cycle.Loop, "of", staticmethod(lambda *_: None))
     monkeypatch.setattr(prediction, "on_rows", lambda *_: None)
 
 
@@ -110,16 +110,18 @@ def test_no_cycle_of_a_shipped_scenario_falls_back(
     assert calls == []
 
 
-def test_the_rover_takes_the_prepared_cycle() -> None:
-    """The shipped rover knowledge is all generated: no step falls back."""
+def test_the_rover_takes_the_generated_loop() -> None:
+    """The shipped rover knowledge is all generated and all simple."""
     loaded = load_problem(resolve("rover/obstacles"))
     intentions = (Intention("move-to", ("R1", "O3")),)
-    prepared = cycle.Cycle.of(Processing.of(loaded, intentions))
-    assert prepared is not None and prepared.succession is not None
+    assert cycle.Loop.of(Processing.of(loaded, intentions)) is not None
+    assert all(stratum.simple for stratum in loaded.kb.strata)
 
 
-def test_a_fallback_cycle_gives_the_same_steps(monkeypatch: pytest.MonkeyPatch) -> None:
-    """A prepared cycle that fails at some steps is replayed there."""
+def test_a_cycle_the_loop_cannot_finish_is_replayed(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A loop that fails at some cycles is replayed there and starts again after."""
     loaded = load_problem(resolve("rover/obstacles"))
     start = infer(loaded.kb, initial_percepts(loaded), loaded.settings)
     intentions = [
@@ -127,22 +129,89 @@ def test_a_fallback_cycle_gives_the_same_steps(monkeypatch: pytest.MonkeyPatch) 
         Intention("avoid-on-left", ("R1", "O1")),
     ]
     target = Target(("robot-at", ("R1", "O3")), False)
-    real = cycle.Cycle.run
+    real_of = cycle.Loop.of
     calls: list[int] = []
+    starts: list[int] = []
 
-    def flaky(self: cycle.Cycle, *args: Any) -> Any:
-        calls.append(args[1])
-        if args[1] % 3 == 1:
-            raise RuntimeError("replay this cycle")
-        return real(self, *args)
+    def flaky_of(processing: Processing) -> cycle.Loop | None:
+        loop = real_of(processing)
+        assert loop is not None
+        (intention, code, args), *rest = loop.skills
+
+        def flaky(*given: Any) -> Any:
+            calls.append(len(calls))
+            if len(calls) % 3 == 2:
+                raise RuntimeError("replay this cycle")
+            return code(*given)
+
+        return dataclasses.replace(loop, skills=((intention, flaky, args), *rest))
+
+    real_run = cycle.Loop.run
+
+    def counted_run(self: cycle.Loop, state: Any, index: int, *rest: Any) -> Any:
+        starts.append(index)
+        return real_run(self, state, index, *rest)
 
     def steps() -> list[Any]:
         return list(trajectory(loaded, start.percepts, intentions, target))
 
     expected = steps()
-    monkeypatch.setattr(cycle.Cycle, "run", flaky)
+    monkeypatch.setattr(cycle.Loop, "of", staticmethod(flaky_of))
+    monkeypatch.setattr(cycle.Loop, "run", counted_run)
     assert steps() == expected
-    assert len(calls) == len(expected) > 30
+    assert len(expected) > 30
+    assert len(starts) > 10 and starts[0] == 0  # it starts again after each replay
+
+
+def test_knowledge_that_is_not_all_simple_runs_in_the_loop(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Concepts that read beliefs: the loop infers by `pugu.infer`, no fallback."""
+    document = build_document(read_text(LAYERED))
+    kb = compile_knowledge([document.module], {})
+    assert not all(stratum.simple for stratum in kb.strata)
+    made = problem(kb, Settings(step_limit=8))
+    scene = Percepts.of(
+        [
+            Percept.make("blob", "B1", {"x": 0.0, "y": 1.0}),
+            Percept.make("blob", "B2", {"x": 5.0, "y": 1.0}),
+        ]
+    )
+    intentions = [Intention("push", ("B1", "B2"))]
+    target = Target(("near", ("B1", "B2")), False)
+    calls: list[int] = []
+    real = cycle.general_cycle
+
+    def counted(*args: Any) -> Any:
+        calls.append(args[2])
+        return real(*args)
+
+    def steps() -> str:
+        return repr(list(trajectory(made, scene, intentions, target)))
+
+    with monkeypatch.context() as patched:
+        patched.setattr(cycle, "general_cycle", counted)
+        fast = steps()
+    assert calls == []
+    with monkeypatch.context() as patched:
+        general(patched)
+        slow = steps()
+    assert fast == slow
+    assert "near" in fast
+
+
+LAYERED = """
+(concepts
+  ((far ^id (?a ?b)) :elements ((blob ^id ?a ^x ?x) (blob ^id ?b ^x ?z))
+   :veracity (/ (abs (- ?z ?x)) 10.0))
+  ((near ^id (?a ?b)) :conditions ((not (far ^id (?a ?b))))
+   :elements ((blob ^id ?a) (blob ^id ?b))))
+(skills
+  ((push ?a ?b) :elements ((blob ^id ?a) (blob ^id ?b))
+   :control ((blob ^id ?a ^y 1.0)) :target (near ^id (?a ?b))))
+(processes
+  ((drift ?a) :elements ((blob ^id ?a ^y ?y)) :changes ((blob ^id ?a ^x ?y))))
+"""
 
 
 CONTROLS = """

@@ -26,7 +26,7 @@ from pugu.errors import PugResourceError
 from pugu.expr.codegen import constant
 from pugu.kb.model import Concept, GeneratedRule, Motive, Process, RuleText
 from pugu.kb.rulegen import INDEX_ARGS
-from pugu.kb.ruletext import fuse
+from pugu.kb.ruletext import Part, fuse
 
 
 def concepts(rules: Sequence[Concept]) -> GeneratedRule | None:
@@ -35,40 +35,61 @@ def concepts(rules: Sequence[Concept]) -> GeneratedRule | None:
     Rule ``i`` runs when ``_fill[i]`` is true, into the table
     ``_T[predicate]``.
     """
-    parts: list[tuple[tuple[str, ...], RuleText | None]] = []
-    for index, rule in enumerate(rules):
-        before = (f"if _fill[{index}]:", f"    _F = _T[{constant(rule.name)}]")
-        parts.append((before, rule.text))
-    return _fused(parts, rules, "_T, _fill, _vt, _maxb, _new", "_n", "concepts")
+    return _fused(
+        concept_parts(rules), rules, "_T, _fill, _vt, _maxb, _new", "_n", "concepts"
+    )
 
 
 def motives(rules: Sequence[Motive]) -> GeneratedRule | None:
     """``_rule(INDEX, _Es)``: motive ``i`` emits through ``_Es[i]``."""
-    parts = [((f"_emit = _Es[{i}]",), rule.text) for i, rule in enumerate(rules)]
-    return _fused(parts, rules, "_Es", "None", "motives")
+    return _fused(motive_parts(rules), rules, "_Es", "None", "motives")
 
 
 def processes(rules: Sequence[Process]) -> GeneratedRule | None:
     """``_rule(INDEX, _D, _Dget)``: every process's changes added to ``_D``."""
-    parts = [((), rule.text) for rule in rules]
-    return _fused(parts, rules, "_D, _Dget", "None", "processes")
+    return _fused(process_parts(rules), rules, "_D, _Dget", "None", "processes")
+
+
+def concept_parts(rules: Sequence[Concept]) -> list[Part] | None:
+    """The concepts' texts as `concepts` runs them; None if one has none."""
+    parts: list[tuple[tuple[str, ...], RuleText | None]] = []
+    for index, rule in enumerate(rules):
+        before = (f"if _fill[{index}]:", f"    _F = _T[{constant(rule.name)}]")
+        parts.append((before, rule.text))
+    return _complete(parts)
+
+
+def motive_parts(rules: Sequence[Motive]) -> list[Part] | None:
+    """The motives' texts as `motives` runs them; None if one has none."""
+    return _complete([((f"_emit = _Es[{i}]",), r.text) for i, r in enumerate(rules)])
+
+
+def process_parts(rules: Sequence[Process]) -> list[Part] | None:
+    """The processes' texts as `processes` runs them; None if one has none."""
+    return _complete([((), rule.text) for rule in rules])
+
+
+def _complete(
+    parts: Sequence[tuple[tuple[str, ...], RuleText | None]],
+) -> list[Part] | None:
+    texts = [(before, text) for before, text in parts if text is not None]
+    return texts if len(texts) == len(parts) else None
 
 
 def _fused(
-    parts: Sequence[tuple[tuple[str, ...], RuleText | None]],
+    parts: list[Part] | None,
     rules: Sequence[Concept] | Sequence[Motive] | Sequence[Process],
     extra: str,
     result: str,
     label: str,
 ) -> GeneratedRule | None:
-    texts = [(before, text) for before, text in parts if text is not None]
-    if len(texts) < len(parts):
+    if parts is None:
         return None
     if not parts:
         return _no_rules_concepts if result == "_n" else _no_rules
     span = rules[0].rule.span
     try:
-        return fuse(texts, f"{INDEX_ARGS}, {extra}", result, label, span)
+        return fuse(parts, f"{INDEX_ARGS}, {extra}", result, label, span)
     except PugResourceError:
         return None
 

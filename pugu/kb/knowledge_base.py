@@ -18,6 +18,7 @@ from typing import TypeVar
 from pugu.expr.compile import Evaluator, compile_expr
 from pugu.expr.library import FunctionLibrary, build_library
 from pugu.kb import fusion
+from pugu.kb.loop import simulation_loop
 from pugu.kb.model import (
     BeliefPattern,
     Concept,
@@ -46,6 +47,8 @@ class Fused:
     concepts: GeneratedRule | None
     motives: GeneratedRule | None
     processes: GeneratedRule | None
+    loop: GeneratedRule | None = None
+    """The whole simulation cycle (`pugu.kb.loop`)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -111,7 +114,10 @@ def compile_knowledge(
     strata = stratify(concepts)
     simple = tuple(c for s in strata if s.simple for c in s.concepts)
     fused = Fused(
-        fusion.concepts(simple), fusion.motives(motives), fusion.processes(processes)
+        fusion.concepts(simple),
+        fusion.motives(motives),
+        fusion.processes(processes),
+        simulation_loop(strata, motives, processes),
     )
     return KnowledgeBase(
         concepts=concepts,

@@ -2,8 +2,9 @@
 
 A generated rule (`pugu.kb.rulegen`) is kept as a `RuleText`: its body lines,
 inside a one-pass loop that a failed match leaves, with the generated names
-they use. `fuse` compiles one or more of them into one function; a rule
-alone is the case of one.
+they use. `section` (and `layout`) lay out several of them to run in turn
+inside a larger function; `fuse` compiles such a section into a function of
+its own (a rule alone is the case of one).
 """
 
 from __future__ import annotations
@@ -14,21 +15,30 @@ from pugu.expr.codegen import define
 from pugu.kb.model import GeneratedRule, RuleText
 from pugu.lang.span import Span
 
+Part = tuple[tuple[str, ...], RuleText]
+"""The lines to run before a rule (at the section's indentation), and its text."""
 
-def fuse(
-    parts: Sequence[tuple[tuple[str, ...], RuleText]],
-    header: str,
-    result: str,
-    label: str,
-    span: Span,
-) -> GeneratedRule:
-    """One function ``_rule(HEADER)`` running each rule's body in turn.
 
-    Each part is the lines to run first (at the function's indentation) and
-    the rule's text, which goes at the indentation of the last such line, or
-    under it if it ends with ``:``; the function returns `result`. The
-    rules' locals may share names: each body assigns every local it reads.
-    Prologues are run once, in order, without repeats.
+def section(
+    parts: Sequence[Part], indent: str = "    "
+) -> tuple[list[str], dict[str, object]]:
+    """The lines running each rule's body in turn, at `indent`, and their names.
+
+    The prologues come first (`layout`).
+    """
+    prologue, body, namespace = layout(parts, indent)
+    return prologue + body, namespace
+
+
+def layout(
+    parts: Sequence[Part], indent: str = "    "
+) -> tuple[list[str], list[str], dict[str, object]]:
+    """The prologue and body lines of `parts` at `indent`, and their names.
+
+    Each part's rule text goes at the indentation of the last line before
+    it, or under it if that line ends with ``:``. The prologue holds each
+    rule's prologue lines once, in order. The rules' locals may share
+    names: each body assigns every local it reads.
     """
     namespace: dict[str, object] = {}
     prologue: list[str] = []
@@ -36,16 +46,27 @@ def fuse(
     for before, text in parts:
         namespace.update(text.namespace)
         prologue.extend(line for line in text.prologue if line not in prologue)
-        body.extend(f"    {line}" for line in before)
+        body.extend(f"{indent}{line}" for line in before)
         extra = _indentation(before[-1]) if before else ""
-        body.extend(f"{extra}{line}" for line in text.lines)
+        body.extend(f"{indent[4:]}{extra}{line}" for line in text.lines)
+    return [f"{indent}{line}" for line in prologue], body, namespace
+
+
+def fuse(
+    parts: Sequence[Part],
+    header: str,
+    result: str,
+    label: str,
+    span: Span,
+) -> GeneratedRule:
+    """One function ``_rule(HEADER)`` running each rule's body in turn (`section`).
+
+    The function returns `result`.
+    """
+    lines, namespace = section(parts)
     source = "".join(
-        [
-            f"def _rule({header}):\n",
-            *(f"    {line}\n" for line in prologue),
-            *(f"{line}\n" for line in body),
-            f"    return {result}\n",
-        ]
+        [f"def _rule({header}):\n", *(f"{line}\n" for line in lines)]
+        + [f"    return {result}\n"]
     )
     defined = define(source, namespace, f"{label} (whole)", span)
     rule: GeneratedRule = defined["_rule"]

@@ -20,6 +20,7 @@ from collections.abc import Iterable, Iterator, Mapping, Set
 from dataclasses import dataclass, field
 from itertools import chain
 from operator import attrgetter
+from typing import NamedTuple
 
 from pugu.lang.syntax import Value
 from pugu.mind.beliefs import Belief, BeliefKey, Percept, new_percept, same_value
@@ -223,8 +224,7 @@ class Beliefs:
         return self.by_predicate.get(predicate, ())
 
 
-@dataclass(frozen=True, slots=True)
-class State:
+class State(NamedTuple):
     """One cycle's percepts and the beliefs inferred from them."""
 
     percepts: Percepts

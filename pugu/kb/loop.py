@@ -1,0 +1,395 @@
+"""The mental-simulation loop of one knowledge base, generated as one function.
+
+A simulated cycle (paper 4.2, 4.3) scores the state with the motives, tests
+the primary target, sums the intentions' controls, writes them capped,
+adds the processes' changes and infers the next state's beliefs. Run as
+calls into the engines, the bookkeeping between the rules costs more than
+the rules. `simulation_loop` writes the whole cycle as one generator
+function, with the fused motives, processes and (when every stratum is
+simple) concepts inlined in it, and the intentions' generated skills
+called from it. It yields ``(step, next state)`` for every cycle, the next
+state None at the end; see `pugu.cycle` for its arguments and for the
+general path it must agree with, value for value.
+
+The loop raises (most often `Replay`) wherever the general path must decide:
+an undeclared control, a change to an unknown entity or to a value that is
+not a float, a sum that is not finite, too many beliefs, any fault in a
+rule. It changes nothing it is given until it yields a cycle, so the
+caller can replay that cycle on the general path and go on.
+
+It is built at load time and needs only the rules' texts: the records it
+makes (steps, states, utility events, active intentions) come in its
+`KIT` argument from the layers above the knowledge base.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from operator import itemgetter
+
+from pugu.errors import PugResourceError
+from pugu.expr.codegen import constant, define
+from pugu.kb import fusion
+from pugu.kb.model import GeneratedRule, Motive, Process
+from pugu.kb.rulegen import Replay
+from pugu.kb.ruletext import Part, layout, section
+from pugu.kb.strata import Stratum
+from pugu.lang.syntax import MotiveKind
+
+LOOP_ARGS = (
+    "_g_state, _g_index, _g_limit, _g_tkey, _g_neg, _g_goals, _g_done, _g_record, "
+    "_g_skills, _g_caps, _th, _vt, _g_maxb, _new, _g_infer, _g_kit"
+)
+"""The loop's arguments (`pugu.cycle` passes them).
+
+The start state and its step index; the step limit; the primary target's
+key and whether it is negated; the goals and the goals achieved (updated
+as cycles are yielded); whether steps record their controls and changes;
+``(intention, skill code, args)`` for each intention; the control caps by
+entity type; the satisfaction and inference thresholds; the belief limit;
+the belief kit; the inference entry point (``infer(percepts, state, changes)
+-> state``, for knowledge that is not all simple); and ``(Step, State,
+Percepts, Beliefs, UtilityEvent, ActiveIntention, check_controls)``.
+"""
+
+_NAMES: dict[str, object] = {
+    "_Replay": Replay,
+    "_copysign": math.copysign,
+    "_MISSING": object(),
+    "_STILL": 1e-12,
+    "_sorted": sorted,
+    "_tuple": tuple,
+    "_dict": dict,
+    "_list": list,
+    "_set": set,
+    "_abs": abs,
+    "_tnew": tuple.__new__,
+    "_len": len,
+    "_map": map,
+    "_zip": zip,
+    "_type": type,
+    "_float": float,
+    "_bver": itemgetter(3),  # a Belief's veracity
+    "_g_ACH": MotiveKind.ACHIEVEMENT,
+    "_g_MAINT": MotiveKind.MAINTENANCE,
+}
+
+_START = """\
+def _loop({args}):
+    _g_Step, _g_State, _g_Percepts, _g_Beliefs, _g_UE, _g_AI, _g_check = _g_kit
+    _g_first = True
+    while True:
+        _g_P = _g_state.percepts
+        _g_B = _g_state.beliefs
+        _g_R = _g_P.rows
+        _g_I = _g_P.tables
+        _Rget = _g_R.get
+        _Iget = _g_I.get
+        _Kget = _g_B.by_key.get
+        _Pget = _g_B.by_predicate.get
+"""
+
+_SCORE = """\
+        _g_ach = []
+        _g_ev = []
+"""
+
+_ENDS = """\
+        _g_utilities = _tuple(_g_ev)
+        _g_q = _Kget(_g_tkey)
+        _g_ver = 0.0 if _g_q is None else _bver(_g_q)
+        if ((1.0 - _g_ver) if _g_neg else _g_ver) >= _th or _g_index + 1 >= _g_limit:
+            _g_done.update(_g_ach)
+            yield _tnew(_g_Step, (_g_index, _g_state, _g_utilities, (), (), ())), None
+            return
+        _g_sums = {}
+        _g_sget = _g_sums.get
+        _g_active = []
+        for _g_intention, _g_code, _g_args in _g_skills:
+            _g_found = _g_code(_Rget, _Iget, _Kget, _Pget, _th, *_g_args)
+            if _g_found is not None:
+                _g_mm, _g_values = _g_found
+                for _g_ea, _g_x in _g_values:
+                    _g_sums[_g_ea] = _g_sget(_g_ea, 0.0) + _g_x
+                _g_active.append(_tnew(_g_AI, (_g_intention, _g_mm, _g_values)))
+        _g_active = _tuple(_g_active)
+        for _g_x in _g_sums.values():
+            if _g_x - _g_x != 0.0:
+                _g_check(_g_sums, _g_active)
+"""
+
+_WRITE = """\
+        _g_rows = _dict(_g_R)
+        _g_fresh = {}
+        _g_kinds = _set()
+        _g_attrs = _set()
+        _g_written = {}
+        for _g_kind, _g_specs in _g_caps:
+            _g_group = _Rget(_g_kind)
+            if not _g_group:
+                continue
+            _g_made = None
+            _g_pos = 0
+            for _g_ident, _g_table in _g_group:
+                _g_copy = None
+                for _g_attr, _g_low, _g_high in _g_specs:
+                    _g_key = (_g_kind, _g_ident, _g_attr)
+                    _g_x = _g_sget(_g_key, 0.0)
+                    _g_x = _g_x if _g_x > _g_low else _g_low
+                    _g_x = _g_written[_g_key] = _g_x if _g_x < _g_high else _g_high
+                    _g_old = _g_table.get(_g_attr, _MISSING)
+                    if _type(_g_old) is _float and _g_old == _g_x and (
+                        _g_x != 0.0 or _copysign(1.0, _g_old) == _copysign(1.0, _g_x)
+                    ):
+                        continue
+                    if _g_copy is None:
+                        _g_copy = _g_fresh[(_g_kind, _g_ident)] = _dict(_g_table)
+                    _g_copy[_g_attr] = _g_x
+                    _g_attrs.add((_g_kind, _g_attr))
+                    if _g_old is _MISSING:
+                        _g_kinds.add(_g_kind)
+                if _g_copy is not None:
+                    if _g_made is None:
+                        _g_made = _list(_g_group)
+                    _g_made[_g_pos] = (_g_ident, _g_copy)
+                _g_pos += 1
+            if _g_made is not None:
+                _g_rows[_g_kind] = _tuple(_g_made)
+        if not _g_sums.keys() <= _g_written.keys():
+            raise _Replay
+        _g_tables = _dict(_g_I)
+        _g_tables.update(_g_fresh)
+        _Rget = _g_rows.get
+        _Iget = _g_tables.get
+        _D = {}
+        _Dget = _D.get
+"""
+
+_APPLY = """\
+        for _g_x in _D.values():
+            if not _STILL > _abs(_g_x):
+                break
+        else:
+            _g_done.update(_g_ach)
+            yield _g_made_step, None
+            return
+        _g_copied = _set()
+        for _g_ea, _g_x in _D.items():
+            _g_kind, _g_ident, _g_attr = _g_ea
+            _g_entity = (_g_kind, _g_ident)
+            _g_table = _g_fresh.get(_g_entity)
+            _g_found = _Iget(_g_entity) if _g_table is None else _g_table
+            if _g_found is None:
+                raise _Replay
+            _g_old = _g_found.get(_g_attr)
+            if _type(_g_old) is not _float or _type(_g_x) is not _float:
+                raise _Replay
+            _g_total = _g_old + _g_x
+            if _g_total - _g_total != 0.0:
+                raise _Replay
+            if _g_total == _g_old and (
+                _g_total != 0.0 or _copysign(1.0, _g_old) == _copysign(1.0, _g_total)
+            ):
+                continue
+            if _g_table is None:
+                _g_table = _g_fresh[_g_entity] = _dict(_g_found)
+                _g_tables[_g_entity] = _g_table
+                _g_copied.add(_g_kind)
+            _g_table[_g_attr] = _g_total
+            _g_attrs.add((_g_kind, _g_attr))
+        for _g_kind in _g_copied:
+            _g_rows[_g_kind] = _tuple(
+                [
+                    (_g_ident, _Iget((_g_kind, _g_ident)))
+                    for _g_ident, _g_u in _g_rows[_g_kind]
+                ]
+            )
+        _g_percepts = _g_Percepts(_g_rows, _g_tables)
+"""
+
+_INFER_GENERAL = """\
+        _g_following = _g_infer(_g_percepts, _g_state, (_g_kinds, _g_attrs))
+"""
+
+_END = """\
+        _g_done.update(_g_ach)
+        yield _g_made_step, _g_following
+        _g_state = _g_following
+        _g_index += 1
+"""
+
+
+_STEP = """\
+        if _g_record:
+            _g_made_step = _tnew(_g_Step, (
+                _g_index, _g_state, _g_utilities, _g_active,
+                _tuple(_sorted(_g_written.items())), _tuple(_sorted(_D.items()))
+            ))
+        else:
+            _g_made_step = _tnew(
+                _g_Step, (_g_index, _g_state, _g_utilities, _g_active, (), ())
+            )
+"""
+"""The cycle's step; its controls and changes, sorted, only when recorded."""
+
+
+def simulation_loop(
+    strata: Sequence[Stratum],
+    motives: Sequence[Motive],
+    processes: Sequence[Process],
+) -> GeneratedRule | None:
+    """The loop of these rules; None where a rule has no generated text (or none).
+
+    When every stratum is simple its concepts are inlined (`_inference`);
+    otherwise the loop infers by calling ``infer``.
+    """
+    motive_parts = fusion.motive_parts(motives)
+    process_parts = fusion.process_parts(processes)
+    if motive_parts is None or process_parts is None:
+        return None
+    namespace: dict[str, object] = dict(_NAMES)
+    lines = [_START.format(args=LOOP_ARGS), _SCORE]
+    lines += _emitters(len(motives))
+    lines += _section(motive_parts, namespace)
+    lines += _scoring(motives)
+    lines += [_ENDS, _WRITE]
+    lines += _section(process_parts, namespace)
+    lines += [_STEP, _APPLY]
+    simple = all(s.simple for s in strata)
+    inference = _inference(strata, namespace) if simple else [_INFER_GENERAL]
+    if inference is None:
+        return None
+    lines += [*inference, _END]
+    source = "".join(line if line.endswith("\n") else f"{line}\n" for line in lines)
+    rules = [m.rule for m in motives] + [p.rule for p in processes]
+    rules += [c.rule for s in strata for c in s.concepts]
+    if not rules:
+        return None  # nothing changes: the general path is as fast
+    try:
+        defined = define(source, namespace, "simulation loop", rules[0].span)
+    except PugResourceError:
+        return None
+    loop: GeneratedRule = defined["_loop"]
+    return loop
+
+
+def _inference(
+    strata: Sequence[Stratum], namespace: dict[str, object]
+) -> list[str] | None:
+    """The next state's beliefs by the simple strata's concepts, inlined.
+
+    A stratum whose inputs (types with new attribute names, ``(type,
+    attribute)`` pairs changed) did not change keeps the tables of the
+    state before, which the loop holds in its locals ``_g_b0, _g_b1, ...``
+    (one per predicate). The beliefs are then indexed in key order, as
+    `pugu.mind.state.Beliefs.of_tables` indexes them.
+    """
+    names = sorted({name for s in strata for name in s.names})
+    table = {name: f"_g_b{i}" for i, name in enumerate(names)}
+    grouped: list[list[Part]] = []
+    for stratum in strata:
+        parts: list[Part] = []
+        for concept in stratum.concepts:
+            if concept.text is None:
+                return None
+            parts.append(((f"_F = {table[concept.name]}",), concept.text))
+        grouped.append(parts)
+    prologue, _, _ = layout([p for parts in grouped for p in parts], " " * 8)
+    lines = ["        _g_reused = 0", "        _g_new = 0", *prologue]
+    for index, (stratum, parts) in enumerate(zip(strata, grouped, strict=True)):
+        lines += _stratum(index, stratum, parts, table, namespace)
+    lines += ["        if _g_reused + _g_new > _g_maxb:", "            raise _Replay"]
+    ordered = frozenset().union(*(s.ordered for s in strata))
+    lines += ["        _g_bk = {}", "        _g_bp = {}"]
+    for name in names:
+        lines += _indexed(name, table[name], name in ordered)
+    return [
+        *lines,
+        "        _g_beliefs = _g_Beliefs(_g_bk, _g_bp)",
+        "        _g_following = _tnew(_g_State, (_g_percepts, _g_beliefs))",
+        "        _g_first = False",
+    ]
+
+
+def _stratum(
+    index: int,
+    stratum: Stratum,
+    parts: Sequence[Part],
+    table: Mapping[str, str],
+    namespace: dict[str, object],
+) -> list[str]:
+    """Run one stratum's concepts into fresh tables, or keep the tables it had."""
+    namespace[f"_g_K{index}"] = stratum.kinds
+    namespace[f"_g_A{index}"] = stratum.attributes
+    tables = [table[name] for name in sorted(stratum.names)]
+    _, body, names = layout(parts, " " * 12)
+    namespace.update(names)
+    return [
+        f"        if _g_first or not (_g_attrs.isdisjoint(_g_A{index})"
+        f" and _g_kinds.isdisjoint(_g_K{index})):",
+        *(f"            {local} = {{}}" for local in tables),
+        "            _n = 0",
+        "            _maxb = _g_maxb - _g_reused - _g_new",
+        *body,
+        "            _g_new += _n",
+        "        else:",
+        "            _g_reused += " + " + ".join(f"_len({t})" for t in tables),
+    ]
+
+
+def _indexed(name: str, local: str, ordered: bool) -> list[str]:
+    """Add one predicate's table to the beliefs by key and by predicate."""
+    key = constant(name)
+    kept = [
+        f"_g_bk.update({local})",
+        f"_g_bp[{key}] = _tuple({local}.values())",
+    ]
+    if ordered:
+        return [f"        if {local}:", *(f"            {line}" for line in kept)]
+    return [
+        f"        if _len({local}) == 1:",
+        *(f"            {line}" for line in kept),
+        f"        elif {local}:",
+        f"            _g_keys = _sorted({local})",
+        f"            _g_group = _tuple(_map({local}.__getitem__, _g_keys))",
+        "            _g_bk.update(_zip(_g_keys, _g_group))",
+        f"            _g_bp[{key}] = _g_group",
+    ]
+
+
+def _section(parts: Sequence[Part], namespace: dict[str, object]) -> list[str]:
+    """`parts` at the loop body's indentation, their names added to `namespace`."""
+    lines, names = section(parts, " " * 8)
+    namespace.update(names)
+    return lines
+
+
+def _emitters(count: int) -> list[str]:
+    """One list per motive for its values, and ``_Es``, their appenders."""
+    lines = [f"        _g_m{i} = []" for i in range(count)]
+    appenders = "".join(f"_g_m{i}.append, " for i in range(count))
+    return [*lines, f"        _Es = ({appenders})"]
+
+
+def _scoring(motives: Sequence[Motive]) -> list[str]:
+    """Each motive's values as utility events; achievements once, for goals only."""
+    lines: list[str] = []
+    for index, motive in enumerate(motives):
+        kind = "_g_ACH" if motive.kind is MotiveKind.ACHIEVEMENT else "_g_MAINT"
+        lines += [
+            f"        for _g_ids, _g_x in _g_m{index}:",
+            f"            _g_key = ({constant(motive.head.predicate)}, _g_ids)",
+        ]
+        if motive.kind is MotiveKind.ACHIEVEMENT:
+            lines += [
+                "            if _g_key not in _g_goals or _g_key in _g_done"
+                " or _g_key in _g_ach:",
+                "                continue",
+                "            _g_ach.append(_g_key)",
+            ]
+        lines.append(
+            f"            _g_ev.append(_tnew(_g_UE, (_g_index, {constant(motive.name)},"
+            f" _g_key, _g_x, {kind})))"
+        )
+    return lines
