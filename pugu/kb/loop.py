@@ -11,6 +11,10 @@ called from it. It yields ``(step, next state)`` for every cycle, the next
 state None at the end; see `pugu.cycle` for its arguments and for the
 general path it must agree with, value for value.
 
+The changes of consecutive entries for one entity (the processes' usual
+order) share its table lookups; a change is always a float (the processes'
+code checks each value it adds).
+
 The loop raises (most often `Replay`) wherever the general path must decide:
 an undeclared control, a change to an unknown entity or to a value that is
 not a float, a sum that is not finite, too many beliefs, any fault in a
@@ -175,15 +179,19 @@ _APPLY = """\
             yield _g_made_step, None
             return
         _g_copied = _set()
+        _g_last = None
         for _g_ea, _g_x in _D.items():
             _g_kind, _g_ident, _g_attr = _g_ea
-            _g_entity = (_g_kind, _g_ident)
-            _g_table = _g_fresh.get(_g_entity)
-            _g_found = _Iget(_g_entity) if _g_table is None else _g_table
-            if _g_found is None:
-                raise _Replay
+            if _g_ident is not _g_last or _g_kind is not _g_lkind:
+                _g_last = _g_ident
+                _g_lkind = _g_kind
+                _g_entity = (_g_kind, _g_ident)
+                _g_table = _g_fresh.get(_g_entity)
+                _g_found = _Iget(_g_entity) if _g_table is None else _g_table
+                if _g_found is None:
+                    raise _Replay
             _g_old = _g_found.get(_g_attr)
-            if _type(_g_old) is not _float or _type(_g_x) is not _float:
+            if _type(_g_old) is not _float:
                 raise _Replay
             _g_total = _g_old + _g_x
             if _g_total - _g_total != 0.0:
@@ -193,7 +201,7 @@ _APPLY = """\
             ):
                 continue
             if _g_table is None:
-                _g_table = _g_fresh[_g_entity] = _dict(_g_found)
+                _g_found = _g_table = _g_fresh[_g_entity] = _dict(_g_found)
                 _g_tables[_g_entity] = _g_table
                 _g_copied.add(_g_kind)
             _g_table[_g_attr] = _g_total

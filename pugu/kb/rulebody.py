@@ -119,11 +119,11 @@ def _merge_lines(
 
     A `fresh` table has no belief of this key yet, so nothing is compared.
     """
-    items, table = _head_attrs(head.slots, source)
+    items = _head_attrs(head.slots, source)
     key, made, tuple_ = source.fresh("_w"), source.fresh("_w"), source.fresh("_w")
     name = constant(head.predicate)
     make = (
-        f"{made} = _nw(_cls, ({name}, {tuple_}, {items}, {veracity}, {table})); "
+        f"{made} = _nw(_cls, ({name}, {tuple_}, {items}, {veracity})); "
         f"_F[{key}] = {made}"
     )
     start = [
@@ -147,8 +147,8 @@ def _merge_lines(
     ]
 
 
-def _head_attrs(slots: tuple[Slot, ...], source: RuleSource) -> tuple[str, str]:
-    """The head's attribute items (sorted by name) and table, as source text."""
+def _head_attrs(slots: tuple[Slot, ...], source: RuleSource) -> str:
+    """The head's attribute items (sorted by name), as source text."""
     values: dict[str, str] = {}
     for slot in slots:
         if slot.var is None:
@@ -156,9 +156,7 @@ def _head_attrs(slots: tuple[Slot, ...], source: RuleSource) -> tuple[str, str]:
         elif slot.var in source.variables:
             values[slot.attr] = source.variables[slot.var]
     names = sorted(values)
-    items = "(" + "".join(f"({constant(n)}, {values[n]}), " for n in names) + ")"
-    table = "{" + ", ".join(f"{constant(n)}: {values[n]}" for n in names) + "}"
-    return items, table
+    return "(" + "".join(f"({constant(n)}, {values[n]}), " for n in names) + ")"
 
 
 def _finish(source: RuleSource, extra: str, rule: Rule) -> Generated:

@@ -81,6 +81,13 @@ def _replay() -> None:
     raise Replay
 
 
+def _attributes(
+    belief: tuple[object, object, tuple[tuple[str, Value], ...]],
+) -> dict[str, Value]:
+    """A belief's attributes by name (generated rules read them so)."""
+    return dict(belief[2])
+
+
 _HELPERS: Mapping[str, object] = MappingProxyType(
     {
         "_KeyError": KeyError,
@@ -93,7 +100,7 @@ _HELPERS: Mapping[str, object] = MappingProxyType(
         "_num": _num,
         "_replay": _replay,
         "_bver": itemgetter(3),  # a Belief's fields, by position
-        "_btab": itemgetter(4),
+        "_btab": _attributes,
         "_bids": itemgetter(1),
         "_ONE": (None,),
         "_dget": dict.get,

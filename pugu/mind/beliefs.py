@@ -75,19 +75,16 @@ class Percept:
 
 _TNEW = tuple.__new__
 
-_BeliefFields = tuple[
-    str, tuple[str, ...], tuple[tuple[str, Value], ...], float, Mapping[str, Value]
-]
+_BeliefFields = tuple[str, tuple[str, ...], tuple[tuple[str, Value], ...], float]
 
 
 class Belief(_BeliefFields):
     """An inferred relation with its veracity: ``(robot-at ^id (R1 O1))``.
 
-    A tuple of ``(predicate, ids, attrs, veracity, table)`` with named
-    fields: inference makes thousands per state, and a tuple is made in one
-    call. The table is the attributes' dictionary view; equality compares
-    every field (equal attributes give equal tables) and the hash leaves the
-    table out.
+    A tuple of ``(predicate, ids, attrs, veracity)`` with named fields:
+    inference makes thousands per state, and a tuple is made in one call.
+    Equality and hash are the tuple's; `table` makes the attributes'
+    dictionary when asked for.
     """
 
     __slots__ = ()
@@ -98,16 +95,12 @@ class Belief(_BeliefFields):
         ids: tuple[str, ...],
         attrs: tuple[tuple[str, Value], ...],
         veracity: float,
-        table: Mapping[str, Value],
     ) -> Belief:
         """A belief from its fields (see `Belief.make` for the usual way)."""
-        return _TNEW(cls, (predicate, ids, attrs, veracity, table))
+        return _TNEW(cls, (predicate, ids, attrs, veracity))
 
     def __getnewargs__(self) -> _BeliefFields:
-        return (self[0], self[1], self[2], self[3], self[4])
-
-    def __hash__(self) -> int:
-        return hash((self[0], self[1], self[2], self[3]))
+        return (self[0], self[1], self[2], self[3])
 
     def __repr__(self) -> str:
         return (
@@ -137,8 +130,8 @@ class Belief(_BeliefFields):
 
     @property
     def table(self) -> Mapping[str, Value]:
-        """Its attributes by name."""
-        return self[4]
+        """Its attributes by name (a new dictionary)."""
+        return dict(self[2])
 
     @staticmethod
     def make(
@@ -149,7 +142,7 @@ class Belief(_BeliefFields):
     ) -> Belief:
         """A belief with its attributes sorted by name."""
         items = tuple(sorted(attrs.items()))
-        return _TNEW(Belief, (predicate, ids, items, veracity, dict(items)))
+        return _TNEW(Belief, (predicate, ids, items, veracity))
 
     @property
     def key(self) -> BeliefKey:
@@ -158,7 +151,10 @@ class Belief(_BeliefFields):
 
     def attr(self, name: str) -> Value | None:
         """The value of attribute `name`, or None."""
-        return self.table.get(name)
+        for found, value in self[2]:
+            if found == name:
+                return value
+        return None
 
     def text(self) -> str:
         """``(robot-at ^id (R1 O1))``, without attribute values."""
@@ -212,4 +208,4 @@ def new_percept(
 
 BELIEF_KIT = (_TNEW, Belief)
 """What generated concept code builds beliefs with: ``tuple.__new__`` and the
-class, called as ``new(Belief, (predicate, ids, attrs, veracity, table))``."""
+class, called as ``new(Belief, (predicate, ids, attrs, veracity))``."""
