@@ -18,7 +18,7 @@ from typing import TypeVar
 from pugu.expr.compile import Evaluator, compile_expr
 from pugu.expr.library import FunctionLibrary, build_library
 from pugu.kb import fusion
-from pugu.kb.loop import simulation_loop
+from pugu.kb.loop import LazyLoop
 from pugu.kb.model import (
     BeliefPattern,
     Concept,
@@ -47,8 +47,8 @@ class Fused:
     concepts: GeneratedRule | None
     motives: GeneratedRule | None
     processes: GeneratedRule | None
-    loop: GeneratedRule | None = None
-    """The whole simulation cycle (`pugu.kb.loop`)."""
+    loop: LazyLoop | None = None
+    """The whole simulation cycle (`pugu.kb.loop`), compiled when first used."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -117,7 +117,7 @@ def compile_knowledge(
         fusion.concepts(simple),
         fusion.motives(motives),
         fusion.processes(processes),
-        simulation_loop(strata, motives, processes),
+        LazyLoop(strata, motives, processes),
     )
     return KnowledgeBase(
         concepts=concepts,
