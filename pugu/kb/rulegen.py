@@ -49,7 +49,7 @@ from pugu.kb.model import (
 )
 from pugu.kb.ruletext import fuse
 from pugu.lang.span import Span
-from pugu.lang.syntax import Call, Cond, Expr, If, Value, Var
+from pugu.lang.syntax import Call, Cond, Expr, If, Num, Value, Var
 
 INDEX_ARGS = "_Rget, _Iget, _Kget, _Pget, _th"
 """The arguments every generated rule function starts with."""
@@ -79,6 +79,20 @@ def _num(value: object) -> float:
 
 def _replay() -> None:
     raise Replay
+
+
+def _literal(expr: Expr) -> bool:
+    """Whether `expr` is a number, or chooses among numbers (``if``, ``cond``)."""
+    match expr:
+        case Num():
+            return True
+        case If():
+            return _literal(expr.then) and _literal(expr.orelse)
+        case Cond():
+            values = [value for _, value in expr.clauses]
+            default = expr.default is None or _literal(expr.default)
+            return default and all(_literal(value) for value in values)
+    return False
 
 
 def _attributes(
@@ -320,6 +334,8 @@ class RuleSource:
             self.namespace[self.library.names[name]] = self.library.compiled[name]
         local = self.fresh("_w")
         self.emit(f"{local} = {text}")
+        if _literal(expr):
+            return local  # a finite float whatever the inputs
         check = "_num" if number else "_fin"
         self.emit(
             f"if _type({local}) is not _float or {local} - {local} != 0.0: "
