@@ -138,6 +138,7 @@ class RuleSource:
     prologue: tuple[str, ...] = ("_mismatch = 0.0",)
     lines: list[str] = field(default_factory=list)
     hoisted: list[str] = field(default_factory=list)  # run first: rows by type
+    looped: list[str] = field(default_factory=list)  # the rows looped over, in order
     variables: dict[str, str] = field(default_factory=dict)
     texts: set[str] = field(default_factory=set)
     namespace: dict[str, object] = field(default_factory=lambda: dict(_HELPERS))
@@ -209,7 +210,9 @@ class RuleSource:
             self.emit(f"{table} = _Iget(({kind}, {constant(slot.const)}))")
             self.emit(f"if {table} is None: {self.fail()}")
         elif slot.var is not None:
-            self.open_loop(f"for {ident}, {table} in {self.rows_of(pattern.kind)}:")
+            rows = self.rows_of(pattern.kind)
+            self.looped.append(rows)
+            self.open_loop(f"for {ident}, {table} in {rows}:")
             self.bind_variable(slot.var, ident, text=True)
         else:
             return False  # no ^id, or a numeric one: never equals an id
@@ -365,10 +368,18 @@ class RuleSource:
                 self.emit(f"if not {self.value(expr)}: {self.fail()}")
 
     def rule_text(self) -> RuleText:
-        """The body written so far, inside its one-pass loop, for `fuse`."""
+        """The body written so far, inside its one-pass loop, for `fuse`.
+
+        When the rule loops over several types, it first leaves if an inner
+        one has no rows: between its loops a rule only reads attributes and
+        compares values, which cannot fail in any other way, so the outer
+        loops would find nothing.
+        """
+        inner = self.looped[1:]
+        guard = [f"        if not ({' and '.join(inner)}): continue"] if inner else []
         return RuleText(
             (*self.prologue, *self.hoisted),
-            ("    for _once in _ONE:", *self.lines),
+            ("    for _once in _ONE:", *guard, *self.lines),
             MappingProxyType(dict(self.namespace)),
         )
 

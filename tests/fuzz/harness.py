@@ -16,6 +16,10 @@ property every caller asserts is that the only exception is a `PugError`:
 - `engine_target`: all of that, then compiling, inference, one simulation
   and task planning under small limits, with every result turned into JSON
   (``allow_nan=False``);
+- `paths_target`: a problem planned and simulated twice, in the generated
+  simulation loop (`pugu.cycle.Loop`) and with the general path forced;
+  any difference in plans, traces, trajectories or errors raises
+  `Divergence`;
 - `cli_target`: the ``pugu`` command itself on a file (no internal error,
   no traceback, JSON output that parses).
 
@@ -32,10 +36,12 @@ import io
 import json
 import random
 import re
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, replace
 from pathlib import Path
+from unittest import mock
 
+from pugu import cycle, prediction
 from pugu.domains import DOMAINS_DIR
 from pugu.errors import PugError
 from pugu.infer import infer
@@ -45,10 +51,10 @@ from pugu.lang.build import Document, build_document
 from pugu.lang.reader import read
 from pugu.lang.sexpr import SList
 from pugu.lang.span import Source, Span
-from pugu.mind.intentions import parse_intention, target_of
-from pugu.mind.state import State
+from pugu.mind.intentions import Intention, parse_intention, target_of
+from pugu.mind.state import Percepts, State
 from pugu.processing import initial_percepts
-from pugu.simulate import simulate
+from pugu.simulate import Step, simulate, trajectory
 from pugu.task import plan_task
 from pugu.trace.tracer import ListTracer
 
@@ -327,6 +333,179 @@ def _simulate_one(problem: Problem, state: State) -> None:
         _dump([event.to_json() for event in tracer.events])
         _dump([run.utility, run.average_utility])
         return
+
+
+PATH_RUNS: tuple[tuple[str, ...], ...] = (
+    ("(move-to R1 O1)",),
+    ("(turn-to-oblique R1 O1)",),
+    ("(move-to R1 O3)", "(avoid-on-left R1 O1)"),
+)
+"""The intentions `paths_target` simulates (the first is primary)."""
+
+
+class Divergence(AssertionError):
+    """The generated simulation loop and the general path gave different results."""
+
+    def __init__(self, label: str, fast: str, slow: str) -> None:
+        at = next(
+            (i for i, (a, b) in enumerate(zip(fast, slow, strict=False)) if a != b),
+            min(len(fast), len(slow)),
+        )
+        start = max(0, at - 300)
+        super().__init__(
+            f"the paths differ in {label} at character {at}"
+            f" (lengths {len(fast)} and {len(slow)}):\n"
+            f"loop:    ...{fast[start : at + 300]}\n"
+            f"general: ...{slow[start : at + 300]}"
+        )
+        self.label = label
+        self.fast = fast
+        self.slow = slow
+
+
+def _nothing(*_: object) -> None:
+    return None
+
+
+@contextlib.contextmanager
+def general_path() -> Iterator[None]:
+    """Every simulation on the general path: no generated loop, no row prediction.
+
+    As ``general()`` in tests/test_cycle.py does; restored on the way out,
+    whatever is raised (the runner's timeout too).
+    """
+    with (
+        mock.patch.object(cycle.Loop, "of", staticmethod(_nothing)),
+        mock.patch.object(prediction, "on_rows", _nothing),
+    ):
+        yield
+
+
+def _error(error: PugError) -> str:
+    return f"{type(error).__name__}: {error.render()}"
+
+
+@dataclass(frozen=True, slots=True)
+class _Runs:
+    """One path's results, each as a labelled ``repr``, and what happened."""
+
+    views: tuple[tuple[str, str], ...]
+    errors: tuple[str, ...]  # the names of the `PugError`s raised
+    cpu_limit: bool  # planning stopped by the CPU-time limit
+
+
+def _planned(problem: Problem) -> tuple[list[tuple[str, str]], list[str], bool]:
+    """The plan result and its trace, as ``planned()`` in tests/test_cycle.py."""
+    tracer = ListTracer()
+    try:
+        result = plan_task(problem, tracer)
+    except PugError as error:
+        shown, errors, cpu = _error(error), [type(error).__name__], False
+    else:
+        plans = [
+            (
+                p.utility,
+                p.steps,
+                p.complete,
+                [
+                    (m.intentions, m.steps, m.utility, m.final, m.negative)
+                    for m in p.motion_plans
+                ],
+            )
+            for p in result.plans
+        ]
+        stats = replace(result.stats, seconds=0.0)
+        shown = repr((result.status, result.limit, plans, stats))
+        errors, cpu = [], result.limit == "cpu-limit"
+    return [("the plan", shown), ("the planning trace", repr(tracer.events))], errors, cpu
+
+
+def _simulated(
+    problem: Problem, start: Percepts, intentions: list[Intention], label: str
+) -> tuple[list[tuple[str, str]], list[str]]:
+    """Every step of a trajectory, then the summary `simulate` keeps (untraced)."""
+    skill = problem.kb.skill(intentions[0].skill)
+    assert skill is not None
+    target = target_of(skill, intentions[0].args)
+    views: list[tuple[str, str]] = []
+    errors: list[str] = []
+    steps: list[Step] = []
+    try:
+        steps.extend(trajectory(problem, start, intentions, target))
+        shown = repr(steps)
+    except PugError as error:
+        shown = repr(steps) + " then " + _error(error)
+        errors.append(type(error).__name__)
+    views.append((f"the trajectory of {label}", shown))
+    try:
+        shown = repr(simulate(problem, start, intentions, target))
+    except PugError as error:
+        shown = _error(error)
+        errors.append(type(error).__name__)
+    views.append((f"the simulation of {label}", shown))
+    return views, errors
+
+
+def _path_runs(
+    problem: Problem, start: Percepts, runs: list[tuple[str, list[Intention]]]
+) -> _Runs:
+    views, errors, cpu = _planned(problem)
+    for label, intentions in runs:
+        more, failed = _simulated(problem, start, intentions, label)
+        views += more
+        errors += failed
+    return _Runs(tuple(views), tuple(errors), cpu)
+
+
+def _intentions(problem: Problem) -> list[tuple[str, list[Intention]]]:
+    """The `PATH_RUNS` whose intentions and target the problem's skills allow."""
+    runs = []
+    for texts in PATH_RUNS:
+        try:
+            intentions = [parse_intention(t, problem.kb) for t in texts]
+            skill = problem.kb.skill(intentions[0].skill)
+            assert skill is not None
+            target_of(skill, intentions[0].args)
+        except PugError:
+            continue
+        runs.append((" ".join(texts), intentions))
+    return runs
+
+
+def paths_target(text: str, with_knowledge: bool = False) -> str:
+    """Plan and simulate on both paths; the outcome, or `Divergence`.
+
+    Loading and inferring the initial state may raise a `PugError` (not a
+    finding). Then planning (with a `ListTracer`) and the `PATH_RUNS`
+    trajectories run in the generated loop and again on the general path,
+    each giving its result or the `PugError` it raised; the first result
+    that differs (by ``repr``, which tells -0.0 from 0.0) is raised as a
+    `Divergence`. A plan stopped by the CPU-time limit on either path
+    depends on timing: its plan and trace are not compared.
+
+    Returns:
+        ``ok``; ``ok: <error> alike`` when both paths raised the same
+        `PugError` somewhere; ``ok: cpu-limit`` when the plan was not
+        compared.
+    """
+    problem = problem_of(_files(text, with_knowledge), ENGINE_SETTINGS)
+    start = infer(problem.kb, initial_percepts(problem), problem.settings).percepts
+    runs = _intentions(problem)
+    fast = _path_runs(problem, start, runs)
+    with general_path():
+        slow = _path_runs(problem, start, runs)
+    cpu = fast.cpu_limit or slow.cpu_limit
+    for (label, one), (other_label, other) in zip(fast.views, slow.views, strict=True):
+        assert label == other_label
+        if cpu and label.startswith("the plan"):
+            continue
+        if one != other:
+            raise Divergence(label, one, other)
+    if cpu:
+        return "ok: cpu-limit"
+    if fast.errors:
+        return f"ok: {fast.errors[0]} alike"
+    return "ok"
 
 
 CLI_COMMANDS: tuple[tuple[str, ...], ...] = (
