@@ -15,14 +15,14 @@ operators only from the builtins table. There is no attribute access. Every
 fragment is a Python primary (a name, literal, call, subscript or a
 parenthesised expression), so fragments combine without precedence surprises.
 
-Arithmetic that might meet only symbols starts from the operator's identity
-(``-0.0 + a + b``, ``1.0 * a``), which leaves every float unchanged but makes
-a symbol operand a ``TypeError`` even when it is the only one, so strings
-are never concatenated or repeated. When some operand is surely a number (a
-literal, another operation's result), or two or more are multiplied, the
-chain raises on a symbol anyway and is written without it
-(`SourceWriter.never_symbol`). Comparisons and ``not`` yield 1.0 or 0.0; in
-a test position
+Arithmetic starts from the operator's identity (``-0.0 + a + b``,
+``1.0 * a``), which leaves every float unchanged but makes a symbol operand
+a ``TypeError`` even when it is the only one, so strings are never
+concatenated or repeated, and folds an int operand from a float as the
+interpreter does. When the first operand is surely a float (a literal, a
+comparison, a math function's value: `SourceWriter.surely_float`) the chain
+does all that without it and is written without it. Comparisons and ``not``
+yield 1.0 or 0.0; in a test position
 (``cond``, ``if``, operands of ``and``/``or`` there) they stay Python booleans.
 """
 
@@ -55,9 +55,13 @@ BUILTIN_NAMES: dict[str, str] = {name: f"_b{i}" for i, name in enumerate(BUILTIN
 
 _OPERATORS = frozenset({"+", "-", "*", "/", "<", ">", "<=", ">=", "==", "!="})
 _IDENTITIES = {"+": "-0.0", "*": "1.0"}
-_CHOOSERS = frozenset({"min", "max"})
-"""Builtins returning one of their arguments (any number among them makes
-them raise on a symbol: they compare it with the number)."""
+_FLOATS = frozenset(
+    {"+", "*", "/", "<", ">", "<=", ">=", "=", "/=", "not", "sign", "floor"}
+    | {"sqrt", "sin", "cos", "tan", "asin", "acos", "atan2", "degrees", "radians"}
+    | {"exp", "log"}
+)
+"""Builtins whose value is a float for any numbers given (``+`` and ``*`` as
+written here: from a float), or 1.0/0.0."""
 
 
 def number(value: float) -> str:
@@ -152,25 +156,18 @@ class SourceWriter:
             return compare if test else f"(1.0 if {compare} else 0.0)"
         if builtin.emit is Emit.NEGATE and len(args) == 1:
             return f"(-{args[0]})"
-        if op in _IDENTITIES and not self._safe_chain(op, call.args):
+        if op in _IDENTITIES and not self.surely_float(call.args[0]):
             args.insert(0, _IDENTITIES[op])
         return "(" + f" {op} ".join(args) + ")"
 
-    def _safe_chain(self, op: str, args: tuple[Expr, ...]) -> bool:
-        """Whether ``a op b ...`` raises on any symbol without an identity.
+    def surely_float(self, expr: Expr) -> bool:
+        """Whether `expr`'s value is a float (or an error) whatever its inputs.
 
-        Symbols never multiply (``'a' * 'b'`` raises), but they add; a number
-        among the operands makes either raise.
-        """
-        if op == "*" and len(args) > 1:
-            return True
-        return any(self.never_symbol(arg) for arg in args)
-
-    def never_symbol(self, expr: Expr) -> bool:
-        """Whether `expr`'s value is never a symbol: a number, or an error.
-
-        An arithmetic chain with such an operand needs no identity: a symbol
-        anywhere in it meets a number and raises ``TypeError``.
+        A chain whose first operand is one needs no identity: the identity
+        leaves a float as it is, and each later operation is then a float's,
+        which raises on a symbol. Variables, ``abs``, ``-``, ``min`` and
+        ``max`` may give an int or a symbol (given ints, from the Python
+        API), so they do not count.
         """
         match expr:
             case Num():
@@ -181,20 +178,14 @@ class SourceWriter:
                 found = parameter_value(expr, self.params, "", True)
                 return not isinstance(found, str)
             case Call():
-                builtin = BUILTINS.get(expr.op)
-                if builtin is None:
-                    return False  # a user function may return a symbol
-                if builtin.name in _CHOOSERS or builtin.name in ("and", "or"):
-                    pick = any if builtin.name in _CHOOSERS else all
-                    return pick(self.never_symbol(arg) for arg in expr.args)
-                return True  # arithmetic, comparison, not, math: numbers
+                return expr.op in _FLOATS
             case If():
-                return self.never_symbol(expr.then) and self.never_symbol(expr.orelse)
+                return self.surely_float(expr.then) and self.surely_float(expr.orelse)
             case Cond():
                 values = [value for _, value in expr.clauses]
                 if expr.default is not None:
                     values.append(expr.default)
-                return all(self.never_symbol(value) for value in values)
+                return all(self.surely_float(value) for value in values)
         return False
 
     def _logic(self, builtin: Builtin, args: tuple[Expr, ...], *, test: bool) -> str:

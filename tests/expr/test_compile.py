@@ -155,6 +155,54 @@ def test_negative_zero_is_kept() -> None:
     assert math.copysign(1.0, run_both("(+ ?x)", {"x": -0.0})) == -1.0  # type: ignore[arg-type]
 
 
+def _outcome(run: object) -> str:
+    """The value's type and repr, or the evaluation error's message."""
+    try:
+        value = run()  # type: ignore[operator]
+    except PugEvaluationError as error:
+        return f"error: {error.message}"
+    return f"{type(value).__name__} {value!r}"
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "(* ?s ?n)",
+        "(* ?s (abs ?n))",
+        "(+ ?s ?s)",
+        "(+ ?n ?n 1)",
+        "(* ?n ?n 3)",
+        "(+ (* ?n ?n) 1)",
+        "(+ (abs ?n) 1)",
+        "(* (- ?n) 2)",
+        "(+ (max ?n 1) 1)",
+        "(+ (< ?n 1) ?n)",
+        "(* (sqrt 4) ?s)",
+    ],
+)
+@pytest.mark.parametrize(
+    "env",
+    [
+        {"s": "ab", "n": 3},
+        {"s": "ab", "n": True},
+        {"s": "ab", "n": 2**53 + 1},
+        {"s": "ab", "n": -0.0},
+        {"s": "ab", "n": 2.5},
+    ],
+    ids=["int", "bool", "big int", "negative zero", "float"],
+)
+def test_values_outside_the_language_evaluate_as_interpreted(
+    text: str, env: dict[str, Value]
+) -> None:
+    """Ints and bools (which the Python API lets through) fold as the interpreter."""
+    expr = parse(text)
+    compiled = _outcome(lambda: compile_expr(expr, EMPTY, PARAMS, LABEL)(env, 0.0))
+    interpreted = _outcome(
+        lambda: evaluate(expr, env, 0.0, EMPTY.definitions, PARAMS, label=LABEL)
+    )
+    assert compiled == interpreted
+
+
 def test_evaluator_is_reusable_across_bindings() -> None:
     evaluator = compile_expr(parse("(* ?x ?y)"), EMPTY, PARAMS, LABEL)
     assert [evaluator({"x": x, "y": 2.0}, 0.0) for x in (1.0, 2.0, 3.0)] == [
