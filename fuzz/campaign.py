@@ -4,14 +4,18 @@ Usage (from the repository root)::
 
     .venv/bin/python fuzz/campaign.py --target check --inputs 1000000
     .venv/bin/python fuzz/campaign.py --target engine --inputs 100000 --seed 7
+    .venv/bin/python fuzz/campaign.py --target paths --inputs 20000 --seed 7
 
 Each input is a shipped rover seed (a whole problem, a scenario, the
 knowledge file or one of its rules) with one to four random mutations, run
 through the target (``tests/fuzz/harness.py``, ``tests/fuzz/runner.py``):
 ``read`` (the reader), ``check`` (reader, builder, checker), ``engine``
-(also compiling, inference, simulation, planning and JSON output) or
-``cli`` (the ``pugu`` command). Any exception that is not a `PugError`, and
-any input that runs past ``--timeout`` seconds, is a finding: its input and
+(also compiling, inference, simulation, planning and JSON output),
+``paths`` (planning and simulation in the generated simulation loop and
+again on the general path, which must agree) or ``cli`` (the ``pugu``
+command). Any exception that is not a `PugError` (a divergence of the two
+paths included), and any input that runs past ``--timeout`` seconds, is a
+finding: its input and
 traceback are saved under ``--crashes``, one pair of files per distinct
 place, and the campaign goes on. The figures are printed as JSON at the end
 and written to ``--report``; docs/reliability.md records the campaigns run.

@@ -417,7 +417,8 @@ def _planned(problem: Problem) -> tuple[list[tuple[str, str]], list[str], bool]:
         stats = replace(result.stats, seconds=0.0)
         shown = repr((result.status, result.limit, plans, stats))
         errors, cpu = [], result.limit == "cpu-limit"
-    return [("the plan", shown), ("the planning trace", repr(tracer.events))], errors, cpu
+    trace = repr(tracer.events)
+    return [("the plan", shown), ("the planning trace", trace)], errors, cpu
 
 
 def _simulated(

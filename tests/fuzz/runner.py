@@ -3,9 +3,11 @@
 `run_campaign` draws each input from a seeded `random.Random` (a shipped
 seed with one to four mutations, `fuzz.harness`), runs it through one
 target, and counts the outcome: ``ok``, the name of the `PugError` raised,
-``exit N`` for the command line, or a finding (any other exception, or an
-input that runs past the per-input timeout). It is what ``fuzz/campaign.py``
-runs for the long campaigns and what the slow tests run for shorter ones.
+``exit N`` for the command line, what `harness.paths_target` returns, or a
+finding (any other exception, a `harness.Divergence` of the two simulation
+paths, or an input that runs past the per-input timeout). It is what
+``fuzz/campaign.py`` runs for the long campaigns and what the slow tests
+run for shorter ones.
 """
 
 from __future__ import annotations
@@ -24,9 +26,9 @@ from types import FrameType
 from fuzz import harness
 from pugu.errors import PugError
 
-TARGETS = ("read", "check", "engine", "cli")
+TARGETS = ("read", "check", "engine", "paths", "cli")
 
-GENTLE = {"read": 0.2, "check": 0.5, "engine": 0.85, "cli": 0.7}
+GENTLE = {"read": 0.2, "check": 0.5, "engine": 0.85, "paths": 0.9, "cli": 0.7}
 """The share of inputs whose mutations keep the parentheses balanced."""
 
 
@@ -87,6 +89,8 @@ def run_one(target: str, seed: harness.Seed, text: str, folder: Path, n: int) ->
             harness.check_target(text, seed.with_knowledge)
         elif target == "engine":
             harness.engine_target(text, seed.with_knowledge)
+        elif target == "paths":
+            return harness.paths_target(text, seed.with_knowledge)
         else:
             if seed.with_knowledge:
                 text = harness.inline(text)
@@ -98,9 +102,11 @@ def run_one(target: str, seed: harness.Seed, text: str, folder: Path, n: int) ->
 
 
 def signature(exc: BaseException) -> str:
-    """The exception type and the place it was raised."""
+    """The exception type and the place it was raised (a divergence: in what)."""
     frames = traceback.extract_tb(exc.__traceback__)
     where = f"{frames[-1].filename}:{frames[-1].lineno}" if frames else "?"
+    if isinstance(exc, harness.Divergence):
+        return f"{type(exc).__name__} in {exc.label.split(' of ')[0]} at {where}"
     return f"{type(exc).__name__} at {where}"
 
 
@@ -118,7 +124,7 @@ def run_campaign(
     """
     rng = random.Random(seed)
     seeds = harness.seeds()
-    if target in ("engine", "cli"):
+    if target in ("engine", "paths", "cli"):
         seeds = [s for s in seeds if "(scenario" in s.text]
     report = Report(target, seed)
     previous = signal.signal(signal.SIGALRM, _alarm)
