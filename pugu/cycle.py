@@ -168,7 +168,7 @@ class Loop:
     def of(processing: Processing) -> Loop | None:
         """The loop, or None where only the general path can run."""
         kb = processing.problem.kb
-        code = None if kb.fused.loop is None else kb.fused.loop.get()
+        code = kb.fused.loop.get()
         skills = tuple((i, s.code, i.args) for i, s in processing.skills if s.code)
         if code is None or len(skills) < len(processing.skills):
             return None

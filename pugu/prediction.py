@@ -93,7 +93,7 @@ def on_rows(
     tables.update(fresh)
     beliefs = state.beliefs
     deltas: dict[EntityAttr, float] = {}
-    processes = processing.problem.kb.fused.processes
+    processes = processing.problem.kb.fused.processes.get()
     if processes is None:
         return None
     processes(

@@ -21,7 +21,7 @@ from typing import NamedTuple
 
 from pugu.errors import PugEvaluationError
 from pugu.kb.knowledge_base import KnowledgeBase
-from pugu.kb.model import Motive
+from pugu.kb.model import GeneratedRule, Motive
 from pugu.lang.syntax import MotiveKind, Value
 from pugu.match import Env, Scene, ground_ids, match_rule
 from pugu.mind.beliefs import BeliefKey, key_text
@@ -71,7 +71,8 @@ def score_state(
             threshold,
         )
         try:
-            scored = _fused(kb, indexes) if kb.fused.motives else None
+            fused = kb.fused.motives.get()
+            scored = _fused(kb, fused, indexes) if fused else None
             if scored is None:
                 scored = []
                 for motive in kb.motives:
@@ -98,11 +99,11 @@ def score_state(
 
 
 def _fused(
-    kb: KnowledgeBase, indexes: tuple[object, ...]
+    kb: KnowledgeBase, fused: GeneratedRule, indexes: tuple[object, ...]
 ) -> list[tuple[Motive, list[tuple[tuple[str, ...], float]]]]:
     """Every motive's values, by the motives' fused function."""
     found: list[list[tuple[tuple[str, ...], float]]] = [[] for _ in kb.motives]
-    kb.fused.motives(*indexes, [group.append for group in found])  # type: ignore[misc]
+    fused(*indexes, [group.append for group in found])
     return list(zip(kb.motives, found, strict=True))
 
 

@@ -15,12 +15,13 @@ each rule's own function in turn:
 
 Each is None when some rule has no generated function or the fused source
 is too large for the compiler; engines then call the rules one by one. No
-rules of a kind fuse into a function that does nothing.
+rules of a kind fuse into a function that does nothing. `Deferred` holds a
+generated function that is compiled only when first asked for.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from pugu.errors import PugResourceError
 from pugu.expr.codegen import constant
@@ -101,3 +102,26 @@ def _no_rules(*_: object) -> None:
 def _no_rules_concepts(*_: object) -> int:
     """The fused function of no concepts: no new beliefs."""
     return 0
+
+
+class Deferred:
+    """A generated function (or None) made by `make` when first asked for.
+
+    Compiling takes milliseconds that loading knowledge should not pay for
+    a function only some uses need (the simulation loop, the fused motives
+    and processes of the general path).
+    """
+
+    __slots__ = ("_made", "_make", "_value")
+
+    def __init__(self, make: Callable[[], GeneratedRule | None]):
+        self._make: Callable[[], GeneratedRule | None] | None = make
+        self._value: GeneratedRule | None = None
+        self._made = False
+
+    def get(self) -> GeneratedRule | None:
+        """The function, made on the first call."""
+        if not self._made and self._make is not None:
+            self._value = self._make()
+            self._made, self._make = True, None
+        return self._value

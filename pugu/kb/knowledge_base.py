@@ -12,13 +12,15 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import partial
 from types import MappingProxyType
 from typing import TypeVar
 
 from pugu.expr.compile import Evaluator, compile_expr
 from pugu.expr.library import FunctionLibrary, build_library
 from pugu.kb import fusion
-from pugu.kb.loop import LazyLoop
+from pugu.kb.fusion import Deferred
+from pugu.kb.loop import simulation_loop
 from pugu.kb.model import (
     BeliefPattern,
     Concept,
@@ -45,10 +47,17 @@ class Fused:
     """Rules of one kind as one generated function each (`pugu.kb.fusion`)."""
 
     concepts: GeneratedRule | None
-    motives: GeneratedRule | None
-    processes: GeneratedRule | None
-    loop: LazyLoop | None = None
-    """The whole simulation cycle (`pugu.kb.loop`), compiled when first used."""
+    motives: Deferred
+    processes: Deferred
+    loop: Deferred
+    """The whole simulation cycle (`pugu.kb.loop`)."""
+
+    @staticmethod
+    def none() -> Fused:
+        """No fused functions: every engine calls the rules one by one."""
+        return Fused(
+            None, Deferred(lambda: None), Deferred(lambda: None), Deferred(lambda: None)
+        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -68,7 +77,7 @@ class KnowledgeBase:
     """Concepts whose generated rule derives beliefs in key order (strata)."""
     simple: tuple[Concept, ...] = field(default=(), repr=False)
     """The concepts of the simple strata, in stratum order."""
-    fused: Fused = field(default_factory=lambda: Fused(None, None, None), repr=False)
+    fused: Fused = field(default_factory=lambda: Fused.none(), repr=False)
     """`simple`, the motives and the processes, each fused into one function."""
 
     def concept_names(self) -> frozenset[str]:
@@ -115,9 +124,9 @@ def compile_knowledge(
     simple = tuple(c for s in strata if s.simple for c in s.concepts)
     fused = Fused(
         fusion.concepts(simple),
-        fusion.motives(motives),
-        fusion.processes(processes),
-        LazyLoop(strata, motives, processes),
+        Deferred(partial(fusion.motives, motives)),
+        Deferred(partial(fusion.processes, processes)),
+        Deferred(partial(simulation_loop, strata, motives, processes)),
     )
     return KnowledgeBase(
         concepts=concepts,

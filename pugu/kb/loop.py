@@ -242,33 +242,6 @@ _STEP = """\
 """The cycle's step; its controls and changes, sorted, only when recorded."""
 
 
-class LazyLoop:
-    """The simulation loop of some rules, generated when first asked for.
-
-    Compiling it takes a few milliseconds, which loading knowledge that is
-    never simulated (checking, inferring) should not pay.
-    """
-
-    __slots__ = ("_code", "_made", "_rules")
-
-    def __init__(
-        self,
-        strata: Sequence[Stratum],
-        motives: Sequence[Motive],
-        processes: Sequence[Process],
-    ):
-        self._rules = (tuple(strata), tuple(motives), tuple(processes))
-        self._code: GeneratedRule | None = None
-        self._made = False
-
-    def get(self) -> GeneratedRule | None:
-        """The loop (`simulation_loop`), made on the first call."""
-        if not self._made:
-            self._code = simulation_loop(*self._rules)
-            self._made = True
-        return self._code
-
-
 def simulation_loop(
     strata: Sequence[Stratum],
     motives: Sequence[Motive],
