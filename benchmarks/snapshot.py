@@ -1,14 +1,20 @@
 """Median timings of one pugu tree, as JSON: for comparing two versions of the code.
 
 Uses only pugu functions that existed before issue 7, so it runs against an
-older tree as well::
+older tree as well. Export both trees and run from outside the checkout::
 
     git archive d7b7ed1 pugu | tar -x -C /tmp/before
-    PYTHONPATH=/tmp/before:. .venv/bin/python -m benchmarks.snapshot > before.json
-    PYTHONPATH=.:. .venv/bin/python -m benchmarks.snapshot > after.json
+    git archive HEAD pugu | tar -x -C /tmp/after
+    cd /tmp
+    export PY=$REPO/.venv/bin/python
+    PYTHONPATH=/tmp/before:$REPO $PY -m benchmarks.snapshot > before.json
+    PYTHONPATH=/tmp/after:$REPO $PY -m benchmarks.snapshot > after.json
 
-(``PYTHONPATH`` puts the chosen ``pugu`` first; ``.`` provides ``benchmarks``.)
-Run the two alternately on a shared machine and compare medians.
+``PYTHONPATH`` puts the chosen ``pugu`` first and ``$REPO`` (the checkout)
+provides ``benchmarks``. Run from the checkout, ``-m`` would put it first
+on ``sys.path`` and import its own ``pugu`` whatever ``PYTHONPATH`` says;
+the tree imported is printed on standard error. Run the two alternately on
+a shared machine and compare medians.
 """
 
 from __future__ import annotations
@@ -45,5 +51,8 @@ def snapshot() -> dict[str, float]:
 
 
 if __name__ == "__main__":
+    import pugu
+
+    print(f"pugu from {pugu.__file__}", file=sys.stderr)
     json.dump(snapshot(), sys.stdout, indent=1, sort_keys=True)
     print()
