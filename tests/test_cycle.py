@@ -60,7 +60,7 @@ def general(monkeypatch: pytest.MonkeyPatch) -> None:
 
 
 def both(monkeypatch: pytest.MonkeyPatch, run: Callable[[], Any]) -> tuple[Any, Any]:
-    """`run()` with the prepared cycle, then on the general path."""
+    """`run()` in the generated loop, then on the general path."""
     fast = run()
     with monkeypatch.context() as patched:
         general(patched)
@@ -96,7 +96,7 @@ def test_plans_and_traces_are_the_same_on_both_paths(
 def test_no_cycle_of_a_shipped_scenario_falls_back(
     name: str, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """The prepared cycle handles every step the planner simulates."""
+    """The generated loop runs every cycle the planner simulates."""
     calls: list[int] = []
     real = cycle.general_cycle
 
@@ -280,7 +280,7 @@ def test_a_fault_is_reported_alike(
     monkeypatch: pytest.MonkeyPatch,
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    """A fault inside a prepared cycle is reported as the general path reports it."""
+    """A fault inside the generated loop is reported as the general path reports it."""
     path = faulty(tmp_path, **part)
 
     def errors() -> tuple[int, str]:
