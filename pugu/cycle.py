@@ -134,12 +134,16 @@ def cycles(
 
     Cycles run in the generated loop (`Loop`) when the knowledge has one;
     a cycle it cannot finish is replayed by `general_cycle`, and the loop
-    starts again from the state after it.
+    starts again from the state after it, unless it could not finish the
+    first cycle of its last `GIVE_UP` starts (a trajectory that keeps
+    needing the general path then stays on it).
     """
     loop = Loop.of(processing)
     current: State | None = state
+    misses = 0
     while current is not None:
         if loop is not None:
+            start = index
             try:
                 run = loop.run(current, index, target, goals, done, record)
                 for step, after in run:
@@ -147,13 +151,18 @@ def cycles(
                     current, index = after, index + 1
                 return
             except Exception:  # the general path gives the same or reports the error
-                pass
+                misses = misses + 1 if index == start else 0
+                loop = None if misses >= GIVE_UP else loop
         assert current is not None  # the loop ends after its last cycle
         step, current = general_cycle(
             processing, current, index, target, goals, done, record
         )
         yield step
         index += 1
+
+
+GIVE_UP = 3
+"""Starts of the loop in a row that fail at once before a trajectory stops trying."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -257,6 +257,35 @@ def test_a_control_outside_the_caps_is_handled_as_the_general_path_does(
     assert ("'z'" in fast) if what == "z" else ("not in the state" in fast)
 
 
+def test_a_trajectory_that_keeps_needing_the_general_path_stays_on_it(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """An undeclared control fails every cycle's loop: it stops being started."""
+    text = CONTROLS.format(who="?a", what="z").replace("^x ?y", "^x 0.5")
+    kb = compile_knowledge([build_document(read_text(text)).module], {})
+    made = problem(kb, Settings(step_limit=10))
+    scene = Percepts.of(
+        [
+            Percept.make("blob", "B1", {"x": 0.0, "y": 1.0}),
+            Percept.make("blob", "B2", {"x": 0.0, "y": 1.0}),
+        ]
+    )
+    starts: list[int] = []
+    real_run = cycle.Loop.run
+
+    def counted_run(self: cycle.Loop, state: Any, index: int, *rest: Any) -> Any:
+        starts.append(index)
+        return real_run(self, state, index, *rest)
+
+    monkeypatch.setattr(cycle.Loop, "run", counted_run)
+    intentions = [Intention("push", ("B1", "B2"))]
+    steps = list(
+        trajectory(made, scene, intentions, Target(("far", ("B1", "B2")), False))
+    )
+    assert len(steps) == 10
+    assert starts == list(range(cycle.GIVE_UP))
+
+
 def test_percept_sets_pickle_without_their_hash() -> None:
     loaded = load_problem(resolve("rover/obstacles"))
     percepts = initial_percepts(loaded)
