@@ -30,7 +30,7 @@ from types import MappingProxyType
 from pugu.errors import PugEvaluationError, PugResourceError
 from pugu.kb.knowledge_base import KnowledgeBase
 from pugu.kb.model import Concept, GeneratedRule
-from pugu.kb.rulegen import Replay
+from pugu.kb.ruleruntime import Replay
 from pugu.kb.strata import Stratum
 from pugu.lang.syntax import Value
 from pugu.match import Env, Scene, ground_ids, match_rule

@@ -30,13 +30,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from operator import itemgetter
 
 from pugu.errors import PugResourceError
 from pugu.expr.codegen import constant, define
 from pugu.kb import fusion
 from pugu.kb.model import GeneratedRule, Motive, Process
-from pugu.kb.rulegen import Replay
+from pugu.kb.ruleruntime import HELPERS, Replay
 from pugu.kb.ruletext import Part, layout, section
 from pugu.kb.strata import Stratum
 from pugu.lang.syntax import MotiveKind
@@ -58,6 +57,7 @@ Percepts, Beliefs, UtilityEvent, ActiveIntention, check_controls)``.
 """
 
 _NAMES: dict[str, object] = {
+    **HELPERS,
     "_Replay": Replay,
     "_copysign": math.copysign,
     "_MISSING": object(),
@@ -69,12 +69,8 @@ _NAMES: dict[str, object] = {
     "_set": set,
     "_abs": abs,
     "_tnew": tuple.__new__,
-    "_len": len,
     "_map": map,
     "_zip": zip,
-    "_type": type,
-    "_float": float,
-    "_bver": itemgetter(3),  # a Belief's veracity
     "_g_ACH": MotiveKind.ACHIEVEMENT,
     "_g_MAINT": MotiveKind.MAINTENANCE,
 }

@@ -26,14 +26,14 @@ itself: an evaluation that fails or gives a value the reference path would
 reject raises, and the caller replays the reference path, which raises the
 located `PugEvaluationError` it always has.
 
-Entry points: `RuleSource` (used by `pugu.kb.rulebody`), `Replay`.
+Entry point: `RuleSource` (used by `pugu.kb.rulebody`); what the generated
+code calls at run time is in `pugu.kb.ruleruntime`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
-from operator import itemgetter
 from types import MappingProxyType
 
 from pugu.expr.builtins import BUILTINS, Emit
@@ -47,38 +47,13 @@ from pugu.kb.model import (
     RuleText,
     Slot,
 )
+from pugu.kb.ruleruntime import HELPERS
 from pugu.kb.ruletext import fuse
 from pugu.lang.span import Span
 from pugu.lang.syntax import Call, Cond, Expr, If, Num, Value, Var
 
 INDEX_ARGS = "_Rget, _Iget, _Kget, _Pget, _th"
 """The arguments every generated rule function starts with."""
-
-
-class Replay(Exception):
-    """Raised by generated code (and engines) where the reference path must report."""
-
-
-def _fin(value: object) -> Value:
-    """`pugu.expr.failure.finish` without the message: a finite float or a symbol."""
-    if isinstance(value, str):
-        return value
-    number = float(value)  # type: ignore[arg-type]
-    if number - number != 0.0:
-        raise Replay
-    return number
-
-
-def _num(value: object) -> float:
-    """`_fin` for a value that must be a number (a veracity, utility, control)."""
-    found = _fin(value)
-    if isinstance(found, str):
-        raise Replay
-    return found
-
-
-def _replay() -> None:
-    raise Replay
 
 
 def _literal(expr: Expr) -> bool:
@@ -93,33 +68,6 @@ def _literal(expr: Expr) -> bool:
             default = expr.default is None or _literal(expr.default)
             return default and all(_literal(value) for value in values)
     return False
-
-
-def _attributes(
-    belief: tuple[object, object, tuple[tuple[str, Value], ...]],
-) -> dict[str, Value]:
-    """A belief's attributes by name (generated rules read them so)."""
-    return dict(belief[2])
-
-
-_HELPERS: Mapping[str, object] = MappingProxyType(
-    {
-        "_KeyError": KeyError,
-        "_type": type,
-        "_float": float,
-        "_strt": str,
-        "_str": str,
-        "_len": len,
-        "_fin": _fin,
-        "_num": _num,
-        "_replay": _replay,
-        "_bver": itemgetter(3),  # a Belief's fields, by position
-        "_btab": _attributes,
-        "_bids": itemgetter(1),
-        "_ONE": (None,),
-        "_dget": dict.get,
-    }
-)
 
 
 @dataclass(slots=True)
@@ -141,7 +89,7 @@ class RuleSource:
     looped: list[str] = field(default_factory=list)  # the rows looped over, in order
     variables: dict[str, str] = field(default_factory=dict)
     texts: set[str] = field(default_factory=set)
-    namespace: dict[str, object] = field(default_factory=lambda: dict(_HELPERS))
+    namespace: dict[str, object] = field(default_factory=lambda: dict(HELPERS))
     indent: int = 2
     loops: int = 1  # the one-pass loop around the body
     count: int = 0

@@ -1,0 +1,70 @@
+"""What generated rules call at run time, and how they ask for the reference path.
+
+Generated code (`pugu.kb.rulegen`, `pugu.kb.loop`) runs with an empty
+``__builtins__``; besides the builtins' implementations and the user
+functions, it has these names (`HELPERS`): the checks that turn a value
+into a finite float or a symbol as the evaluators do (`_fin`, `_num`),
+accessors of a belief's fields by position, a few Python types and
+functions under generated names, and `Replay`'s raiser.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from operator import itemgetter
+from types import MappingProxyType
+
+from pugu.lang.syntax import Value
+
+
+class Replay(Exception):
+    """Raised by generated code (and engines) where the reference path must report."""
+
+
+def _fin(value: object) -> Value:
+    """`pugu.expr.failure.finish` without the message: a finite float or a symbol."""
+    if isinstance(value, str):
+        return value
+    number = float(value)  # type: ignore[arg-type]
+    if number - number != 0.0:
+        raise Replay
+    return number
+
+
+def _num(value: object) -> float:
+    """`_fin` for a value that must be a number (a veracity, utility, control)."""
+    found = _fin(value)
+    if isinstance(found, str):
+        raise Replay
+    return found
+
+
+def _replay() -> None:
+    raise Replay
+
+
+def _attributes(
+    belief: tuple[object, object, tuple[tuple[str, Value], ...]],
+) -> dict[str, Value]:
+    """A belief's attributes by name (generated rules read them so)."""
+    return dict(belief[2])
+
+
+HELPERS: Mapping[str, object] = MappingProxyType(
+    {
+        "_KeyError": KeyError,
+        "_type": type,
+        "_float": float,
+        "_strt": str,
+        "_str": str,
+        "_len": len,
+        "_fin": _fin,
+        "_num": _num,
+        "_replay": _replay,
+        "_bver": itemgetter(3),  # a Belief's fields, by position
+        "_btab": _attributes,
+        "_bids": itemgetter(1),
+        "_ONE": (None,),
+        "_dget": dict.get,
+    }
+)
