@@ -11,9 +11,8 @@ called from it. It yields ``(step, next state)`` for every cycle, the next
 state None at the end; see `pugu.cycle` for its arguments and for the
 general path it must agree with, value for value.
 
-The changes of consecutive entries for one entity (the processes' usual
-order) share its table lookups; a change is always a float (the processes'
-code checks each value it adds).
+Consecutive changes of one entity share its table lookups; a change is
+always a float (the processes' code checks each value it adds).
 
 The loop raises (most often `Replay`) wherever the general path must decide:
 an undeclared control, a change to an unknown entity or to a value that is
@@ -21,9 +20,9 @@ not a float, a sum that is not finite, too many beliefs, any fault in a
 rule. It changes nothing it is given until it yields a cycle, so the
 caller can replay that cycle on the general path and go on.
 
-It is built at load time and needs only the rules' texts: the records it
-makes (steps, states, utility events, active intentions) come in its
-`KIT` argument from the layers above the knowledge base.
+It needs only the rules' texts (it is made when first asked for,
+`pugu.kb.fusion.Deferred`): the records it makes come in its ``_g_kit``
+argument from the layers above the knowledge base.
 """
 
 from __future__ import annotations
@@ -300,7 +299,12 @@ def _inference(
             parts.append(((f"_F = {table[concept.name]}",), concept.text))
         grouped.append(parts)
     prologue, _, _ = layout([p for parts in grouped for p in parts], " " * 8)
-    lines = ["        _g_reused = 0", "        _g_new = 0", *prologue]
+    lines = [
+        "        _g_reused = 0",
+        "        _g_new = 0",
+        "        _g_changed = _g_attrs | _g_kinds",
+        *prologue,
+    ]
     for index, (stratum, parts) in enumerate(zip(strata, grouped, strict=True)):
         lines += _stratum(index, stratum, parts, table, namespace)
     lines += ["        if _g_reused + _g_new > _g_maxb:", "            raise _Replay"]
@@ -324,14 +328,12 @@ def _stratum(
     namespace: dict[str, object],
 ) -> list[str]:
     """Run one stratum's concepts into fresh tables, or keep the tables it had."""
-    namespace[f"_g_K{index}"] = stratum.kinds
-    namespace[f"_g_A{index}"] = stratum.attributes
+    namespace[f"_g_S{index}"] = frozenset((*stratum.kinds, *stratum.attributes))
     tables = [table[name] for name in sorted(stratum.names)]
     _, body, names = layout(parts, " " * 12)
     namespace.update(names)
     return [
-        f"        if _g_first or not (_g_attrs.isdisjoint(_g_A{index})"
-        f" and _g_kinds.isdisjoint(_g_K{index})):",
+        f"        if _g_first or not _g_changed.isdisjoint(_g_S{index}):",
         *(f"            {local} = {{}}" for local in tables),
         "            _n = 0",
         "            _maxb = _g_maxb - _g_reused - _g_new",
