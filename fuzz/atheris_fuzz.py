@@ -9,9 +9,10 @@ libFuzzer options (``-atheris_runs``, ``-max_total_time``, a corpus folder)
 pass through. Each input's first byte chooses what it is: raw text for the
 reader, or a shipped rover seed (`fuzz.harness`) with mutations decoded from
 the rest of the bytes. The target (``PUGU_FUZZ_TARGET``: ``check``, the
-default, ``read`` or ``engine``) runs and may raise only a `PugError`; any
-other exception is a crash, which atheris reports with the input that
-caused it.
+default, ``read``, ``engine`` or ``paths``) runs and may raise only a
+`PugError`; any other exception (for ``paths``, a difference between the
+generated simulation loop and the general path) is a crash, which atheris
+reports with the input that caused it.
 """
 
 from __future__ import annotations
@@ -62,6 +63,8 @@ def test_one_input(raw: bytes) -> None:
             harness.read_target(text)
         elif TARGET == "engine":
             harness.engine_target(text, seed.with_knowledge)
+        elif TARGET == "paths":
+            harness.paths_target(text, seed.with_knowledge)
         else:
             harness.check_target(text, seed.with_knowledge)
     except PugError:
