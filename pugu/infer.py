@@ -120,26 +120,7 @@ def infer_compiled(
         run.stratum(stratum)
     if run.total > limit:
         raise Replay
-    if not reused:
-        return State(percepts, Beliefs.of_tables(tables, kb.ordered))
-    ordered = kb.ordered.union(reused)  # reused: sorted
-    by_key: dict[BeliefKey, Belief] = {}
-    by_predicate: dict[str, tuple[Belief, ...]] = {}
-    for name in sorted(tables):
-        table = tables[name]
-        if not table:
-            continue
-        group = reused.get(name)
-        if group is None:
-            if name in ordered or len(table) == 1:
-                group = tuple(table.values())
-            else:
-                keys = sorted(table)
-                group = tuple(map(table.__getitem__, keys))
-                table = dict(zip(keys, group, strict=True))
-        by_key.update(table)
-        by_predicate[name] = group
-    return State(percepts, Beliefs(by_key, by_predicate))
+    return State(percepts, Beliefs.of_tables(tables, kb.ordered, reused))
 
 
 def _all_simple(

@@ -170,37 +170,29 @@ class Beliefs:
     def of_tables(
         tables: Mapping[str, Mapping[BeliefKey, Belief]],
         ordered: Set[str] = frozenset(),
+        groups: Mapping[str, tuple[Belief, ...]] | None = None,
     ) -> Beliefs:
         """Index beliefs given as one table per predicate (key to belief).
 
         The tables of `ordered` predicates already hold their keys in sorted
-        order; the others are sorted (in one pass when they nearly are).
-        """
-        order = [(predicate, predicate in ordered) for predicate in sorted(tables)]
-        return Beliefs.in_order(tables, order)
-
-    @staticmethod
-    def in_order(
-        tables: Mapping[str, Mapping[BeliefKey, Belief]],
-        order: Iterable[tuple[str, bool]],
-    ) -> Beliefs:
-        """`of_tables` with the predicates given sorted, each with its `ordered` flag.
-
-        Every predicate of `tables` must be in `order`.
+        order; the others are sorted. `groups` may give some predicates'
+        beliefs already as their sorted tuple (their tables in key order).
         """
         by_key: dict[BeliefKey, Belief] = {}
         by_predicate: dict[str, tuple[Belief, ...]] = {}
-        for predicate, ordered in order:
+        for predicate in sorted(tables):
             table = tables[predicate]
             if not table:
                 continue
-            if ordered or len(table) == 1:
+            group = None if groups is None else groups.get(predicate)
+            if group is None and (predicate in ordered or len(table) == 1):
+                group = tuple(table.values())
+            if group is None:
+                keys = sorted(table)
+                group = tuple(map(table.__getitem__, keys))
+                by_key.update(zip(keys, group, strict=True))
+            else:
                 by_key.update(table)
-                by_predicate[predicate] = tuple(table.values())
-                continue
-            keys = sorted(table)
-            group = tuple(map(table.__getitem__, keys))
-            by_key.update(zip(keys, group, strict=True))
             by_predicate[predicate] = group
         return Beliefs(by_key, by_predicate)
 
