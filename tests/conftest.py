@@ -6,8 +6,11 @@ import hashlib
 import os
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
+
+from pugu import cycle
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -79,3 +82,31 @@ def traces_follow_the_schema(
     assert not problems, "traces that do not follow the schema:\n" + "\n".join(
         problems[:20]
     )
+
+
+@pytest.fixture
+def general_cycles(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    """The step of every cycle run on the general path (`cycle.general_cycle`)."""
+    calls: list[int] = []
+    real = cycle.general_cycle
+
+    def counted(*args: Any) -> Any:
+        calls.append(args[2])
+        return real(*args)
+
+    monkeypatch.setattr(cycle, "general_cycle", counted)
+    return calls
+
+
+@pytest.fixture
+def loop_starts(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    """The step at which each run of the generated loop (`cycle.Loop.run`) starts."""
+    starts: list[int] = []
+    real = cycle.Loop.run
+
+    def counted(self: cycle.Loop, state: Any, index: int, *rest: Any) -> Any:
+        starts.append(index)
+        return real(self, state, index, *rest)
+
+    monkeypatch.setattr(cycle.Loop, "run", counted)
+    return starts

@@ -94,20 +94,12 @@ def test_plans_and_traces_are_the_same_on_both_paths(
 
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_no_cycle_of_a_shipped_scenario_falls_back(
-    name: str, monkeypatch: pytest.MonkeyPatch
+    name: str, monkeypatch: pytest.MonkeyPatch, general_cycles: list[int]
 ) -> None:
     """The generated loop runs every cycle the planner simulates."""
-    calls: list[int] = []
-    real = cycle.general_cycle
-
-    def counted(*args: Any) -> Any:
-        calls.append(args[2])
-        return real(*args)
-
-    monkeypatch.setattr(cycle, "general_cycle", counted)
     monkeypatch.setattr(prediction, "_general", None)  # would fail if reached
     assert plan_task(load_problem(resolve(name))).status.value == "solved"
-    assert calls == []
+    assert general_cycles == []
 
 
 def test_the_rover_takes_the_generated_loop() -> None:
@@ -119,7 +111,7 @@ def test_the_rover_takes_the_generated_loop() -> None:
 
 
 def test_a_cycle_the_loop_cannot_finish_is_replayed(
-    monkeypatch: pytest.MonkeyPatch,
+    monkeypatch: pytest.MonkeyPatch, loop_starts: list[int]
 ) -> None:
     """A loop that fails at some cycles is replayed there and starts again after."""
     loaded = load_problem(resolve("rover/obstacles"))
@@ -131,7 +123,6 @@ def test_a_cycle_the_loop_cannot_finish_is_replayed(
     target = Target(("robot-at", ("R1", "O3")), False)
     real_of = cycle.Loop.of
     calls: list[int] = []
-    starts: list[int] = []
 
     def flaky_of(processing: Processing) -> cycle.Loop | None:
         loop = real_of(processing)
@@ -146,25 +137,19 @@ def test_a_cycle_the_loop_cannot_finish_is_replayed(
 
         return dataclasses.replace(loop, skills=((intention, flaky, args), *rest))
 
-    real_run = cycle.Loop.run
-
-    def counted_run(self: cycle.Loop, state: Any, index: int, *rest: Any) -> Any:
-        starts.append(index)
-        return real_run(self, state, index, *rest)
-
     def steps() -> list[Any]:
         return list(trajectory(loaded, start.percepts, intentions, target))
 
     expected = steps()
+    del loop_starts[:]
     monkeypatch.setattr(cycle.Loop, "of", staticmethod(flaky_of))
-    monkeypatch.setattr(cycle.Loop, "run", counted_run)
     assert steps() == expected
     assert len(expected) > 30
-    assert len(starts) > 10 and starts[0] == 0  # it starts again after each replay
+    assert len(loop_starts) > 10 and loop_starts[0] == 0  # again after each replay
 
 
 def test_knowledge_that_is_not_all_simple_runs_in_the_loop(
-    monkeypatch: pytest.MonkeyPatch,
+    monkeypatch: pytest.MonkeyPatch, general_cycles: list[int]
 ) -> None:
     """Concepts that read beliefs: the loop infers by `pugu.infer`, no fallback."""
     document = build_document(read_text(LAYERED))
@@ -179,20 +164,12 @@ def test_knowledge_that_is_not_all_simple_runs_in_the_loop(
     )
     intentions = [Intention("push", ("B1", "B2"))]
     target = Target(("near", ("B1", "B2")), False)
-    calls: list[int] = []
-    real = cycle.general_cycle
-
-    def counted(*args: Any) -> Any:
-        calls.append(args[2])
-        return real(*args)
 
     def steps() -> str:
         return repr(list(trajectory(made, scene, intentions, target)))
 
-    with monkeypatch.context() as patched:
-        patched.setattr(cycle, "general_cycle", counted)
-        fast = steps()
-    assert calls == []
+    fast = steps()
+    assert general_cycles == []
     with monkeypatch.context() as patched:
         general(patched)
         slow = steps()
@@ -258,7 +235,7 @@ def test_a_control_outside_the_caps_is_handled_as_the_general_path_does(
 
 
 def test_a_trajectory_that_keeps_needing_the_general_path_stays_on_it(
-    monkeypatch: pytest.MonkeyPatch,
+    loop_starts: list[int],
 ) -> None:
     """An undeclared control fails every cycle's loop: it stops being started."""
     text = CONTROLS.format(who="?a", what="z").replace("^x ?y", "^x 0.5")
@@ -270,20 +247,12 @@ def test_a_trajectory_that_keeps_needing_the_general_path_stays_on_it(
             Percept.make("blob", "B2", {"x": 0.0, "y": 1.0}),
         ]
     )
-    starts: list[int] = []
-    real_run = cycle.Loop.run
-
-    def counted_run(self: cycle.Loop, state: Any, index: int, *rest: Any) -> Any:
-        starts.append(index)
-        return real_run(self, state, index, *rest)
-
-    monkeypatch.setattr(cycle.Loop, "run", counted_run)
     intentions = [Intention("push", ("B1", "B2"))]
     steps = list(
         trajectory(made, scene, intentions, Target(("far", ("B1", "B2")), False))
     )
     assert len(steps) == 10
-    assert starts == list(range(cycle.GIVE_UP))
+    assert loop_starts == list(range(cycle.GIVE_UP))
 
 
 def test_percept_sets_pickle_without_their_hash() -> None:

@@ -9,25 +9,12 @@ the same loop for longer.
 
 from __future__ import annotations
 
-from typing import Any
-
-import pytest
-
 from fuzz.runner import run_campaign
-from pugu import cycle
 
 
 def test_mutated_problems_plan_and_simulate_alike_on_both_paths(
-    monkeypatch: pytest.MonkeyPatch,
+    general_cycles: list[int],
 ) -> None:
-    calls: list[int] = []
-    real = cycle.general_cycle
-
-    def counted(*args: Any) -> Any:
-        calls.append(args[2])
-        return real(*args)
-
-    monkeypatch.setattr(cycle, "general_cycle", counted)
     report = run_campaign("paths", 300, seed=20261215)
     assert report.inputs == 300
     assert not report.findings, "\n\n".join(
@@ -35,4 +22,4 @@ def test_mutated_problems_plan_and_simulate_alike_on_both_paths(
     )
     compared = sum(n for outcome, n in report.outcomes.items() if outcome[:2] == "ok")
     assert compared > 30  # enough inputs load to be compared
-    assert len(calls) > 1000  # the general path did run (it is forced)
+    assert len(general_cycles) > 1000  # the general path did run (it is forced)
