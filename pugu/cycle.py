@@ -195,15 +195,6 @@ class Loop:
         """The loop's cycles from `state`; `done` changes as each is yielded."""
         problem = self.processing.problem
         settings = problem.settings
-        kit = (
-            Step,
-            State,
-            Percepts,
-            Beliefs,
-            UtilityEvent,
-            ActiveIntention,
-            check_controls,
-        )
         loop: Iterator[tuple[Step, State | None]] = self.code(
             state,
             index,
@@ -220,9 +211,13 @@ class Loop:
             settings.max_beliefs,
             BELIEF_KIT,
             partial(_infer, problem),
-            kit,
+            _KIT,
         )
         return loop
+
+
+_KIT = (Step, State, Percepts, Beliefs, UtilityEvent, ActiveIntention, check_controls)
+"""The records and the check the generated loop uses (`pugu.kb.loop.LOOP_ARGS`)."""
 
 
 def _infer(

@@ -247,6 +247,10 @@ def simulation_loop(
     When every stratum is simple its concepts are inlined (`_inference`);
     otherwise the loop infers by calling ``infer``.
     """
+    rules = [m.rule for m in motives] + [p.rule for p in processes]
+    rules += [c.rule for s in strata for c in s.concepts]
+    if not rules:
+        return None  # nothing changes: the general path is as fast
     motive_parts = fusion.motive_parts(motives)
     process_parts = fusion.process_parts(processes)
     if motive_parts is None or process_parts is None:
@@ -265,10 +269,6 @@ def simulation_loop(
         return None
     lines += [*inference, _END]
     source = "".join(line if line.endswith("\n") else f"{line}\n" for line in lines)
-    rules = [m.rule for m in motives] + [p.rule for p in processes]
-    rules += [c.rule for s in strata for c in s.concepts]
-    if not rules:
-        return None  # nothing changes: the general path is as fast
     try:
         defined = define(source, namespace, "simulation loop", rules[0].span)
     except PugResourceError:
