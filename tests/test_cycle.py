@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from fuzz.harness import general_path, planned
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from test_numeric_faults import problem as faulty
@@ -31,7 +32,7 @@ from pugu.cli import main
 from pugu.domains import resolve
 from pugu.infer import infer
 from pugu.kb.knowledge_base import compile_knowledge
-from pugu.kb.load import Problem, load_problem
+from pugu.kb.load import load_problem
 from pugu.lang.build import build_document
 from pugu.lang.reader import read_text
 from pugu.mind.beliefs import Percept
@@ -41,7 +42,6 @@ from pugu.processing import Processing, initial_percepts
 from pugu.settings import Settings
 from pugu.simulate import trajectory
 from pugu.task import plan_task
-from pugu.trace.tracer import ListTracer
 
 SCENARIOS = [
     "rover/navigation",
@@ -53,43 +53,22 @@ SCENARIOS = [
 ]
 
 
-def general(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Make every simulation take the general path, without row prediction."""
-    monkeypatch.setattr(cycle.Loop, "of", staticmethod(lambda *_: None))
-    monkeypatch.setattr(prediction, "on_rows", lambda *_: None)
-
-
-def both(monkeypatch: pytest.MonkeyPatch, run: Callable[[], Any]) -> tuple[Any, Any]:
+def both(run: Callable[[], Any]) -> tuple[Any, Any]:
     """`run()` in the generated loop, then on the general path."""
     fast = run()
-    with monkeypatch.context() as patched:
-        general(patched)
+    with general_path():
         slow = run()
     return fast, slow
 
 
-def planned(problem: Problem) -> Any:
-    tracer = ListTracer()
-    result = plan_task(problem, tracer)
-    plans = [
-        [
-            (m.intentions, m.steps, m.utility, m.final, m.negative)
-            for m in p.motion_plans
-        ]
-        for p in result.plans
-    ]
-    stats = dataclasses.replace(result.stats, seconds=0.0)
-    return result.status, plans, stats, tracer.events
-
-
 @pytest.mark.parametrize("name", SCENARIOS)
-def test_plans_and_traces_are_the_same_on_both_paths(
-    name: str, monkeypatch: pytest.MonkeyPatch
-) -> None:
+def test_plans_and_traces_are_the_same_on_both_paths(name: str) -> None:
     loaded = load_problem(resolve(name))
-    fast, slow = both(monkeypatch, lambda: planned(loaded))
-    assert fast[0].value == "solved"
-    assert repr(fast) == repr(slow)  # repr tells -0.0 from 0.0
+    fast, slow = both(lambda: planned(loaded))
+    views, errors, cpu_limit = fast
+    assert dict(views)["the plan"].startswith("(<PlanStatus.SOLVED: 'solved'>")
+    assert errors == [] and not cpu_limit
+    assert fast == slow  # reprs, which tell -0.0 from 0.0
 
 
 @pytest.mark.parametrize("name", SCENARIOS)
@@ -149,7 +128,7 @@ def test_a_cycle_the_loop_cannot_finish_is_replayed(
 
 
 def test_knowledge_that_is_not_all_simple_runs_in_the_loop(
-    monkeypatch: pytest.MonkeyPatch, general_cycles: list[int]
+    general_cycles: list[int],
 ) -> None:
     """Concepts that read beliefs: the loop infers by `pugu.infer`, no fallback."""
     document = build_document(read_text(LAYERED))
@@ -170,8 +149,7 @@ def test_knowledge_that_is_not_all_simple_runs_in_the_loop(
 
     fast = steps()
     assert general_cycles == []
-    with monkeypatch.context() as patched:
-        general(patched)
+    with general_path():
         slow = steps()
     assert fast == slow
     assert "near" in fast
@@ -207,7 +185,7 @@ CONTROLS = """
     ("who", "what"), [("?a", "z"), ("B9", "y")], ids=["undeclared", "unknown"]
 )
 def test_a_control_outside_the_caps_is_handled_as_the_general_path_does(
-    who: str, what: str, monkeypatch: pytest.MonkeyPatch
+    who: str, what: str
 ) -> None:
     """An undeclared attribute is written uncapped; an unknown entity is an error."""
     document = build_document(read_text(CONTROLS.format(who=who, what=what)))
@@ -229,7 +207,7 @@ def test_a_control_outside_the_caps_is_handled_as_the_general_path_does(
         )
         return repr(found)
 
-    fast, slow = both(monkeypatch, steps)
+    fast, slow = both(steps)
     assert fast == slow
     assert ("'z'" in fast) if what == "z" else ("not in the state" in fast)
 
@@ -275,7 +253,6 @@ def test_percept_sets_pickle_without_their_hash() -> None:
 def test_a_fault_is_reported_alike(
     part: dict[str, str],
     tmp_path: Path,
-    monkeypatch: pytest.MonkeyPatch,
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     """A fault inside the generated loop is reported as the general path reports it."""
@@ -285,7 +262,7 @@ def test_a_fault_is_reported_alike(
         code = main(["simulate", str(path), "--intention", "(go R1 O1)"])
         return code, capsys.readouterr().err
 
-    fast, slow = both(monkeypatch, errors)
+    fast, slow = both(errors)
     assert fast[0] == 2 and "at step" in fast[1]
     assert fast == slow
 
@@ -319,8 +296,7 @@ def test_random_knowledge_simulates_alike(
             lambda: list(trajectory(random, scene, intentions, target))
         )
 
-    with pytest.MonkeyPatch.context() as monkeypatch:
-        fast, slow = both(monkeypatch, steps)
+    fast, slow = both(steps)
     assert repr(fast) == repr(slow)
 
 

@@ -371,8 +371,8 @@ def _nothing(*_: object) -> None:
 def general_path() -> Iterator[None]:
     """Every simulation on the general path: no generated loop, no row prediction.
 
-    As ``general()`` in tests/test_cycle.py does; restored on the way out,
-    whatever is raised (the runner's timeout too).
+    Restored on the way out, whatever is raised (the runner's timeout too);
+    tests/test_cycle.py runs its comparisons with it as well.
     """
     with (
         mock.patch.object(cycle.Loop, "of", staticmethod(_nothing)),
@@ -394,8 +394,12 @@ class _Runs:
     cpu_limit: bool  # planning stopped by the CPU-time limit
 
 
-def _planned(problem: Problem) -> tuple[list[tuple[str, str]], list[str], bool]:
-    """The plan result and its trace, as ``planned()`` in tests/test_cycle.py."""
+def planned(problem: Problem) -> tuple[list[tuple[str, str]], list[str], bool]:
+    """The plan result and its trace as labelled ``repr`` views.
+
+    Also the names of the `PugError`s raised, and whether planning stopped
+    at the CPU-time limit.
+    """
     tracer = ListTracer()
     try:
         result = plan_task(problem, tracer)
@@ -450,7 +454,7 @@ def _simulated(
 def _path_runs(
     problem: Problem, start: Percepts, runs: list[tuple[str, list[Intention]]]
 ) -> _Runs:
-    views, errors, cpu = _planned(problem)
+    views, errors, cpu = planned(problem)
     for label, intentions in runs:
         more, failed = _simulated(problem, start, intentions, label)
         views += more
