@@ -18,17 +18,16 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from math import copysign
 
 from pugu.faults import check_changes
 from pugu.lang.syntax import Value
+from pugu.mind.beliefs import same_value
 from pugu.mind.state import Changes, EntityAttr, Percepts, Row, State
 from pugu.processing import Processing, apply_changes
 
 STILL = 1e-12
 """Deltas below this in absolute value count as no change."""
 
-_MISSING = object()
 
 Tables = dict[tuple[str, str], dict[str, Value]]
 """New attribute tables by ``(type, id)``, not yet in a percept set."""
@@ -142,18 +141,14 @@ def _written(
                 value = sums.get(key, 0.0)
                 value = value if value > low else low  # max(low, value)
                 value = written[key] = value if value < high else high  # min(high, ..)
-                old = table.get(attr, _MISSING)
-                if (
-                    type(old) is float
-                    and old == value
-                    and (value != 0.0 or copysign(1.0, old) == copysign(1.0, value))
-                ):
+                old = table.get(attr)
+                if old is not None and same_value(old, value):
                     continue
                 if copy is None:
                     copy = fresh[(kind, ident)] = dict(table)
                 copy[attr] = value
                 attributes.add((kind, attr))
-                if old is _MISSING:
+                if old is None:
                     kinds.add(kind)  # a new attribute name
             if copy is not None:
                 made = list(group) if made is None else made
@@ -163,15 +158,6 @@ def _written(
     if any(key not in written for key in sums):
         return None  # an undeclared control or an unknown entity
     return written
-
-
-def _same(old: object, value: float) -> bool:
-    """Whether a float written equals the float there, zeros of one sign."""
-    return (
-        type(old) is float
-        and old == value
-        and (value != 0.0 or copysign(1.0, old) == copysign(1.0, value))
-    )
 
 
 def _added(
@@ -200,7 +186,7 @@ def _added(
         total = old + delta
         if total - total != 0.0:
             return None
-        if total == old and _same(old, total):
+        if same_value(old, total):
             continue
         if table is None:
             table = fresh[entity] = dict(found)
