@@ -14,6 +14,7 @@ from typing import Any
 
 import pytest
 from test_execute import straight_scenario
+from test_world import MOVE, TURN, number
 
 import pugu
 from pugu.cli import main
@@ -33,17 +34,6 @@ except PugError:
     pytest.skip(MISSING, allow_module_level=True)
 
 SCENARIOS = ("navigation", "obstacles", "delivery", "selection")
-MOVE = ("robot", "R1", "move-rate")
-TURN = ("robot", "R1", "turn-rate")
-
-
-def number(world: IrsimWorld, ident: str, attr: str) -> float:
-    for percept in world.percepts().items:
-        if percept.ident == ident:
-            value = percept.attr(attr)
-            assert isinstance(value, float)
-            return value
-    raise AssertionError(ident)
 
 
 def _y_at(path: tuple[Truth, ...], x: float) -> float:

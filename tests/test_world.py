@@ -17,7 +17,8 @@ MOVE = ("robot", "R1", "move-rate")
 TURN = ("robot", "R1", "turn-rate")
 
 
-def number(world: BuiltinWorld, ident: str, attr: str) -> float:
+def number(world: Environment, ident: str, attr: str) -> float:
+    """The float value of `attr` in the world's percept of `ident`."""
     for percept in world.percepts().items:
         if percept.ident == ident:
             value = percept.attr(attr)
