@@ -28,6 +28,7 @@ from pugu.world.environment import Place, Truth
 from pugu.world.noise import NONE, Noise
 from pugu.world.percepts import (
     REACH,
+    Contacts,
     actuated,
     gripped,
     is_held,
@@ -76,8 +77,7 @@ class BuiltinWorld:
         self.x = self.y = self.heading = 0.0
         self.bodies: list[_Body] = []
         self.robot: _Body | None = None
-        self._contacts: set[str] = set()
-        self._collisions = 0
+        self._contacts = Contacts()
         for percept in initial_percepts(problem).items:
             self._add(percept)
         self._touch()
@@ -93,7 +93,7 @@ class BuiltinWorld:
     @property
     def collisions(self) -> int:
         """Contact episodes with obstacles so far."""
-        return self._collisions
+        return self._contacts.episodes
 
     def percepts(self) -> Percepts:
         """Every entity, egocentric, with perception noise."""
@@ -185,5 +185,4 @@ class BuiltinWorld:
             if b.attrs.get("type") == "obstacle"
             and math.hypot(b.x - self.x, b.y - self.y) < b.radius + self.robot.radius
         }
-        self._collisions += len(now - self._contacts)
-        self._contacts = now
+        self._contacts.update(now)

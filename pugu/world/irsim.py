@@ -49,6 +49,7 @@ from pugu.world.irsim_scene import (
 from pugu.world.noise import NONE, Noise
 from pugu.world.percepts import (
     REACH,
+    Contacts,
     actuated,
     gripped,
     is_held,
@@ -117,8 +118,7 @@ class IrsimWorld:
             _Entity(p.kind, p.ident, placed(p)[2], self._body(s.name))
             for p, s in zip(others, specs, strict=True)
         ]
-        self._contacts: set[str] = set()
-        self._collisions = 0
+        self._contacts = Contacts()
         self.robot.check_collision_status()
         self._touch()
 
@@ -146,7 +146,7 @@ class IrsimWorld:
     @property
     def collisions(self) -> int:
         """Contact episodes with obstacles so far, from ir-sim's collision status."""
-        return self._collisions
+        return self._contacts.episodes
 
     def pose(self) -> tuple[float, float, float]:
         """The robot's ``(x, y, heading in degrees)`` from ir-sim's state."""
@@ -250,8 +250,7 @@ class IrsimWorld:
     def _touch(self) -> None:
         """Count each obstacle newly in ir-sim's collision status of the robot."""
         now = {body.name for body in self.robot.collision_obj}
-        self._collisions += len(now - self._contacts)
-        self._contacts = now
+        self._contacts.update(now)
 
 
 def _split(percepts: Sequence[Percept]) -> tuple[Percept, list[Percept]]:

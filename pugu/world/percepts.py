@@ -4,15 +4,17 @@ A world keeps its entities in a world frame (x ahead at the robot's start, y
 to the left); these pure functions turn a position into the percepts the
 agent sees (``^distance`` in units and ``^angle`` in degrees, + to the left,
 with seeded Gaussian noise), scale a control value by actuation noise, and
-apply the rover domain's grip process. The built-in world and the ir-sim
-adapter both use them, so the two perceive and act alike.
+apply the rover domain's grip process; `Contacts` counts contact episodes.
+The built-in world and the ir-sim adapter both use them, so the two perceive
+and act alike.
 """
 
 from __future__ import annotations
 
 import math
 import random
-from collections.abc import Mapping
+from collections.abc import Mapping, Set
+from dataclasses import dataclass
 
 from pugu.lang.syntax import Value
 from pugu.mind.beliefs import Percept
@@ -127,3 +129,16 @@ def gripped(held: float, rate: float, distance: float, reach: float) -> float | 
     if rate < 0.0 or distance <= reach:
         return held + max(-held, min(1.0 - held, rate))
     return None
+
+
+@dataclass(slots=True)
+class Contacts:
+    """Contact episodes with obstacles: one touching now, not just before, counts."""
+
+    touching: frozenset[str] = frozenset()
+    episodes: int = 0
+
+    def update(self, now: Set[str]) -> None:
+        """Note the obstacles touching now; count those newly touching."""
+        self.episodes += len(now - self.touching)
+        self.touching = frozenset(now)
