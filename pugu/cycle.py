@@ -28,9 +28,9 @@ from pugu.faults import check_controls
 from pugu.infer import infer
 from pugu.kb.load import Problem
 from pugu.kb.model import GeneratedRule
-from pugu.mind.beliefs import BELIEF_KIT, BeliefKey
+from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target
-from pugu.mind.state import Beliefs, Changes, EntityAttr, Percepts, State
+from pugu.mind.state import Changes, EntityAttr, Percepts, State, new_beliefs
 from pugu.prediction import Prediction, predict
 from pugu.processing import ActiveIntention, Processing
 from pugu.settings import Settings
@@ -209,14 +209,21 @@ class Loop:
             settings.satisfaction_threshold,
             settings.inference_threshold,
             settings.max_beliefs,
-            BELIEF_KIT,
             partial(_infer, problem),
             _KIT,
         )
         return loop
 
 
-_KIT = (Step, State, Percepts, Beliefs, UtilityEvent, ActiveIntention, check_controls)
+_KIT = (
+    Step,
+    State,
+    Percepts,
+    new_beliefs,
+    UtilityEvent,
+    ActiveIntention,
+    check_controls,
+)
 """The records and the check the generated loop uses (`pugu.kb.loop.LOOP_ARGS`)."""
 
 

@@ -34,7 +34,7 @@ from pugu.kb.ruleruntime import Replay
 from pugu.kb.strata import Stratum
 from pugu.lang.syntax import Value
 from pugu.match import Env, Scene, ground_ids, match_rule
-from pugu.mind.beliefs import BELIEF_KIT, Belief, BeliefKey
+from pugu.mind.beliefs import Belief, BeliefKey, BeliefRow
 from pugu.mind.state import Beliefs, Changes, Percepts, State, percept_changes
 from pugu.settings import Settings
 
@@ -91,7 +91,7 @@ def infer_compiled(
     kinds, attributes = changes if since is not None and changes else ((), ())
     previous = since.beliefs.by_predicate.get if since is not None else None
     tables = run.tables
-    reused: dict[str, tuple[Belief, ...]] = {}
+    reused: dict[str, tuple[BeliefRow, ...]] = {}
     limit = settings.max_beliefs
     simple: list[Stratum] = []
     others: list[Stratum] = []
@@ -107,7 +107,7 @@ def infer_compiled(
                 group = previous(name)
                 if group:
                     reused[name] = group
-                    tables[name] = {(name, b.ids): b for b in group}
+                    tables[name] = {(name, b[1]): b for b in group}
                     run.total += len(group)
             if run.total > limit:
                 raise Replay
@@ -127,7 +127,7 @@ def _all_simple(
     kb: KnowledgeBase, percepts: Percepts, settings: Settings, fused: GeneratedRule
 ) -> State:
     """A fresh closure when every concept is simple: one call of the fused rules."""
-    tables: dict[str, dict[BeliefKey, Belief]] = {c.name: {} for c in kb.simple}
+    tables: dict[str, dict[BeliefKey, BeliefRow]] = {c.name: {} for c in kb.simple}
     fused(
         percepts.rows.get,
         percepts.tables.get,
@@ -138,7 +138,6 @@ def _all_simple(
         (True,) * len(kb.simple),
         settings.inference_threshold,
         settings.max_beliefs,
-        BELIEF_KIT,
     )
     return State(percepts, Beliefs.of_tables(tables, kb.ordered))
 
@@ -151,7 +150,7 @@ class _Run:
     def __init__(self, percepts: Percepts, settings: Settings) -> None:
         self.percepts = percepts
         self.settings = settings
-        self.tables: dict[str, dict[BeliefKey, Belief]] = {}
+        self.tables: dict[str, dict[BeliefKey, BeliefRow]] = {}
         self.total = 0
         self.indexes = (percepts.rows.get, percepts.tables.get)
 
@@ -178,13 +177,12 @@ class _Run:
             fill,
             settings.inference_threshold,
             settings.max_beliefs - self.total,
-            BELIEF_KIT,
         )
 
     def _one(
         self,
         concept: Concept,
-        table: dict[BeliefKey, Belief],
+        table: dict[BeliefKey, BeliefRow],
         key: object,
         predicate: object,
     ) -> bool:
@@ -199,7 +197,6 @@ class _Run:
             table,
             settings.inference_threshold,
             settings.max_beliefs - self.total,
-            BELIEF_KIT,
         )
         self.total += len(table) - before
         return changed
@@ -233,8 +230,8 @@ class _Run:
 
 def _closure_by_matching(
     kb: KnowledgeBase, percepts: Percepts, settings: Settings
-) -> dict[BeliefKey, Belief]:
-    found: dict[BeliefKey, Belief] = {}
+) -> dict[BeliefKey, BeliefRow]:
+    found: dict[BeliefKey, BeliefRow] = {}
     for stratum in kb.strata:
         while True:
             scene = Scene(percepts, Beliefs.of(found), settings.satisfaction_threshold)
@@ -247,7 +244,7 @@ def _closure_by_matching(
 def _apply(
     concepts: Iterable[Concept],
     scene: Scene,
-    found: dict[BeliefKey, Belief],
+    found: dict[BeliefKey, BeliefRow],
     settings: Settings,
 ) -> bool:
     changed = False
@@ -257,7 +254,7 @@ def _apply(
             if belief is None or belief.veracity <= settings.inference_threshold:
                 continue
             old = found.get(belief.key)
-            if old is None or belief.veracity > old.veracity:
+            if old is None or belief.veracity > old[3]:
                 found[belief.key] = belief
                 changed = True
                 if len(found) > settings.max_beliefs:

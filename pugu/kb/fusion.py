@@ -31,13 +31,13 @@ from pugu.kb.ruletext import Part, fuse
 
 
 def concepts(rules: Sequence[Concept]) -> GeneratedRule | None:
-    """``_rule(INDEX, _T, _fill, _vt, _maxb, _new) -> new beliefs``.
+    """``_rule(INDEX, _T, _fill, _vt, _maxb) -> new beliefs``.
 
     Rule ``i`` runs when ``_fill[i]`` is true, into the table
     ``_T[predicate]``.
     """
     return _fused(
-        concept_parts(rules), rules, "_T, _fill, _vt, _maxb, _new", "_n", "concepts"
+        concept_parts(rules), rules, "_T, _fill, _vt, _maxb", "_n", "concepts"
     )
 
 

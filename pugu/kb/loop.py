@@ -41,7 +41,7 @@ from pugu.lang.syntax import MotiveKind
 
 LOOP_ARGS = (
     "_g_state, _g_index, _g_limit, _g_tkey, _g_neg, _g_goals, _g_done, _g_record, "
-    "_g_skills, _g_caps, _th, _vt, _g_maxb, _new, _g_infer, _g_kit"
+    "_g_skills, _g_caps, _th, _vt, _g_maxb, _g_infer, _g_kit"
 )
 """The loop's arguments (`pugu.cycle` passes them).
 
@@ -50,9 +50,9 @@ key and whether it is negated; the goals and the goals achieved (updated
 as cycles are yielded); whether steps record their controls and changes;
 ``(intention, skill code, args)`` for each intention; the control caps by
 entity type; the satisfaction and inference thresholds; the belief limit;
-the belief kit; the inference entry point (``infer(percepts, state, changes)
--> state``, for knowledge that is not all simple); and ``(Step, State,
-Percepts, Beliefs, UtilityEvent, ActiveIntention, check_controls)``.
+the inference entry point (``infer(percepts, state, changes) -> state``,
+for knowledge that is not all simple); and ``(Step, State, Percepts,
+new_beliefs, UtilityEvent, ActiveIntention, check_controls)``.
 """
 
 _NAMES: dict[str, object] = {

@@ -33,7 +33,7 @@ from pugu.lang.syntax import Value
 
 RuleForm = syn.ConceptDef | syn.SkillDef | syn.MotiveDef | syn.ProcessDef
 
-_CONCEPT_ARGS = "_F, _vt, _maxb, _new"
+_CONCEPT_ARGS = "_F, _vt, _maxb"
 
 Generated = tuple[GeneratedRule, RuleText]
 """A rule's generated function and its text (for `pugu.kb.ruletext.fuse`)."""
@@ -76,12 +76,12 @@ def concept_code(
     params: Mapping[str, Value],
     fresh: bool = False,
 ) -> Generated | None:
-    """``_rule(INDEX, _F, _vt, _maxb, _new) -> changed``.
+    """``_rule(INDEX, _F, _vt, _maxb) -> changed``.
 
     `_F` is the inference table of the head's predicate (key to belief),
     `_vt` the inference threshold, `_maxb` the most new beliefs the call may
-    add (more asks for the reference path, which reports it) and `_new` the
-    pieces `Belief` records are built from (`pugu.mind.beliefs.BELIEF_KIT`).
+    add (more asks for the reference path, which reports it). Beliefs are
+    made as rows (`pugu.mind.beliefs.BeliefRow`).
     With `fresh` (the predicate's only rule, which derives each key once:
     `pugu.kb.strata.in_key_order`), `_F` starts empty and nothing is compared.
     """
@@ -93,7 +93,6 @@ def concept_code(
         "_mismatch = 0.0",
         "_ch = False",
         "_n = 0",
-        "_nw, _cls = _new",
     )
     ids = source.ids(head.ids) if possible else None
     if ids is None:
@@ -122,10 +121,7 @@ def _merge_lines(
     items = _head_attrs(head.slots, source)
     key, made, tuple_ = source.fresh("_w"), source.fresh("_w"), source.fresh("_w")
     name = constant(head.predicate)
-    make = (
-        f"{made} = _nw(_cls, ({name}, {tuple_}, {items}, {veracity})); "
-        f"_F[{key}] = {made}"
-    )
+    make = f"{made} = ({name}, {tuple_}, {items}, {veracity}); _F[{key}] = {made}"
     start = [
         f"if {veracity} > _vt:",
         f"    {tuple_} = {ids}",

@@ -75,16 +75,18 @@ class Percept:
 
 _TNEW = tuple.__new__
 
-_BeliefFields = tuple[str, tuple[str, ...], tuple[tuple[str, Value], ...], float]
+BeliefRow = tuple[str, tuple[str, ...], tuple[tuple[str, Value], ...], float]
+"""A belief as generated rules make and read it: ``(predicate, ids, attrs,
+veracity)``, attributes sorted by name (`Belief` is this tuple with names)."""
 
 
-class Belief(_BeliefFields):
+class Belief(BeliefRow):
     """An inferred relation with its veracity: ``(robot-at ^id (R1 O1))``.
 
-    A tuple of ``(predicate, ids, attrs, veracity)`` with named fields:
-    inference makes thousands per state, and a tuple is made in one call.
-    Equality and hash are the tuple's; `table` makes the attributes'
-    dictionary when asked for.
+    A `BeliefRow` with named fields: inference makes rows (thousands per
+    state) and `pugu.mind.state.Beliefs` makes these records from them when
+    asked for. Equality and hash are the tuple's, so a record equals its
+    row; `table` makes the attributes' dictionary when asked for.
     """
 
     __slots__ = ()
@@ -99,7 +101,7 @@ class Belief(_BeliefFields):
         """A belief from its fields (see `Belief.make` for the usual way)."""
         return _TNEW(cls, (predicate, ids, attrs, veracity))
 
-    def __getnewargs__(self) -> _BeliefFields:
+    def __getnewargs__(self) -> BeliefRow:
         return (self[0], self[1], self[2], self[3])
 
     def __repr__(self) -> str:
@@ -204,8 +206,3 @@ def new_percept(
     _SET_PATTRS(percept, attrs)
     _SET_PTABLE(percept, table)
     return percept
-
-
-BELIEF_KIT = (_TNEW, Belief)
-"""What generated concept code builds beliefs with: ``tuple.__new__`` and the
-class, called as ``new(Belief, (predicate, ids, attrs, veracity))``."""

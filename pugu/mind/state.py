@@ -23,7 +23,14 @@ from operator import attrgetter
 from typing import NamedTuple
 
 from pugu.lang.syntax import Value
-from pugu.mind.beliefs import Belief, BeliefKey, Percept, new_percept, same_value
+from pugu.mind.beliefs import (
+    Belief,
+    BeliefKey,
+    BeliefRow,
+    Percept,
+    new_percept,
+    same_value,
+)
 
 Row = tuple[str, Mapping[str, Value]]
 """A percept as generated rules read it: its id and its attribute table."""
@@ -147,17 +154,26 @@ def _percept(kind: str, ident: str, table: Mapping[str, Value]) -> Percept:
     return new_percept(kind, ident, tuple(sorted(table.items())), table)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, repr=False)
 class Beliefs:
-    """An immutable set of beliefs, one per key, indexed by predicate."""
+    """An immutable set of beliefs, one per key, indexed by predicate.
 
-    by_key: Mapping[BeliefKey, Belief]
-    by_predicate: Mapping[str, tuple[Belief, ...]] = field(compare=False, repr=False)
+    Its substance is `by_key` and `by_predicate`, which hold each belief as
+    a row, the 4-tuple ``(predicate, ids, attrs, veracity)`` that generated
+    rules make and read by position (a `Belief` is such a tuple). The
+    `Belief` records that `get`, iteration and `with_predicate` give are
+    made from the rows when asked for, as `Percepts` makes its `Percept`
+    records: a simulated state that nobody inspects never builds them.
+    Two sets are equal when their beliefs are.
+    """
+
+    by_key: Mapping[BeliefKey, BeliefRow]
+    by_predicate: Mapping[str, tuple[BeliefRow, ...]] = field(compare=False)
 
     @staticmethod
-    def of(beliefs: Mapping[BeliefKey, Belief]) -> Beliefs:
+    def of(beliefs: Mapping[BeliefKey, BeliefRow]) -> Beliefs:
         """Index `beliefs`, sorted by key."""
-        tables: dict[str, dict[BeliefKey, Belief]] = {}
+        tables: dict[str, dict[BeliefKey, BeliefRow]] = {}
         for key, belief in beliefs.items():
             table = tables.get(key[0])
             if table is None:
@@ -168,18 +184,18 @@ class Beliefs:
 
     @staticmethod
     def of_tables(
-        tables: Mapping[str, Mapping[BeliefKey, Belief]],
+        tables: Mapping[str, Mapping[BeliefKey, BeliefRow]],
         ordered: Set[str] = frozenset(),
-        groups: Mapping[str, tuple[Belief, ...]] | None = None,
+        groups: Mapping[str, tuple[BeliefRow, ...]] | None = None,
     ) -> Beliefs:
-        """Index beliefs given as one table per predicate (key to belief).
+        """Index beliefs given as one table per predicate (key to row).
 
         The tables of `ordered` predicates already hold their keys in sorted
         order; the others are sorted. `groups` may give some predicates'
-        beliefs already as their sorted tuple (their tables in key order).
+        rows already as their sorted tuple (their tables in key order).
         """
-        by_key: dict[BeliefKey, Belief] = {}
-        by_predicate: dict[str, tuple[Belief, ...]] = {}
+        by_key: dict[BeliefKey, BeliefRow] = {}
+        by_predicate: dict[str, tuple[BeliefRow, ...]] = {}
         for predicate in sorted(tables):
             table = tables[predicate]
             if not table:
@@ -194,26 +210,59 @@ class Beliefs:
             else:
                 by_key.update(table)
             by_predicate[predicate] = group
-        return Beliefs(by_key, by_predicate)
+        return new_beliefs(by_key, by_predicate)
 
     def __len__(self) -> int:
         return len(self.by_key)
 
     def __iter__(self) -> Iterator[Belief]:
-        return iter(self.by_key.values())
+        return map(_record, self.by_key.values())
+
+    def __repr__(self) -> str:
+        return f"Beliefs({list(self)!r})"
 
     def get(self, key: BeliefKey) -> Belief | None:
         """The belief with `key`, if inferred."""
-        return self.by_key.get(key)
+        row = self.by_key.get(key)
+        return None if row is None else _record(row)
 
     def veracity(self, key: BeliefKey) -> float:
         """The veracity of `key`; an absent belief has veracity 0."""
-        belief = self.by_key.get(key)
-        return 0.0 if belief is None else belief.veracity
+        row = self.by_key.get(key)
+        return 0.0 if row is None else row[3]
 
     def with_predicate(self, predicate: str) -> tuple[Belief, ...]:
         """The beliefs of `predicate`, sorted by key."""
-        return self.by_predicate.get(predicate, ())
+        return tuple(map(_record, self.by_predicate.get(predicate, ())))
+
+
+def _record(row: BeliefRow) -> Belief:
+    """The `Belief` record of a row."""
+    return _TNEW(Belief, row)
+
+
+_TNEW = tuple.__new__
+_SET_BY_KEY, _SET_BY_PREDICATE = (
+    Beliefs.__dict__[name].__set__ for name in ("by_key", "by_predicate")
+)
+
+
+def new_beliefs(
+    by_key: Mapping[BeliefKey, BeliefRow],
+    by_predicate: Mapping[str, tuple[BeliefRow, ...]],
+) -> Beliefs:
+    """The `Beliefs` of these indexes, made as fast as `new_percept` makes a percept.
+
+    `by_predicate` must hold the rows of `by_key`, each predicate's in key
+    order, and `by_key` list them predicate by predicate in sorted order.
+    """
+    beliefs: Beliefs = _NEW(Beliefs)
+    _SET_BY_KEY(beliefs, by_key)
+    _SET_BY_PREDICATE(beliefs, by_predicate)
+    return beliefs
+
+
+_NEW = object.__new__
 
 
 class State(NamedTuple):
