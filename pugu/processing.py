@@ -73,7 +73,7 @@ class Processing:
 
     problem: Problem
     skills: tuple[tuple[Intention, Skill], ...]  # the intentions whose skill exists
-    caps: tuple[tuple[str, tuple[tuple[str, float, float], ...]], ...]
+    caps: tuple[tuple[str, tuple[tuple[str, float, float], ...]], ...]  # sorted
 
     @staticmethod
     def of(problem: Problem, intentions: Sequence[Intention] = ()) -> Processing:
@@ -84,8 +84,8 @@ class Processing:
             if skill is not None:
                 skills.append((intention, skill))
         caps = tuple(
-            (kind, tuple((attr, spec.low, spec.high) for attr, spec in specs.items()))
-            for kind, specs in _caps_by_kind(problem.controls).items()
+            (kind, tuple((a, s.low, s.high) for a, s in sorted(specs.items())))
+            for kind, specs in sorted(_caps_by_kind(problem.controls).items())
         )
         return Processing(problem, tuple(skills), caps)
 
@@ -136,7 +136,7 @@ class Processing:
     def capped(
         self, percepts: Percepts, sums: Mapping[EntityAttr, float]
     ) -> dict[EntityAttr, float]:
-        """The capped value of every declared control attribute, in cap order."""
+        """The capped value of every declared control attribute, sorted by key."""
         values: dict[EntityAttr, float] = {}
         for kind, specs in self.caps:
             for ident, _ in percepts.rows.get(kind, ()):

@@ -78,6 +78,7 @@ _START = """\
 def _loop({args}):
     _g_Step, _g_State, _g_Percepts, _g_Beliefs, _g_UE, _g_AI, _g_check = _g_kit
     _g_first = True
+    _g_dkeys = None
     while True:
         _g_P = _g_state.percepts
         _g_B = _g_state.beliefs
@@ -225,16 +226,26 @@ _END = """\
 
 _STEP = """\
         if _g_record:
+            _g_keys = _tuple(_D)
+            if _g_keys != _g_dkeys:
+                _g_dkeys = _g_keys
+                _g_dorder = _sorted(_g_keys)
             _g_made_step = _tnew(_g_Step, (
                 _g_index, _g_state, _g_utilities, _g_active,
-                _tuple(_sorted(_g_written.items())), _tuple(_sorted(_D.items()))
+                _tuple(_g_written.items()),
+                _tuple(_zip(_g_dorder, _map(_D.__getitem__, _g_dorder))),
             ))
         else:
             _g_made_step = _tnew(
                 _g_Step, (_g_index, _g_state, _g_utilities, _g_active, (), ())
             )
 """
-"""The cycle's step; its controls and changes, sorted, only when recorded."""
+"""The cycle's step; its controls and changes, sorted, only when recorded.
+
+The controls are written in sorted order (`pugu.processing.Processing.caps`
+is sorted, rows are sorted by id); the changes come in the processes'
+order, which is sorted once for each new sequence of keys.
+"""
 
 
 def simulation_loop(
