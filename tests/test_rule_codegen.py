@@ -543,6 +543,57 @@ def test_veracities_exactly_at_the_thresholds(threshold: float, floor: float) ->
     )
 
 
+SURELY_FLOAT = """
+(functions
+  ((*gap ?a ?b) :value (- ?a (+ ?b 0.5)))
+  ((*half ?a) :binds ((?h (*gap ?a 0.0))) :value (*gap ?h -0.25)))
+(concepts
+  ((difference ^id (?b) ^v ?v)
+   :elements ((blob ^id ?b ^x ?x ^y ?y))
+   :binds ((?v (- ?x (* ?y 1.0))))
+   :veracity (- ?v 1.5))
+  ((floats ^id (?b) ^v ?v)
+   :elements ((blob ^id ?b ^x ?x ^y ?y))
+   :binds ((?v (+ (max (abs 2.5) (min 1.0 3.0)) ?x)))
+   :veracity (+ (- ?x) (abs (- ?y 0.5)) (*half ?x)))
+  ((negated-difference ^id (?b) ^v ?v)
+   :elements ((blob ^id ?b ^x ?x))
+   :binds ((?v (- 1.0 ?x ?x)))
+   :veracity (* (*gap ?x ?x) ?v)))
+"""
+
+
+@pytest.mark.parametrize(
+    "x, y",
+    [(3, True), (True, 2), (2**53 + 1, 1), (4.0, -0.0), ("red", 1.0), (1.0, "blue")],
+    ids=["int", "bool", "big int", "negative zero", "symbol x", "symbol y"],
+)
+def test_values_known_to_be_floats_are_checked_as_the_reference_checks_them(
+    x: Value, y: Value
+) -> None:
+    """Differences with a float operand, abs/min/max of floats and functions
+    whose value is a float are checked only for being finite: with ints,
+    bools and symbols (which the Python API lets through) the generated path
+    still gives what matching gives, or the same error."""
+    document = build_document(read_text(SURELY_FLOAT))
+    kb = compile_knowledge([document.module], {})
+    lines = [line for c in kb.simple if c.text for line in c.text.lines]
+    assert sum("- _w" in line and "!= 0.0" in line for line in lines) == 6
+    assert not any("_type(" in line for line in lines)  # only finite checks
+    scene = Percepts.of([Percept.make("blob", "B1", {"x": x, "y": y})])
+    expected = reference_or_error(
+        inference.infer, kb, scene, Settings(), reference=True
+    )
+    if isinstance(expected, PugError):
+        assert isinstance(x, str) or isinstance(y, str)
+        with pytest.raises(PugError) as raised:
+            inference.infer(kb, scene, Settings())
+        assert str(raised.value) == str(expected)
+        return
+    assert expected.beliefs  # not vacuous
+    assert text(inference.infer_compiled(kb, scene, Settings())) == text(expected)
+
+
 # ------------------------------------------- runs that share steps with others
 
 CORRIDOR = """

@@ -87,8 +87,10 @@ class SourceWriter:
 
     `variables` maps ``?variables`` to local names, or is None for a rule's
     expression, whose variables are looked up in ``_env``. `functions` maps
-    user functions to their generated names. `namespace` collects the builtin
-    implementations the text refers to; `called` the user functions.
+    user functions to their generated names, and `floats` names those whose
+    value is surely a float (`pugu.expr.library.FunctionLibrary.floats`).
+    `namespace` collects the builtin implementations the text refers to;
+    `called` the user functions.
     """
 
     functions: Mapping[str, str]
@@ -96,6 +98,7 @@ class SourceWriter:
     variables: Mapping[str, str] | None = None
     namespace: dict[str, object] = field(default_factory=dict)
     called: list[str] = field(default_factory=list)
+    floats: frozenset[str] = frozenset()
 
     def value(self, expr: Expr) -> str:
         """The Python expression computing `expr`'s value."""
@@ -165,9 +168,10 @@ class SourceWriter:
 
         A chain whose first operand is one needs no identity: the identity
         leaves a float as it is, and each later operation is then a float's,
-        which raises on a symbol. Variables, ``abs``, ``-``, ``min`` and
-        ``max`` may give an int or a symbol (given ints, from the Python
-        API), so they do not count.
+        which raises on a symbol. A difference with a float operand is a
+        float (an int minus a float is one), ``abs``, ``min`` and ``max`` of
+        floats are floats, and so is a user function in `floats`. Variables may hold an int or a
+        symbol (ints come from the Python API), so they do not count.
         """
         match expr:
             case Num():
@@ -178,7 +182,7 @@ class SourceWriter:
                 found = parameter_value(expr, self.params, "", True)
                 return not isinstance(found, str)
             case Call():
-                return expr.op in _FLOATS
+                return self._float_call(expr)
             case If():
                 return self.surely_float(expr.then) and self.surely_float(expr.orelse)
             case Cond():
@@ -186,6 +190,16 @@ class SourceWriter:
                 if expr.default is not None:
                     values.append(expr.default)
                 return all(self.surely_float(value) for value in values)
+        return False
+
+    def _float_call(self, call: Call) -> bool:
+        """`surely_float` for a call."""
+        if call.op in _FLOATS or call.op in self.floats:
+            return True
+        if call.op == "-":  # a float anywhere in a difference makes it one
+            return any(self.surely_float(arg) for arg in call.args)
+        if call.op in ("abs", "min", "max"):
+            return all(self.surely_float(arg) for arg in call.args)
         return False
 
     def _logic(self, builtin: Builtin, args: tuple[Expr, ...], *, test: bool) -> str:

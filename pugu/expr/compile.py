@@ -84,7 +84,7 @@ def expression_source(
     ``_float``). Exposed for inspection and for the escape tests.
     """
     check_expr(expr, Scope(label, library.arities, params))
-    writer = SourceWriter(library.names, params)
+    writer = SourceWriter(library.names, params, floats=library.floats)
     body = writer.value(expr)
     namespace = dict(writer.namespace)
     for name in writer.called:

@@ -277,9 +277,7 @@ class RuleSource:
         With `number`, a symbol also asks for the reference path (which
         reports it): the value is then always a finite float.
         """
-        writer = SourceWriter(
-            self.library.names, self.params, self.variables, self.namespace
-        )
+        writer = self._writer()
         text = writer.value(expr)
         for name in writer.called:
             self.namespace[self.library.names[name]] = self.library.compiled[name]
@@ -288,11 +286,24 @@ class RuleSource:
         if _literal(expr):
             return local  # a finite float whatever the inputs
         check = "_num" if number else "_fin"
+        if writer.surely_float(expr):  # a float or an error: is it finite?
+            self.emit(f"if {local} - {local} != 0.0: {local} = {check}({local})")
+            return local
         self.emit(
             f"if _type({local}) is not _float or {local} - {local} != 0.0: "
             f"{local} = {check}({local})"
         )
         return local
+
+    def _writer(self) -> SourceWriter:
+        """A writer of this rule's expressions, into its namespace."""
+        return SourceWriter(
+            self.library.names,
+            self.params,
+            self.variables,
+            self.namespace,
+            floats=self.library.floats,
+        )
 
     def binds(self, binds: tuple[tuple[str, Expr], ...]) -> None:
         """Evaluate ``:binds`` in order into new locals."""
@@ -304,9 +315,7 @@ class RuleSource:
         """Abandon the match unless every test is true."""
         for expr in tests:
             if _boolean(expr):
-                writer = SourceWriter(
-                    self.library.names, self.params, self.variables, self.namespace
-                )
+                writer = self._writer()
                 text = writer.test(expr)
                 for name in writer.called:
                     compiled = self.library.compiled[name]

@@ -178,6 +178,12 @@ def _outcome(run: object) -> str:
         "(+ (max ?n 1) 1)",
         "(+ (< ?n 1) ?n)",
         "(* (sqrt 4) ?s)",
+        "(+ (- ?n 1.5) ?n)",
+        "(* (- 0.5 ?n) ?s)",
+        "(+ (- (sqrt 4)) ?n)",
+        "(* (abs 2.5) ?s)",
+        "(+ (min 1.0 2.0) ?n)",
+        "(+ (max ?n 2.0) ?n)",
     ],
 )
 @pytest.mark.parametrize(
