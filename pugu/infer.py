@@ -34,11 +34,19 @@ from pugu.kb.ruleruntime import Replay
 from pugu.kb.strata import Stratum
 from pugu.lang.syntax import Value
 from pugu.match import Env, Scene, ground_ids, match_rule
-from pugu.mind.beliefs import Belief, BeliefKey, BeliefRow
-from pugu.mind.state import Beliefs, Changes, Percepts, State, percept_changes
+from pugu.mind.beliefs import Belief, BeliefRow
+from pugu.mind.state import (
+    Beliefs,
+    BeliefTables,
+    Changes,
+    Percepts,
+    State,
+    new_beliefs,
+    percept_changes,
+)
 from pugu.settings import Settings
 
-_NONE = Beliefs(MappingProxyType({}), MappingProxyType({}))
+_NONE = new_beliefs(MappingProxyType({}))
 
 
 def infer(
@@ -63,7 +71,8 @@ def infer(
             return infer_compiled(kb, percepts, settings, since, changes)
         except Exception:  # the reference path reports what went wrong
             pass
-    return State(percepts, Beliefs.of(_closure_by_matching(kb, percepts, settings)))
+    found = _closure_by_matching(kb, percepts, settings)
+    return State(percepts, Beliefs.of_tables(found))
 
 
 def infer_compiled(
@@ -89,9 +98,9 @@ def infer_compiled(
     stale: set[str] = set()  # predicates computed afresh in this state
     reusable = since is not None and changes is not None
     kinds, attributes = changes if since is not None and changes else ((), ())
-    previous = since.beliefs.by_predicate.get if since is not None else None
+    previous = since.beliefs.tables.get if since is not None else None
     tables = run.tables
-    reused: dict[str, tuple[BeliefRow, ...]] = {}
+    kept: set[str] = set()  # predicates whose tables the previous state gives
     limit = settings.max_beliefs
     simple: list[Stratum] = []
     others: list[Stratum] = []
@@ -104,11 +113,11 @@ def infer_compiled(
         ):
             assert previous is not None
             for name in stratum.names:  # the previous state's beliefs
-                group = previous(name)
-                if group:
-                    reused[name] = group
-                    tables[name] = {(name, b[1]): b for b in group}
-                    run.total += len(group)
+                table = previous(name)
+                if table:
+                    kept.add(name)
+                    tables[name] = table  # in key order; no rule writes it here
+                    run.total += len(table)
             if run.total > limit:
                 raise Replay
             continue
@@ -120,18 +129,19 @@ def infer_compiled(
         run.stratum(stratum)
     if run.total > limit:
         raise Replay
-    return State(percepts, Beliefs.of_tables(tables, kb.ordered, reused))
+    return State(percepts, Beliefs.of_tables(tables, kb.ordered | kept))
 
 
 def _all_simple(
     kb: KnowledgeBase, percepts: Percepts, settings: Settings, fused: GeneratedRule
 ) -> State:
     """A fresh closure when every concept is simple: one call of the fused rules."""
-    tables: dict[str, dict[BeliefKey, BeliefRow]] = {c.name: {} for c in kb.simple}
+    tables: dict[str, dict[tuple[str, ...], BeliefRow]] = {
+        c.name: {} for c in kb.simple
+    }
     fused(
         percepts.rows.get,
         percepts.tables.get,
-        None,
         None,
         settings.satisfaction_threshold,
         tables,
@@ -150,7 +160,7 @@ class _Run:
     def __init__(self, percepts: Percepts, settings: Settings) -> None:
         self.percepts = percepts
         self.settings = settings
-        self.tables: dict[str, dict[BeliefKey, BeliefRow]] = {}
+        self.tables: dict[str, dict[tuple[str, ...], BeliefRow]] = {}
         self.total = 0
         self.indexes = (percepts.rows.get, percepts.tables.get)
 
@@ -166,11 +176,10 @@ class _Run:
         if fused is None:
             for concept, run in zip(kb.simple, fill, strict=True):
                 if run:
-                    self._one(concept, tables[concept.name], None, None)
+                    self._one(concept, tables[concept.name], None)
             return
         self.total += fused(
             *self.indexes,
-            None,
             None,
             settings.satisfaction_threshold,
             tables,
@@ -182,17 +191,15 @@ class _Run:
     def _one(
         self,
         concept: Concept,
-        table: dict[BeliefKey, BeliefRow],
-        key: object,
-        predicate: object,
+        table: dict[tuple[str, ...], BeliefRow],
+        beliefs: object,
     ) -> bool:
         """Run one concept's generated rule into `table`; whether it changed."""
         settings = self.settings
         before = len(table)
         changed: bool = concept.code(  # type: ignore[misc]  # generated rules only
             *self.indexes,
-            key,
-            predicate,
+            beliefs,
             settings.satisfaction_threshold,
             table,
             settings.inference_threshold,
@@ -207,18 +214,18 @@ class _Run:
         threshold = settings.satisfaction_threshold
         while True:
             # Rules see the beliefs as the pass started, as the reference does.
-            snapshot = Beliefs.of_tables(tables) if stratum.predicates else _NONE
-            key, predicate = snapshot.by_key.get, snapshot.by_predicate.get
+            snapshot = _snapshot(tables) if stratum.predicates else _NONE
+            beliefs = snapshot.tables.get
             changed = False
             for concept in stratum.concepts:
                 table = tables.setdefault(concept.name, {})
                 if concept.code is None:
                     before = len(table)
                     scene = Scene(self.percepts, snapshot, threshold)
-                    changed |= _apply((concept,), scene, table, settings)
+                    changed |= _apply((concept,), scene, tables, settings)
                     self.total += len(table) - before
                 else:
-                    changed |= self._one(concept, table, key, predicate)
+                    changed |= self._one(concept, table, beliefs)
                 if self.total > settings.max_beliefs:
                     raise Replay
             if not (changed and stratum.recursive):
@@ -228,13 +235,18 @@ class _Run:
 # ------------------------------------------------------------ reference path
 
 
+def _snapshot(tables: BeliefTables) -> Beliefs:
+    """The beliefs in `tables` now (the tables go on changing)."""
+    return Beliefs.of_tables({name: dict(table) for name, table in tables.items()})
+
+
 def _closure_by_matching(
     kb: KnowledgeBase, percepts: Percepts, settings: Settings
-) -> dict[BeliefKey, BeliefRow]:
-    found: dict[BeliefKey, BeliefRow] = {}
+) -> dict[str, dict[tuple[str, ...], BeliefRow]]:
+    found: dict[str, dict[tuple[str, ...], BeliefRow]] = {}
     for stratum in kb.strata:
         while True:
-            scene = Scene(percepts, Beliefs.of(found), settings.satisfaction_threshold)
+            scene = Scene(percepts, _snapshot(found), settings.satisfaction_threshold)
             changed = _apply(stratum.concepts, scene, found, settings)
             if not (changed and stratum.recursive):
                 break
@@ -244,20 +256,22 @@ def _closure_by_matching(
 def _apply(
     concepts: Iterable[Concept],
     scene: Scene,
-    found: dict[BeliefKey, BeliefRow],
+    found: dict[str, dict[tuple[str, ...], BeliefRow]],
     settings: Settings,
 ) -> bool:
+    """Match `concepts` into `found` (tables by predicate); whether it changed."""
     changed = False
     for concept in concepts:
+        table = found.setdefault(concept.name, {})
         for env in match_rule(concept.rule, scene):
             belief = _belief(concept, env)
             if belief is None or belief.veracity <= settings.inference_threshold:
                 continue
-            old = found.get(belief.key)
+            old = table.get(belief.ids)
             if old is None or belief.veracity > old[3]:
-                found[belief.key] = belief
+                table[belief.ids] = belief
                 changed = True
-                if len(found) > settings.max_beliefs:
+                if old is None and sum(map(len, found.values())) > settings.max_beliefs:
                     raise PugResourceError(
                         f"more than {settings.max_beliefs} beliefs in one state "
                         "(setting max-beliefs)",

@@ -98,8 +98,7 @@ def on_rows(
     processes(
         rows.get,
         tables.get,
-        beliefs.by_key.get,
-        beliefs.by_predicate.get,
+        beliefs.tables.get,
         processing.problem.settings.satisfaction_threshold,
         deltas,
         deltas.get,

@@ -220,8 +220,7 @@ def _indexes(scene: Scene) -> tuple[object, ...]:
     return (
         percepts.rows.get,
         percepts.tables.get,
-        beliefs.by_key.get,
-        beliefs.by_predicate.get,
+        beliefs.tables.get,
         scene.threshold,
     )
 

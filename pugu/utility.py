@@ -66,8 +66,7 @@ def score_state(
         indexes = (
             percepts.rows.get,
             percepts.tables.get,
-            beliefs.by_key.get,
-            beliefs.by_predicate.get,
+            beliefs.tables.get,
             threshold,
         )
         try:
@@ -117,8 +116,7 @@ def _values(
         motive.code(
             percepts.rows.get,
             percepts.tables.get,
-            beliefs.by_key.get,
-            beliefs.by_predicate.get,
+            beliefs.tables.get,
             scene.threshold,
             found.append,
         )

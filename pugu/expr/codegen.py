@@ -170,8 +170,9 @@ class SourceWriter:
         leaves a float as it is, and each later operation is then a float's,
         which raises on a symbol. A difference with a float operand is a
         float (an int minus a float is one), ``abs``, ``min`` and ``max`` of
-        floats are floats, and so is a user function in `floats`. Variables may hold an int or a
-        symbol (ints come from the Python API), so they do not count.
+        floats are floats, and so is a user function in `floats`. Variables
+        may hold an int or a symbol (ints come from the Python API), so they
+        do not count.
         """
         match expr:
             case Num():

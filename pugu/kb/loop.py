@@ -12,7 +12,9 @@ state None at the end; see `pugu.cycle` for its arguments and for the
 general path it must agree with, value for value.
 
 Consecutive changes of one entity share its table lookups; a change is
-always a float (the processes' code checks each value it adds).
+always a float (the processes' code checks each value it adds). A cycle
+never adds or removes entities (a change to an unknown one asks for the
+general path), so the ids of each type's rows are listed once per run.
 
 The loop raises (most often `Replay`) wherever the general path must decide:
 an undeclared control, a change to an unknown entity or to a value that is
@@ -29,6 +31,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from operator import itemgetter
 
 from pugu.errors import PugResourceError
 from pugu.expr.codegen import constant, define
@@ -55,6 +58,14 @@ for knowledge that is not all simple); and ``(Step, State, Percepts,
 new_beliefs, UtilityEvent, ActiveIntention, check_controls)``.
 """
 
+
+def _entities(
+    kind: str, rows: Sequence[tuple[str, object]]
+) -> tuple[tuple[str, ...], tuple[tuple[str, str], ...]]:
+    """The ids of a type's rows and their ``(type, id)`` keys, in row order."""
+    return tuple(i for i, _ in rows), tuple((kind, i) for i, _ in rows)
+
+
 _NAMES: dict[str, object] = {
     **HELPERS,
     "_Replay": Replay,
@@ -72,6 +83,8 @@ _NAMES: dict[str, object] = {
     "_zip": zip,
     "_g_ACH": MotiveKind.ACHIEVEMENT,
     "_g_MAINT": MotiveKind.MAINTENANCE,
+    "_kind_attr": itemgetter(0, 2),
+    "_entities": _entities,
 }
 
 _START = """\
@@ -79,6 +92,7 @@ def _loop({args}):
     _g_Step, _g_State, _g_Percepts, _g_Beliefs, _g_UE, _g_AI, _g_check = _g_kit
     _g_first = True
     _g_dkeys = None
+    _g_idents = _dict()
     while True:
         _g_P = _g_state.percepts
         _g_B = _g_state.beliefs
@@ -86,8 +100,7 @@ def _loop({args}):
         _g_I = _g_P.tables
         _Rget = _g_R.get
         _Iget = _g_I.get
-        _Kget = _g_B.by_key.get
-        _Pget = _g_B.by_predicate.get
+        _Tget = _g_B.tables.get
 """
 
 _SCORE = """\
@@ -97,7 +110,7 @@ _SCORE = """\
 
 _ENDS = """\
         _g_utilities = _tuple(_g_ev)
-        _g_q = _Kget(_g_tkey)
+        _g_q = _dget(_Tget(_g_tkey[0], _NOB), _g_tkey[1])
         _g_ver = 0.0 if _g_q is None else _bver(_g_q)
         if ((1.0 - _g_ver) if _g_neg else _g_ver) >= _th or _g_index + 1 >= _g_limit:
             _g_done.update(_g_ach)
@@ -107,7 +120,7 @@ _ENDS = """\
         _g_sget = _g_sums.get
         _g_active = []
         for _g_intention, _g_code, _g_args in _g_skills:
-            _g_found = _g_code(_Rget, _Iget, _Kget, _Pget, _th, *_g_args)
+            _g_found = _g_code(_Rget, _Iget, _Tget, _th, *_g_args)
             if _g_found is not None:
                 _g_mm, _g_values = _g_found
                 for _g_ea, _g_x in _g_values:
@@ -123,7 +136,8 @@ _WRITE = """\
         _g_rows = _dict(_g_R)
         _g_fresh = {}
         _g_kinds = _set()
-        _g_attrs = _set()
+        _g_eas = []
+        _g_ea_add = _g_eas.append
         _g_written = {}
         for _g_kind, _g_specs in _g_caps:
             _g_group = _Rget(_g_kind)
@@ -146,7 +160,7 @@ _WRITE = """\
                     if _g_copy is None:
                         _g_copy = _g_fresh[(_g_kind, _g_ident)] = _dict(_g_table)
                     _g_copy[_g_attr] = _g_x
-                    _g_attrs.add((_g_kind, _g_attr))
+                    _g_ea_add(_g_key)
                     if _g_old is _MISSING:
                         _g_kinds.add(_g_kind)
                 if _g_copy is not None:
@@ -186,7 +200,7 @@ _APPLY = """\
                 _g_found = _Iget(_g_entity) if _g_table is None else _g_table
                 if _g_found is None:
                     raise _Replay
-            _g_old = _g_found.get(_g_attr)
+            _g_old = _g_found[_g_attr]
             if _type(_g_old) is not _float:
                 raise _Replay
             _g_total = _g_old + _g_x
@@ -201,14 +215,13 @@ _APPLY = """\
                 _g_tables[_g_entity] = _g_table
                 _g_copied.add(_g_kind)
             _g_table[_g_attr] = _g_total
-            _g_attrs.add((_g_kind, _g_attr))
+            _g_ea_add(_g_ea)
         for _g_kind in _g_copied:
-            _g_rows[_g_kind] = _tuple(
-                [
-                    (_g_ident, _Iget((_g_kind, _g_ident)))
-                    for _g_ident, _g_u in _g_rows[_g_kind]
-                ]
-            )
+            _g_ids = _g_idents.get(_g_kind)
+            if _g_ids is None:
+                _g_ids = _g_idents[_g_kind] = _entities(_g_kind, _g_rows[_g_kind])
+            _g_rows[_g_kind] = _tuple(_zip(_g_ids[0], _map(_Iget, _g_ids[1])))
+        _g_attrs = _set(_map(_kind_attr, _g_eas))
         _g_percepts = _g_Percepts(_g_rows, _g_tables)
 """
 
@@ -296,8 +309,8 @@ def _inference(
     A stratum whose inputs (types with new attribute names, ``(type,
     attribute)`` pairs changed) did not change keeps the tables of the
     state before, which the loop holds in its locals ``_g_b0, _g_b1, ...``
-    (one per predicate). The beliefs are then indexed in key order, as
-    `pugu.mind.state.Beliefs.of_tables` indexes them.
+    (one per predicate, ids to row). The tables are then the beliefs, in
+    sorted order, as `pugu.mind.state.Beliefs.of_tables` makes them.
     """
     names = sorted({name for s in strata for name in s.names})
     table = {name: f"_g_b{i}" for i, name in enumerate(names)}
@@ -320,12 +333,12 @@ def _inference(
         lines += _stratum(index, stratum, parts, table, namespace)
     lines += ["        if _g_reused + _g_new > _g_maxb:", "            raise _Replay"]
     ordered = frozenset().union(*(s.ordered for s in strata))
-    lines += ["        _g_bk = {}", "        _g_bp = {}"]
+    lines.append("        _g_bt = {}")
     for name in names:
         lines += _indexed(name, table[name], name in ordered)
     return [
         *lines,
-        "        _g_beliefs = _g_Beliefs(_g_bk, _g_bp)",
+        "        _g_beliefs = _g_Beliefs(_g_bt)",
         "        _g_following = _tnew(_g_State, (_g_percepts, _g_beliefs))",
         "        _g_first = False",
     ]
@@ -356,22 +369,18 @@ def _stratum(
 
 
 def _indexed(name: str, local: str, ordered: bool) -> list[str]:
-    """Add one predicate's table to the beliefs by key and by predicate."""
+    """Add one predicate's table (if not empty) to the beliefs, sorted by ids."""
     key = constant(name)
-    kept = [
-        f"_g_bk.update({local})",
-        f"_g_bp[{key}] = _tuple({local}.values())",
-    ]
     if ordered:
-        return [f"        if {local}:", *(f"            {line}" for line in kept)]
+        return [f"        if {local}:", f"            _g_bt[{key}] = {local}"]
     return [
         f"        if _len({local}) == 1:",
-        *(f"            {line}" for line in kept),
+        f"            _g_bt[{key}] = {local}",
         f"        elif {local}:",
         f"            _g_keys = _sorted({local})",
-        f"            _g_group = _tuple(_map({local}.__getitem__, _g_keys))",
-        "            _g_bk.update(_zip(_g_keys, _g_group))",
-        f"            _g_bp[{key}] = _g_group",
+        f"            {local} = _g_bt[{key}] = _dict(",
+        f"                _zip(_g_keys, _map({local}.__getitem__, _g_keys))",
+        "            )",
     ]
 
 

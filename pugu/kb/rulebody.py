@@ -6,7 +6,7 @@ here finish each kind of rule as the reference engines do after
 same arithmetic:
 
 * a concept (`concept_code`) derives its head belief with the clamped
-  veracity and merges it into the inference table (``_F``): a new key, or a
+  veracity and merges it into the inference table (``_F``): new ids, or a
   strictly higher veracity, wins (`pugu.infer`);
 * a motive (`motive_code`) appends ``(ids, value)`` for each non-zero value
   (`pugu.utility`);
@@ -27,7 +27,7 @@ from collections.abc import Mapping
 from pugu.expr.codegen import constant
 from pugu.expr.library import FunctionLibrary
 from pugu.kb.model import BeliefPattern, GeneratedRule, Rule, RuleText, Slot
-from pugu.kb.rulegen import INDEX_ARGS, RuleSource
+from pugu.kb.rulegen import INDEX_ARGS, RuleSource, belief_lookup
 from pugu.lang import syntax as syn
 from pugu.lang.syntax import Value
 
@@ -78,7 +78,7 @@ def concept_code(
 ) -> Generated | None:
     """``_rule(INDEX, _F, _vt, _maxb) -> changed``.
 
-    `_F` is the inference table of the head's predicate (key to belief),
+    `_F` is the inference table of the head's predicate (ids to belief row),
     `_vt` the inference threshold, `_maxb` the most new beliefs the call may
     add (more asks for the reference path, which reports it). Beliefs are
     made as rows (`pugu.mind.beliefs.BeliefRow`).
@@ -119,14 +119,10 @@ def _merge_lines(
     A `fresh` table has no belief of this key yet, so nothing is compared.
     """
     items = _head_attrs(head.slots, source)
-    key, made, tuple_ = source.fresh("_w"), source.fresh("_w"), source.fresh("_w")
+    made, key = source.fresh("_w"), source.fresh("_w")
     name = constant(head.predicate)
-    make = f"{made} = ({name}, {tuple_}, {items}, {veracity}); _F[{key}] = {made}"
-    start = [
-        f"if {veracity} > _vt:",
-        f"    {tuple_} = {ids}",
-        f"    {key} = ({name}, {tuple_})",
-    ]
+    make = f"{made} = ({name}, {key}, {items}, {veracity}); _F[{key}] = {made}"
+    start = [f"if {veracity} > _vt:", f"    {key} = {ids}"]
     if fresh:
         return [*start, f"    {make}", "    _n += 1", "    if _n > _maxb: _replay()"]
     return [
@@ -259,7 +255,7 @@ def skill_code(
     if ids is None:
         return None
     found, veracity = source.fresh("_q"), source.fresh("_w")
-    source.emit(f"{found} = _Kget(({constant(target.predicate)}, {ids}))")
+    source.emit(f"{found} = {belief_lookup(constant(target.predicate), ids)}")
     source.emit(f"{veracity} = 0.0 if {found} is None else _bver({found})")
     if target.negated:
         source.emit(f"{veracity} = 1.0 - {veracity}")

@@ -19,9 +19,9 @@ the namespace), and the code runs with an empty ``__builtins__``.
 Every generated function takes, first, the state's indexes:
 ``_Rget(kind, ())`` (percept rows ``(ident, table)`` of a type, sorted by
 id), ``_Iget((kind, ident))`` (one percept's attribute table),
-``_Kget(key)`` (one belief),
-``_Pget(predicate, ())`` (a predicate's beliefs, sorted by key) and the
-satisfaction threshold ``_th``. The generated code never reports errors
+``_Tget(predicate, _NOB)`` (a predicate's beliefs, ids to row, sorted by
+ids: `pugu.mind.state.Beliefs.tables`) and the satisfaction threshold
+``_th``. The generated code never reports errors
 itself: an evaluation that fails or gives a value the reference path would
 reject raises, and the caller replays the reference path, which raises the
 located `PugEvaluationError` it always has.
@@ -52,8 +52,16 @@ from pugu.kb.ruletext import fuse
 from pugu.lang.span import Span
 from pugu.lang.syntax import Call, Cond, Expr, If, Num, Value, Var
 
-INDEX_ARGS = "_Rget, _Iget, _Kget, _Pget, _th"
+INDEX_ARGS = "_Rget, _Iget, _Tget, _th"
 """The arguments every generated rule function starts with."""
+
+
+def belief_lookup(predicate: str, ids: str) -> str:
+    """Source text of the row of the belief ``(predicate, ids)``, or None.
+
+    `predicate` and `ids` are source text (a literal or local, a tuple).
+    """
+    return f"_dget(_Tget({predicate}, _NOB), {ids})"
 
 
 def _literal(expr: Expr) -> bool:
@@ -199,7 +207,7 @@ class RuleSource:
             return False  # a numeric id never equals a belief's (symbol) ids
         found = self.fresh("_q")
         if all(s.var is None or s.var in self.variables for s in pattern.ids):
-            self.emit(f"{found} = _Kget({self.key(pattern)})")
+            self.emit(f"{found} = {self.lookup(pattern)}")
             self.emit(f"if {found} is None or not _bver({found}) >= _th: {self.fail()}")
             loose = [self.variables[s.var] for s in pattern.ids if s.var is not None]
             loose = [v for v in loose if v not in self._text_locals()]
@@ -217,7 +225,7 @@ class RuleSource:
     def _scan(self, pattern: BeliefPattern, found: str) -> None:
         """Loop over the beliefs of the pattern's predicate, binding its ids."""
         predicate = constant(pattern.predicate)
-        self.open_loop(f"for {found} in _Pget({predicate}, ()):")
+        self.open_loop(f"for {found} in _dvals(_Tget({predicate}, _NOB)):")
         ids = self.fresh("_w")
         self.emit(f"if not _bver({found}) >= _th: continue")
         self.emit(f"{ids} = _bids({found})")
@@ -237,7 +245,7 @@ class RuleSource:
         if any(s.var is not None and s.var not in self.variables for s in pattern.ids):
             return False  # an unbound id: the reference never matches it
         found, veracity = self.fresh("_q"), self.fresh("_w")
-        self.emit(f"{found} = _Kget({self.key(pattern)})")
+        self.emit(f"{found} = {self.lookup(pattern)}")
         self.emit(f"{veracity} = 0.0 if {found} is None else _bver({found})")
         self.emit(f"if not 1.0 - {veracity} >= _th: {self.fail()}")
         return True
@@ -259,11 +267,11 @@ class RuleSource:
                 parts.append(f"_str({self.variables[slot.var]})")
         return "(" + "".join(f"{p}, " for p in parts) + ")"
 
-    def key(self, pattern: BeliefPattern) -> str:
-        """The belief key of a pattern whose ids are all bound."""
+    def lookup(self, pattern: BeliefPattern) -> str:
+        """The row of the belief a pattern whose ids are all bound names, or None."""
         ids = self.ids(pattern.ids)
         assert ids is not None
-        return f"({constant(pattern.predicate)}, {ids})"
+        return belief_lookup(constant(pattern.predicate), ids)
 
     # ---------------------------------------------------------- expressions
 

@@ -66,5 +66,7 @@ HELPERS: Mapping[str, object] = MappingProxyType(
         "_bids": itemgetter(1),
         "_ONE": (None,),
         "_dget": dict.get,
+        "_dvals": dict.values,
+        "_NOB": {},  # no beliefs: a predicate's table when it has none (never written)
     }
 )

@@ -17,7 +17,7 @@ what does not depend on them.
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator, Mapping, Set
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from itertools import chain
 from operator import attrgetter
 from typing import NamedTuple
@@ -154,86 +154,88 @@ def _percept(kind: str, ident: str, table: Mapping[str, Value]) -> Percept:
     return new_percept(kind, ident, tuple(sorted(table.items())), table)
 
 
+BeliefTables = Mapping[str, dict[tuple[str, ...], BeliefRow]]
+"""Beliefs by predicate, each predicate's by ids: ``{predicate: {ids: row}}``."""
+
+
 @dataclass(frozen=True, slots=True, repr=False)
 class Beliefs:
-    """An immutable set of beliefs, one per key, indexed by predicate.
+    """An immutable set of beliefs, one per key, indexed by predicate and ids.
 
-    Its substance is `by_key` and `by_predicate`, which hold each belief as
-    a row, the 4-tuple ``(predicate, ids, attrs, veracity)`` that generated
-    rules make and read by position (a `Belief` is such a tuple). The
+    Its substance is `tables`: each predicate's beliefs (predicates in
+    sorted order, none empty) as a dictionary from ids to the belief's row,
+    the 4-tuple ``(predicate, ids, attrs, veracity)`` that generated rules
+    make and read by position (a `Belief` is such a tuple), in sorted order
+    of ids. Generated rules look a belief up in two steps, predicate then
+    ids, so inference makes no key per belief and no flat index. The
     `Belief` records that `get`, iteration and `with_predicate` give are
     made from the rows when asked for, as `Percepts` makes its `Percept`
     records: a simulated state that nobody inspects never builds them.
     Two sets are equal when their beliefs are.
     """
 
-    by_key: Mapping[BeliefKey, BeliefRow]
-    by_predicate: Mapping[str, tuple[BeliefRow, ...]] = field(compare=False)
+    tables: BeliefTables
 
     @staticmethod
     def of(beliefs: Mapping[BeliefKey, BeliefRow]) -> Beliefs:
         """Index `beliefs`, sorted by key."""
-        tables: dict[str, dict[BeliefKey, BeliefRow]] = {}
-        for key, belief in beliefs.items():
-            table = tables.get(key[0])
+        tables: dict[str, dict[tuple[str, ...], BeliefRow]] = {}
+        for (predicate, ids), belief in beliefs.items():
+            table = tables.get(predicate)
             if table is None:
-                tables[key[0]] = {key: belief}
+                tables[predicate] = {ids: belief}
             else:
-                table[key] = belief
+                table[ids] = belief
         return Beliefs.of_tables(tables)
 
     @staticmethod
     def of_tables(
-        tables: Mapping[str, Mapping[BeliefKey, BeliefRow]],
+        tables: Mapping[str, dict[tuple[str, ...], BeliefRow]],
         ordered: Set[str] = frozenset(),
-        groups: Mapping[str, tuple[BeliefRow, ...]] | None = None,
     ) -> Beliefs:
-        """Index beliefs given as one table per predicate (key to row).
+        """Index beliefs given as one table per predicate (ids to row).
 
-        The tables of `ordered` predicates already hold their keys in sorted
-        order; the others are sorted. `groups` may give some predicates'
-        rows already as their sorted tuple (their tables in key order).
+        The tables of `ordered` predicates already hold their ids in sorted
+        order and are kept as they are (they must not change afterwards);
+        the others are sorted into new tables.
         """
-        by_key: dict[BeliefKey, BeliefRow] = {}
-        by_predicate: dict[str, tuple[BeliefRow, ...]] = {}
+        indexed: dict[str, dict[tuple[str, ...], BeliefRow]] = {}
         for predicate in sorted(tables):
             table = tables[predicate]
             if not table:
                 continue
-            group = None if groups is None else groups.get(predicate)
-            if group is None and (predicate in ordered or len(table) == 1):
-                group = tuple(table.values())
-            if group is None:
-                keys = sorted(table)
-                group = tuple(map(table.__getitem__, keys))
-                by_key.update(zip(keys, group, strict=True))
+            if predicate in ordered or len(table) == 1:
+                indexed[predicate] = table
             else:
-                by_key.update(table)
-            by_predicate[predicate] = group
-        return new_beliefs(by_key, by_predicate)
+                indexed[predicate] = {ids: table[ids] for ids in sorted(table)}
+        return new_beliefs(indexed)
 
     def __len__(self) -> int:
-        return len(self.by_key)
+        return sum(map(len, self.tables.values()))
 
     def __iter__(self) -> Iterator[Belief]:
-        return map(_record, self.by_key.values())
+        rows = chain.from_iterable(t.values() for t in self.tables.values())
+        return map(_record, rows)
 
     def __repr__(self) -> str:
         return f"Beliefs({list(self)!r})"
 
     def get(self, key: BeliefKey) -> Belief | None:
         """The belief with `key`, if inferred."""
-        row = self.by_key.get(key)
+        table = self.tables.get(key[0])
+        row = None if table is None else table.get(key[1])
         return None if row is None else _record(row)
 
     def veracity(self, key: BeliefKey) -> float:
         """The veracity of `key`; an absent belief has veracity 0."""
-        row = self.by_key.get(key)
+        table = self.tables.get(key[0])
+        row = None if table is None else table.get(key[1])
         return 0.0 if row is None else row[3]
 
     def with_predicate(self, predicate: str) -> tuple[Belief, ...]:
         """The beliefs of `predicate`, sorted by key."""
-        return tuple(map(_record, self.by_predicate.get(predicate, ())))
+        table = self.tables.get(predicate)
+        return () if table is None else tuple(map(_record, table.values()))
 
 
 def _record(row: BeliefRow) -> Belief:
@@ -242,23 +244,17 @@ def _record(row: BeliefRow) -> Belief:
 
 
 _TNEW = tuple.__new__
-_SET_BY_KEY, _SET_BY_PREDICATE = (
-    Beliefs.__dict__[name].__set__ for name in ("by_key", "by_predicate")
-)
+_SET_TABLES = Beliefs.__dict__["tables"].__set__
 
 
-def new_beliefs(
-    by_key: Mapping[BeliefKey, BeliefRow],
-    by_predicate: Mapping[str, tuple[BeliefRow, ...]],
-) -> Beliefs:
-    """The `Beliefs` of these indexes, made as fast as `new_percept` makes a percept.
+def new_beliefs(tables: BeliefTables) -> Beliefs:
+    """The `Beliefs` of these tables, made as fast as `new_percept` makes a percept.
 
-    `by_predicate` must hold the rows of `by_key`, each predicate's in key
-    order, and `by_key` list them predicate by predicate in sorted order.
+    `tables` must be as `Beliefs.tables` says: predicates in sorted order,
+    none empty, each table's ids in sorted order.
     """
     beliefs: Beliefs = _NEW(Beliefs)
-    _SET_BY_KEY(beliefs, by_key)
-    _SET_BY_PREDICATE(beliefs, by_predicate)
+    _SET_TABLES(beliefs, tables)
     return beliefs
 
 
