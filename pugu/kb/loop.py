@@ -81,6 +81,7 @@ _NAMES: dict[str, object] = {
     "_tnew": tuple.__new__,
     "_map": map,
     "_zip": zip,
+    "_range": range,
     "_g_ACH": MotiveKind.ACHIEVEMENT,
     "_g_MAINT": MotiveKind.MAINTENANCE,
     "_kind_attr": itemgetter(0, 2),
@@ -190,7 +191,7 @@ _APPLY = """\
             return
         _g_copied = _set()
         _g_last = None
-        for _g_ea, _g_x in _D.items():
+        for _g_ea, _g_x in _g_items:
             _g_kind, _g_ident, _g_attr = _g_ea
             if _g_ident is not _g_last or _g_kind is not _g_lkind:
                 _g_last = _g_ident
@@ -239,16 +240,22 @@ _END = """\
 
 _STEP = """\
         if _g_record:
+            _g_items = _tuple(_D.items())
             _g_keys = _tuple(_D)
             if _g_keys != _g_dkeys:
                 _g_dkeys = _g_keys
-                _g_dorder = _sorted(_g_keys)
+                _g_dorder = _sorted(_range(_len(_g_keys)), key=_g_keys.__getitem__)
+                if _g_dorder == _list(_range(_len(_g_keys))):
+                    _g_dorder = None  # in sorted order already
             _g_made_step = _tnew(_g_Step, (
                 _g_index, _g_state, _g_utilities, _g_active,
                 _tuple(_g_written.items()),
-                _tuple(_zip(_g_dorder, _map(_D.__getitem__, _g_dorder))),
+                _g_items if _g_dorder is None else _tuple(
+                    _map(_g_items.__getitem__, _g_dorder)
+                ),
             ))
         else:
+            _g_items = _D.items()
             _g_made_step = _tnew(
                 _g_Step, (_g_index, _g_state, _g_utilities, _g_active, (), ())
             )
@@ -257,7 +264,9 @@ _STEP = """\
 
 The controls are written in sorted order (`pugu.processing.Processing.caps`
 is sorted, rows are sorted by id); the changes come in the processes'
-order, which is sorted once for each new sequence of keys.
+order (each entity's in attribute order: `pugu.kb.rulebody.process_code`),
+whose sorting permutation is found once for each new sequence of keys, and
+often is none. The changes are applied from the same items (``_g_items``).
 """
 
 

@@ -180,9 +180,13 @@ def motive_code(
 
 
 def _updates(
-    source: RuleSource, updates: tuple[syn.Update, ...]
+    source: RuleSource, updates: tuple[syn.Update, ...], by_attribute: bool = False
 ) -> list[tuple[str, str]] | None:
-    """Each update value as ``(entity-attribute key text, local)``, in order."""
+    """Each update value as ``(entity-attribute key text, local)``, in order.
+
+    The values are computed in the order written; with `by_attribute`, each
+    update's items are listed sorted by attribute (stably).
+    """
     found: list[tuple[str, str]] = []
     for update in updates:
         term = update.ident
@@ -195,13 +199,16 @@ def _updates(
         else:
             value = term.value if isinstance(term, syn.Num) else term.name
             ident = constant(str(value))
+        items: list[tuple[str, str, str]] = []
         for attr, expr in update.values:
             if not source.bound(expr):
                 return None
             local = source.value(expr, number=True)
-            found.append(
-                (f"({constant(update.kind)}, {ident}, {constant(attr)})", local)
-            )
+            key = f"({constant(update.kind)}, {ident}, {constant(attr)})"
+            items.append((attr, key, local))
+        if by_attribute:
+            items.sort(key=lambda item: item[0])
+        found += [(key, local) for _, key, local in items]
     return found
 
 
@@ -211,14 +218,19 @@ def process_code(
     library: FunctionLibrary,
     params: Mapping[str, Value],
 ) -> Generated | None:
-    """``_rule(INDEX, _D, _Dget)``: each change added to the deltas ``_D``."""
+    """``_rule(INDEX, _D, _Dget)``: each change added to the deltas ``_D``.
+
+    The values are computed in the order written; each entity's changes are
+    then added in attribute order, so that the deltas' keys often come
+    sorted (the order of distinct keys changes no sum).
+    """
     matched = _matched(rule, form, library, params, "None")
     if matched is None:
         return None
     source, possible = matched
     if not possible:
         return _finish(source, "_D, _Dget", rule)
-    values = _updates(source, form.changes)
+    values = _updates(source, form.changes, by_attribute=True)
     if values is None:
         return None
     for key, local in values:
