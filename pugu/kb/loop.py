@@ -94,7 +94,7 @@ def _loop({args}):
     _g_first = True
     _g_dkeys = None
     _g_idents = _dict()
-    while True:
+{emitters}    while True:
         _g_P = _g_state.percepts
         _g_B = _g_state.beliefs
         _g_R = _g_P.rows
@@ -289,8 +289,7 @@ def simulation_loop(
     if motive_parts is None or process_parts is None:
         return None
     namespace: dict[str, object] = dict(_NAMES)
-    lines = [_START.format(args=LOOP_ARGS), _SCORE]
-    lines += _emitters(len(motives))
+    lines = [_START.format(args=LOOP_ARGS, emitters=_emitters(len(motives))), _SCORE]
     lines += _section(motive_parts, namespace)
     lines += _scoring(motives)
     lines += [_ENDS, _WRITE]
@@ -400,11 +399,14 @@ def _section(parts: Sequence[Part], namespace: dict[str, object]) -> list[str]:
     return lines
 
 
-def _emitters(count: int) -> list[str]:
-    """One list per motive for its values, and ``_Es``, their appenders."""
-    lines = [f"        _g_m{i} = []" for i in range(count)]
+def _emitters(count: int) -> str:
+    """One list per motive for its values, and ``_Es``, their appenders.
+
+    They are made once per run; scoring empties the lists it reads.
+    """
+    lines = [f"    _g_m{i} = []\n" for i in range(count)]
     appenders = "".join(f"_g_m{i}.append, " for i in range(count))
-    return [*lines, f"        _Es = ({appenders})"]
+    return "".join(lines) + f"    _Es = ({appenders})\n"
 
 
 def _scoring(motives: Sequence[Motive]) -> list[str]:
@@ -413,18 +415,20 @@ def _scoring(motives: Sequence[Motive]) -> list[str]:
     for index, motive in enumerate(motives):
         kind = "_g_ACH" if motive.kind is MotiveKind.ACHIEVEMENT else "_g_MAINT"
         lines += [
-            f"        for _g_ids, _g_x in _g_m{index}:",
-            f"            _g_key = ({constant(motive.head.predicate)}, _g_ids)",
+            f"        if _g_m{index}:",
+            f"            for _g_ids, _g_x in _g_m{index}:",
+            f"                _g_key = ({constant(motive.head.predicate)}, _g_ids)",
         ]
         if motive.kind is MotiveKind.ACHIEVEMENT:
             lines += [
-                "            if _g_key not in _g_goals or _g_key in _g_done"
+                "                if _g_key not in _g_goals or _g_key in _g_done"
                 " or _g_key in _g_ach:",
-                "                continue",
-                "            _g_ach.append(_g_key)",
+                "                    continue",
+                "                _g_ach.append(_g_key)",
             ]
-        lines.append(
-            f"            _g_ev.append(_tnew(_g_UE, (_g_index, {constant(motive.name)},"
-            f" _g_key, _g_x, {kind})))"
-        )
+        lines += [
+            f"                _g_ev.append(_tnew(_g_UE, (_g_index, "
+            f"{constant(motive.name)}, _g_key, _g_x, {kind})))",
+            f"            _g_m{index}.clear()",
+        ]
     return lines

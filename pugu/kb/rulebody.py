@@ -103,9 +103,11 @@ def concept_code(
         veracity = "1.0"
     else:
         veracity = source.value(form.veracity, number=True)
-    clamped = source.fresh("_w")
-    source.emit(f"{clamped} = {veracity} if {veracity} > 0.0 else 0.0")
-    source.emit(f"{clamped} = {clamped} if {clamped} < 1.0 else 1.0")
+    clamped = source.fresh("_w")  # min(1.0, max(0.0, v)) of a finite v
+    source.emit(
+        f"{clamped} = 0.0 if {veracity} <= 0.0 else "
+        f"1.0 if {veracity} >= 1.0 else {veracity}"
+    )
     for line in _merge_lines(source, head, ids, clamped, fresh):
         source.emit(line)
     return _finish(source, _CONCEPT_ARGS, rule)
