@@ -66,6 +66,33 @@ def _entities(
     return tuple(i for i, _ in rows), tuple((kind, i) for i, _ in rows)
 
 
+Caps = Sequence[tuple[str, Sequence[tuple[str, float, float]]]]
+"""The control caps by type (`pugu.processing.Processing.caps`)."""
+
+Controlled = tuple[
+    str, tuple[str, str], tuple[tuple[str, float, float, tuple[str, str, str]], ...]
+]
+"""An entity with controls: its type, ``(type, id)`` and capped attributes."""
+
+
+def _controlled(
+    caps: Caps, rows: Mapping[str, Sequence[tuple[str, object]]]
+) -> tuple[Controlled, ...]:
+    """Each entity with controls, in sorted order, with its attributes' caps and keys.
+
+    The entities of a run never change, so the loop lists them once.
+    """
+    return tuple(
+        (
+            kind,
+            (kind, ident),
+            tuple((a, lo, hi, (kind, ident, a)) for a, lo, hi in specs),
+        )
+        for kind, specs in caps
+        for ident, _ in rows.get(kind, ())
+    )
+
+
 _NAMES: dict[str, object] = {
     **HELPERS,
     "_Replay": Replay,
@@ -86,6 +113,7 @@ _NAMES: dict[str, object] = {
     "_g_MAINT": MotiveKind.MAINTENANCE,
     "_kind_attr": itemgetter(0, 2),
     "_entities": _entities,
+    "_controlled": _controlled,
 }
 
 _START = """\
@@ -94,6 +122,7 @@ def _loop({args}):
     _g_first = True
     _g_dkeys = None
     _g_idents = _dict()
+    _g_controlled = _controlled(_g_caps, _g_state.percepts.rows)
 {emitters}    while True:
         _g_P = _g_state.percepts
         _g_B = _g_state.beliefs
@@ -140,43 +169,37 @@ _WRITE = """\
         _g_eas = []
         _g_ea_add = _g_eas.append
         _g_written = {}
-        for _g_kind, _g_specs in _g_caps:
-            _g_group = _Rget(_g_kind)
-            if not _g_group:
-                continue
-            _g_made = None
-            _g_pos = 0
-            for _g_ident, _g_table in _g_group:
-                _g_copy = None
-                for _g_attr, _g_low, _g_high in _g_specs:
-                    _g_key = (_g_kind, _g_ident, _g_attr)
-                    _g_x = _g_sget(_g_key, 0.0)
-                    _g_x = _g_x if _g_x > _g_low else _g_low
-                    _g_x = _g_written[_g_key] = _g_x if _g_x < _g_high else _g_high
-                    _g_old = _g_table.get(_g_attr, _MISSING)
-                    if _type(_g_old) is _float and _g_old == _g_x and (
-                        _g_x != 0.0 or _copysign(1.0, _g_old) == _copysign(1.0, _g_x)
-                    ):
-                        continue
-                    if _g_copy is None:
-                        _g_copy = _g_fresh[(_g_kind, _g_ident)] = _dict(_g_table)
-                    _g_copy[_g_attr] = _g_x
-                    _g_ea_add(_g_key)
-                    if _g_old is _MISSING:
-                        _g_kinds.add(_g_kind)
-                if _g_copy is not None:
-                    if _g_made is None:
-                        _g_made = _list(_g_group)
-                    _g_made[_g_pos] = (_g_ident, _g_copy)
-                _g_pos += 1
-            if _g_made is not None:
-                _g_rows[_g_kind] = _tuple(_g_made)
+        _g_copied = _set()
+        for _g_kind, _g_entity, _g_specs in _g_controlled:
+            _g_table = _Iget(_g_entity)
+            _g_copy = None
+            for _g_attr, _g_low, _g_high, _g_key in _g_specs:
+                _g_x = _g_sget(_g_key, 0.0)
+                _g_x = _g_x if _g_x > _g_low else _g_low
+                _g_x = _g_written[_g_key] = _g_x if _g_x < _g_high else _g_high
+                _g_old = _g_table.get(_g_attr, _MISSING)
+                if _type(_g_old) is _float and _g_old == _g_x and (
+                    _g_x != 0.0 or _copysign(1.0, _g_old) == _copysign(1.0, _g_x)
+                ):
+                    continue
+                if _g_copy is None:
+                    _g_copy = _g_fresh[_g_entity] = _dict(_g_table)
+                    _g_copied.add(_g_kind)
+                _g_copy[_g_attr] = _g_x
+                _g_ea_add(_g_key)
+                if _g_old is _MISSING:
+                    _g_kinds.add(_g_kind)
         if not _g_sums.keys() <= _g_written.keys():
             raise _Replay
         _g_tables = _dict(_g_I)
         _g_tables.update(_g_fresh)
-        _Rget = _g_rows.get
         _Iget = _g_tables.get
+        for _g_kind in _g_copied:
+            _g_ids = _g_idents.get(_g_kind)
+            if _g_ids is None:
+                _g_ids = _g_idents[_g_kind] = _entities(_g_kind, _g_rows[_g_kind])
+            _g_rows[_g_kind] = _tuple(_zip(_g_ids[0], _map(_Iget, _g_ids[1])))
+        _Rget = _g_rows.get
         _D = {}
         _Dget = _D.get
 """
