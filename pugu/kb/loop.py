@@ -354,15 +354,15 @@ def _inference(
             parts.append(((f"_F = {table[concept.name]}",), concept.text))
         grouped.append(parts)
     prologue, _, _ = layout([p for parts in grouped for p in parts], " " * 8)
+    namespace["_g_ALL"] = frozenset().union(*(_inputs(s) for s in strata))
     lines = [
-        "        _g_reused = 0",
-        "        _g_new = 0",
-        "        _g_changed = _g_attrs | _g_kinds",
-        *prologue,
+        "        _g_changed = _g_ALL if _g_first else _g_attrs | _g_kinds",
+        *prologue,  # sets _n, the new beliefs of this cycle, to 0
+        "        _maxb = _g_maxb",  # less the beliefs kept, as strata are kept
     ]
     for index, (stratum, parts) in enumerate(zip(strata, grouped, strict=True)):
         lines += _stratum(index, stratum, parts, table, namespace)
-    lines += ["        if _g_reused + _g_new > _g_maxb:", "            raise _Replay"]
+    lines += ["        if _n > _maxb:", "            raise _Replay"]
     ordered = frozenset().union(*(s.ordered for s in strata))
     lines.append("        _g_bt = {}")
     for name in names:
@@ -382,21 +382,29 @@ def _stratum(
     table: Mapping[str, str],
     namespace: dict[str, object],
 ) -> list[str]:
-    """Run one stratum's concepts into fresh tables, or keep the tables it had."""
-    namespace[f"_g_S{index}"] = frozenset((*stratum.kinds, *stratum.attributes))
+    """Run one stratum's concepts into fresh tables, or keep the tables it had.
+
+    A stratum that reads nothing runs only on a run's first cycle (``_g_ALL``
+    stands for everything changed there).
+    """
+    inputs = _inputs(stratum)
+    namespace[f"_g_S{index}"] = inputs
     tables = [table[name] for name in sorted(stratum.names)]
     _, body, names = layout(parts, " " * 12)
     namespace.update(names)
+    first = "" if inputs else "_g_first or "
     return [
-        f"        if _g_first or not _g_changed.isdisjoint(_g_S{index}):",
+        f"        if {first}not _g_changed.isdisjoint(_g_S{index}):",
         *(f"            {local} = {{}}" for local in tables),
-        "            _n = 0",
-        "            _maxb = _g_maxb - _g_reused - _g_new",
         *body,
-        "            _g_new += _n",
         "        else:",
-        "            _g_reused += " + " + ".join(f"_len({t})" for t in tables),
+        "            _maxb -= " + " + ".join(f"_len({t})" for t in tables),
     ]
+
+
+def _inputs(stratum: Stratum) -> frozenset[object]:
+    """What a stratum reads: types (with new attribute names) and (type, attribute)."""
+    return frozenset((*stratum.kinds, *stratum.attributes))
 
 
 def _indexed(name: str, local: str, ordered: bool) -> list[str]:
