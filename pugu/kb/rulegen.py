@@ -101,6 +101,7 @@ class RuleSource:
     indent: int = 2
     loops: int = 1  # the one-pass loop around the body
     count: int = 0
+    leaves: bool = False  # whether a failure outside every loop leaves the body
 
     def fresh(self, prefix: str) -> str:
         """A new generated local name such as ``_v3``."""
@@ -113,6 +114,8 @@ class RuleSource:
 
     def fail(self) -> str:
         """The statement that abandons the current partial match."""
+        if self.indent == 2:  # outside every loop: it leaves the one-pass loop
+            self.leaves = True
         return "continue"
 
     def rows_of(self, kind: str) -> str:
@@ -338,13 +341,20 @@ class RuleSource:
         When the rule loops over several types, it first leaves if an inner
         one has no rows: between its loops a rule only reads attributes and
         compares values, which cannot fail in any other way, so the outer
-        loops would find nothing.
+        loops would find nothing. A body that no failure leaves from outside
+        its loops needs no one-pass loop: an ``if`` on those rows does.
         """
         inner = self.looped[1:]
-        guard = [f"        if not ({' and '.join(inner)}): continue"] if inner else []
+        if self.leaves:
+            guard = (
+                [f"        if not ({' and '.join(inner)}): continue"] if inner else []
+            )
+            head = "    for _once in _ONE:"
+        else:
+            guard, head = [], f"    if {' and '.join(inner) or 'True'}:"
         return RuleText(
             (*self.prologue, *self.hoisted),
-            ("    for _once in _ONE:", *guard, *self.lines),
+            (head, *guard, *self.lines),
             MappingProxyType(dict(self.namespace)),
         )
 
