@@ -179,14 +179,35 @@ class RuleSource:
         return True
 
     def _slots(self, slots: tuple[Slot, ...], table: str) -> None:
-        """Bind or test each attribute slot against `table`."""
+        """Bind or test each attribute slot against `table`.
+
+        The slots that test a value known before the pattern (a constant, a
+        variable bound earlier) come first, so that a row they reject is not
+        read further: a missing attribute and a failed test both reject it,
+        whatever the order. The others follow in order: each binds its
+        variable, or tests it when a slot before it in the pattern bound it.
+        """
+        first = [s for s in slots if s.var is None or s.var in self.variables]
+        self._read([(slot, True) for slot in first], table)
+        rest: list[tuple[Slot, bool]] = []
+        bound: set[str] = set()
+        for slot in slots:
+            if not any(slot is other for other in first):
+                assert slot.var is not None
+                rest.append((slot, slot.var in bound))
+                bound.add(slot.var)
+        self._read(rest, table)
+
+    def _read(self, slots: list[tuple[Slot, bool]], table: str) -> None:
+        """Read `slots` from `table` in one ``try``: bind each, or test the tested."""
         if not slots:
             return
         checks: list[str] = []
         self.emit("try:")
-        for slot in slots:
+        for slot, tested in slots:
             key = constant(slot.attr)
-            if slot.var is not None and slot.var not in self.variables:
+            if not tested:
+                assert slot.var is not None
                 local = self.fresh("_v")
                 self.emit(f"    {local} = {table}[{key}]")
                 self.bind_variable(slot.var, local, text=False)
