@@ -233,6 +233,32 @@ def test_a_trajectory_that_keeps_needing_the_general_path_stays_on_it(
     assert loop_starts == list(range(cycle.GIVE_UP))
 
 
+@pytest.mark.parametrize("value", [2, True], ids=["int", "bool"])
+def test_ints_and_bools_from_the_python_api_simulate_as_on_the_general_path(
+    value: int, general_cycles: list[int]
+) -> None:
+    """The loop leaves a state holding an int or a bool to the general path."""
+    loaded = load_problem(resolve("rover/obstacles"))
+    start = Percepts.of(
+        p.replaced({"distance": value}) if p.ident == "O2" else p
+        for p in initial_percepts(loaded).items
+    )
+    intentions = [Intention("move-to", ("R1", "O3"))]
+    target = Target(("robot-at", ("R1", "O3")), False)
+
+    def steps() -> str:
+        found = reference_or_error(
+            lambda: list(trajectory(loaded, start, intentions, target))
+        )
+        return repr(found)
+
+    fast = steps()
+    assert general_cycles[:1] == [0]  # the loop left the first cycle to it
+    assert len(general_cycles) < 10  # and took the floats that followed
+    with general_path():
+        assert steps() == fast
+
+
 def test_percept_sets_pickle_without_their_hash() -> None:
     loaded = load_problem(resolve("rover/obstacles"))
     percepts = initial_percepts(loaded)

@@ -75,6 +75,21 @@ Controlled = tuple[
 """An entity with controls: its type, ``(type, id)`` and capped attributes."""
 
 
+def _plain(tables: Mapping[tuple[str, str], Mapping[str, object]]) -> bool:
+    """Whether every percept value is a float or a symbol.
+
+    The Python API lets ints and bools through; the loop leaves states with
+    them to the general path. Its writes and changes add only floats, so in
+    a run every value stays a float or a symbol, which lets it add to an
+    old value without testing its type (a symbol raises).
+    """
+    return all(
+        type(value) is float or type(value) is str
+        for table in tables.values()
+        for value in table.values()
+    )
+
+
 def _controlled(
     caps: Caps, rows: Mapping[str, Sequence[tuple[str, object]]]
 ) -> tuple[Controlled, ...]:
@@ -114,6 +129,7 @@ _NAMES: dict[str, object] = {
     "_kind_attr": itemgetter(0, 2),
     "_entities": _entities,
     "_controlled": _controlled,
+    "_plain": _plain,
 }
 
 _START = """\
@@ -123,6 +139,8 @@ def _loop({args}):
     _g_dkeys = None
     _g_idents = _dict()
     _g_controlled = _controlled(_g_caps, _g_state.percepts.rows)
+    if not _plain(_g_state.percepts.tables):
+        raise _Replay
 {emitters}    while True:
         _g_P = _g_state.percepts
         _g_B = _g_state.beliefs
@@ -178,7 +196,7 @@ _WRITE = """\
                 _g_x = _g_x if _g_x > _g_low else _g_low
                 _g_x = _g_written[_g_key] = _g_x if _g_x < _g_high else _g_high
                 _g_old = _g_table.get(_g_attr, _MISSING)
-                if _type(_g_old) is _float and _g_old == _g_x and (
+                if _g_old == _g_x and (
                     _g_x != 0.0 or _copysign(1.0, _g_old) == _copysign(1.0, _g_x)
                 ):
                     continue
@@ -225,9 +243,7 @@ _APPLY = """\
                 if _g_found is None:
                     raise _Replay
             _g_old = _g_found[_g_attr]
-            if _type(_g_old) is not _float:
-                raise _Replay
-            _g_total = _g_old + _g_x
+            _g_total = _g_old + _g_x  # a symbol raises
             if _g_total - _g_total != 0.0:
                 raise _Replay
             if _g_total == _g_old and (
