@@ -171,14 +171,19 @@ class Loop:
 
     processing: Processing
     code: GeneratedRule
-    skills: tuple[tuple[Intention, GeneratedRule, tuple[str, ...]], ...]
+    skills: tuple[tuple[Intention, GeneratedRule], ...]  # bound to their args
 
     @staticmethod
     def of(processing: Processing) -> Loop | None:
         """The loop, or None where only the general path can run."""
         kb = processing.problem.kb
         code = kb.fused.loop.get()
-        skills = tuple((i, s.code, i.args) for i, s in processing.skills if s.code)
+        intentions = (i for i, _ in processing.skills)
+        skills = tuple(
+            (i, code)
+            for i, code in zip(intentions, processing.bound, strict=True)
+            if code is not None
+        )
         if code is None or len(skills) < len(processing.skills):
             return None
         return Loop(processing, code, skills)

@@ -29,7 +29,7 @@ from typing import NamedTuple
 
 from pugu.errors import PugEvaluationError
 from pugu.kb.load import Problem
-from pugu.kb.model import Skill, Update
+from pugu.kb.model import GeneratedRule, Skill, Update
 from pugu.lang.syntax import ControlSpec, Value
 from pugu.match import Env, Scene, ground_ids, match_rule, pattern_veracity
 from pugu.mind.beliefs import Percept
@@ -74,6 +74,7 @@ class Processing:
     problem: Problem
     skills: tuple[tuple[Intention, Skill], ...]  # the intentions whose skill exists
     caps: tuple[tuple[str, tuple[tuple[str, float, float], ...]], ...]  # sorted
+    bound: tuple[GeneratedRule | None, ...] = ()  # each skill's code, bound to its args
 
     @staticmethod
     def of(problem: Problem, intentions: Sequence[Intention] = ()) -> Processing:
@@ -87,7 +88,11 @@ class Processing:
             (kind, tuple((a, s.low, s.high) for a, s in sorted(specs.items())))
             for kind, specs in sorted(_caps_by_kind(problem.controls).items())
         )
-        return Processing(problem, tuple(skills), caps)
+        bound = tuple(
+            None if skill.code is None else skill.code(*intention.args)
+            for intention, skill in skills
+        )
+        return Processing(problem, tuple(skills), caps, bound)
 
     def controls(
         self, state: State, reference: bool = False
@@ -109,10 +114,10 @@ class Processing:
         sums: dict[EntityAttr, float] = {}
         active: list[ActiveIntention] = []
         indexes = _indexes(scene)
-        for intention, skill in self.skills:
+        for (intention, skill), code in zip(self.skills, self.bound, strict=True):
             found: Found | None
-            if compiled and skill.code is not None:
-                found = skill.code(*indexes, *intention.args)
+            if compiled and code is not None:
+                found = code(*indexes)
             else:
                 found = _skill_by_matching(skill, scene, intention)
             if found is not None:

@@ -106,7 +106,7 @@ def test_a_cycle_the_loop_cannot_finish_is_replayed(
     def flaky_of(processing: Processing) -> cycle.Loop | None:
         loop = real_of(processing)
         assert loop is not None
-        (intention, code, args), *rest = loop.skills
+        (intention, code), *rest = loop.skills
 
         def flaky(*given: Any) -> Any:
             calls.append(len(calls))
@@ -114,7 +114,7 @@ def test_a_cycle_the_loop_cannot_finish_is_replayed(
                 raise RuntimeError("replay this cycle")
             return code(*given)
 
-        return dataclasses.replace(loop, skills=((intention, flaky, args), *rest))
+        return dataclasses.replace(loop, skills=((intention, flaky), *rest))
 
     def steps() -> list[Any]:
         return list(trajectory(loaded, start.percepts, intentions, target))

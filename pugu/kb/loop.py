@@ -51,7 +51,7 @@ LOOP_ARGS = (
 The start state and its step index; the step limit; the primary target's
 key and whether it is negated; the goals and the goals achieved (updated
 as cycles are yielded); whether steps record their controls and changes;
-``(intention, skill code, args)`` for each intention; the control caps by
+``(intention, skill code bound to its args)`` for each intention; the control caps by
 entity type; the satisfaction and inference thresholds; the belief limit;
 the inference entry point (``infer(percepts, state, changes) -> state``,
 for knowledge that is not all simple); and ``(Step, State, Percepts,
@@ -167,8 +167,8 @@ _ENDS = """\
         _g_sums = {}
         _g_sget = _g_sums.get
         _g_active = []
-        for _g_intention, _g_code, _g_args in _g_skills:
-            _g_found = _g_code(_Rget, _Iget, _Tget, _th, *_g_args)
+        for _g_intention, _g_code in _g_skills:
+            _g_found = _g_code(_Rget, _Iget, _Tget, _th)
             if _g_found is not None:
                 _g_mm, _g_values = _g_found
                 for _g_ea, _g_x in _g_values:

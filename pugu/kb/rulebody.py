@@ -46,14 +46,16 @@ def _matched(
     params: Mapping[str, Value],
     on_fail: str,
     bound: Mapping[str, str] | None = None,
+    fixed: tuple[str, ...] = (),
 ) -> tuple[RuleSource, bool] | None:
     """A writer that has matched `rule` and run its binds and tests.
 
     The flag is False when the rule can never match (the writer has already
     written the failure); the result is None for a rule left to the
-    reference path. `bound` maps variables bound on entry to their locals.
+    reference path. `bound` maps variables bound on entry to their locals;
+    `fixed` lists the locals the rule is bound to (`RuleSource.define_bound`).
     """
-    source = RuleSource(library, params, on_fail)
+    source = RuleSource(library, params, on_fail, fixed=fixed)
     for name, local in (bound or {}).items():
         source.bind_variable(name, local, text=True)
     if not source.patterns((*rule.elements, *rule.conditions)):
@@ -206,7 +208,7 @@ def _updates(
             if not source.bound(expr):
                 return None
             local = source.value(expr, number=True)
-            key = f"({constant(update.kind)}, {ident}, {constant(attr)})"
+            key = source.tuple_text([constant(update.kind), ident, constant(attr)])
             items.append((attr, key, local))
         if by_attribute:
             items.sort(key=lambda item: item[0])
@@ -250,21 +252,22 @@ def skill_code(
     library: FunctionLibrary,
     params: Mapping[str, Value],
 ) -> GeneratedRule | None:
-    """``_rule(INDEX, _s0, ...)``: ``(mismatch, controls)`` of the first match.
+    """``_bind(_s0, ...) -> _rule(INDEX)``: ``(mismatch, controls)`` of the first match.
 
-    The arguments after the indexes are the skill's parameters, bound to an
-    intention's entities; ``controls`` is a tuple of ``((type, id, attr),
-    value)`` in the order of ``:control``.
+    ``_bind``'s arguments are the skill's parameters, bound to an
+    intention's entities (the keys made of them are made then, once);
+    ``controls`` is a tuple of ``((type, id, attr), value)`` in the order of
+    ``:control``.
     """
     # A repeated parameter is bound to its last argument, as dict(zip()) does.
     locals_ = {name: f"_s{index}" for index, name in enumerate(params_of_skill)}
-    header = ", ".join(f"_s{index}" for index in range(len(params_of_skill)))
-    matched = _matched(rule, form, library, params, "None", locals_)
+    fixed = tuple(f"_s{index}" for index in range(len(params_of_skill)))
+    matched = _matched(rule, form, library, params, "None", locals_, fixed)
     if matched is None:
         return None
     source, possible = matched
     if not possible:
-        return _finish(source, header, rule)[0]
+        return source.define_bound(rule.label, rule.span)
     ids = source.ids(target.ids)
     if ids is None:
         return None
@@ -279,4 +282,4 @@ def skill_code(
         return None
     controls = "(" + "".join(f"({key}, {local}), " for key, local in values) + ")"
     source.emit(f"return (_mismatch, {controls})")
-    return _finish(source, header, rule)[0]
+    return source.define_bound(rule.label, rule.span)

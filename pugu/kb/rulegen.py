@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from pugu.expr.builtins import BUILTINS, Emit
-from pugu.expr.codegen import SourceWriter, constant
+from pugu.expr.codegen import SourceWriter, constant, define
 from pugu.expr.library import FunctionLibrary
 from pugu.kb.model import (
     BeliefPattern,
@@ -48,7 +48,7 @@ from pugu.kb.model import (
     Slot,
 )
 from pugu.kb.ruleruntime import HELPERS
-from pugu.kb.ruletext import fuse
+from pugu.kb.ruletext import fuse, section
 from pugu.lang.span import Span
 from pugu.lang.syntax import Call, Cond, Expr, If, Num, Value, Var
 
@@ -102,6 +102,8 @@ class RuleSource:
     loops: int = 1  # the one-pass loop around the body
     count: int = 0
     leaves: bool = False  # whether a failure outside every loop leaves the body
+    fixed: tuple[str, ...] = ()  # locals fixed when the rule is bound, in order
+    constants: dict[str, str] = field(default_factory=dict)  # their tuples, named
 
     def fresh(self, prefix: str) -> str:
         """A new generated local name such as ``_v3``."""
@@ -163,10 +165,12 @@ class RuleSource:
         slot = pattern.ident
         kind = constant(pattern.kind)
         if slot.var is not None and slot.var in self.variables:
-            self.emit(f"{table} = _Iget(({kind}, {self.variables[slot.var]}))")
+            key = self.tuple_text([kind, self.variables[slot.var]])
+            self.emit(f"{table} = _Iget({key})")
             self.emit(f"if {table} is None: {self.fail()}")
         elif slot.var is None and isinstance(slot.const, str):
-            self.emit(f"{table} = _Iget(({kind}, {constant(slot.const)}))")
+            key = self.tuple_text([kind, constant(slot.const)])
+            self.emit(f"{table} = _Iget({key})")
             self.emit(f"if {table} is None: {self.fail()}")
         elif slot.var is not None:
             rows = self.rows_of(pattern.kind)
@@ -289,7 +293,23 @@ class RuleSource:
                 parts.append(self.variables[slot.var])
             else:
                 parts.append(f"_str({self.variables[slot.var]})")
-        return "(" + "".join(f"{p}, " for p in parts) + ")"
+        return self.tuple_text(parts)
+
+    def tuple_text(self, parts: list[str]) -> str:
+        """The tuple of `parts` (source text), named once if the rule fixes them all.
+
+        In a rule made to be bound (`define_bound`), a tuple of literals and
+        fixed locals is made once when the rule is bound, not at every call.
+        """
+        text = "(" + "".join(f"{p}, " for p in parts) + ")"
+        if not self.fixed or not all(
+            p in self.fixed or p.startswith(("'", '"')) for p in parts
+        ):
+            return text
+        name = self.constants.get(text)
+        if name is None:
+            name = self.constants[text] = f"_c{len(self.constants)}"
+        return name
 
     def lookup(self, pattern: BeliefPattern) -> str:
         """The row of the belief a pattern whose ids are all bound names, or None."""
@@ -382,6 +402,27 @@ class RuleSource:
     def define(self, header: str, label: str, span: Span) -> GeneratedRule:
         """Compile the written function with `header` as its arguments."""
         return fuse([((), self.rule_text())], header, self.on_fail, label, span)
+
+    def define_bound(self, label: str, span: Span) -> GeneratedRule:
+        """Compile ``_bind(FIXED) -> _rule(INDEX)``: the rule with `fixed` bound.
+
+        `fixed` names the arguments of ``_bind``; the tuples made of them
+        (`tuple_text`) are made once per binding.
+        """
+        lines, namespace = section([((), self.rule_text())], " " * 8)
+        source = "".join(
+            [
+                f"def _bind({', '.join(self.fixed)}):\n",
+                *(f"    {name} = {text}\n" for text, name in self.constants.items()),
+                f"    def _rule({INDEX_ARGS}):\n",
+                *(f"{line}\n" for line in lines),
+                f"        return {self.on_fail}\n",
+                "    return _rule\n",
+            ]
+        )
+        defined = define(source, namespace, f"{label} (whole)", span)
+        bound: GeneratedRule = defined["_bind"]
+        return bound
 
 
 def _boolean(expr: Expr) -> bool:
