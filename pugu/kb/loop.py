@@ -279,13 +279,13 @@ _END = """\
 
 _STEP = """\
         if _g_record:
-            _g_items = _tuple(_D.items())
             _g_keys = _tuple(_D)
             if _g_keys != _g_dkeys:
                 _g_dkeys = _g_keys
                 _g_dorder = _sorted(_range(_len(_g_keys)), key=_g_keys.__getitem__)
                 if _g_dorder == _list(_range(_len(_g_keys))):
                     _g_dorder = None  # in sorted order already
+            _g_items = _tuple(_zip(_g_dkeys, _D.values()))  # the keys kept
             _g_made_step = _tnew(_g_Step, (
                 _g_index, _g_state, _g_utilities, _g_active,
                 _tuple(_g_written.items()),
@@ -305,7 +305,8 @@ The controls are written in sorted order (`pugu.processing.Processing.caps`
 is sorted, rows are sorted by id); the changes come in the processes'
 order (each entity's in attribute order: `pugu.kb.rulebody.process_code`),
 whose sorting permutation is found once for each new sequence of keys, and
-often is none. The changes are applied from the same items (``_g_items``).
+often is none; while the keys repeat, the records share the first ones.
+The changes are applied from the same items (``_g_items``).
 """
 
 
