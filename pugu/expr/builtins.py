@@ -39,6 +39,9 @@ class Builtin:
     emit: Emit
     impl: Callable[..., Any]
     python: str = ""  # the Python operator for INFIX, COMPARE and LOGIC
+    of_float: Callable[..., Any] | None = None
+    """For CALL: a function in C with ``impl(*xs) == float(of_float(*xs))``,
+    which generated code calls (in ``float``) instead of `impl`."""
 
     def accepts(self, count: int) -> bool:
         """Whether `count` arguments fit this builtin's arity."""
@@ -144,7 +147,7 @@ BUILTINS: dict[str, Builtin] = _table(
     Builtin("radians", 1, 1, Emit.CALL, math.radians),
     Builtin("exp", 1, 1, Emit.CALL, math.exp),
     Builtin("log", 1, 1, Emit.CALL, math.log),
-    Builtin("floor", 1, 1, Emit.CALL, _floor),
+    Builtin("floor", 1, 1, Emit.CALL, _floor, of_float=math.floor),
 )
 """Every operator and function the language provides, by name."""
 

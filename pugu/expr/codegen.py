@@ -151,6 +151,9 @@ class SourceWriter:
         args = [self.value(arg) for arg in call.args]
         if builtin.emit is Emit.CALL:
             name = BUILTIN_NAMES[builtin.name]
+            if builtin.of_float is not None:  # no Python-level call
+                self.namespace[name], self.namespace["_float"] = builtin.of_float, float
+                return f"_float({name}({', '.join(args)}))"
             self.namespace[name] = builtin.impl
             return f"{name}({', '.join(args)})"
         op = _operator(builtin)
