@@ -90,6 +90,25 @@ def _plain(tables: Mapping[tuple[str, str], Mapping[str, object]]) -> bool:
     )
 
 
+def _plan(keys: Sequence[tuple[str, str, str]]) -> tuple[Planned, ...]:
+    """The changes with `keys`, as runs of changes to one entity, in order.
+
+    Each run is ``(type, (type, id), ((attr, key), ...))``.
+    """
+    plan: list[Planned] = []
+    for key in keys:
+        kind, ident, attr = key
+        if plan and plan[-1][1] == (kind, ident):
+            plan[-1] = (kind, plan[-1][1], (*plan[-1][2], (attr, key)))
+        else:
+            plan.append((kind, (kind, ident), ((attr, key),)))
+    return tuple(plan)
+
+
+Planned = tuple[str, tuple[str, str], tuple[tuple[str, tuple[str, str, str]], ...]]
+"""Changes to one entity: its type, ``(type, id)`` and ``(attr, key)`` pairs."""
+
+
 def _controlled(
     caps: Caps, rows: Mapping[str, Sequence[tuple[str, object]]]
 ) -> tuple[Controlled, ...]:
@@ -129,6 +148,8 @@ _NAMES: dict[str, object] = {
     "_kind_attr": itemgetter(0, 2),
     "_entities": _entities,
     "_controlled": _controlled,
+    "_plan": _plan,
+    "_iter": iter,
     "_plain": _plain,
 }
 
@@ -231,31 +252,28 @@ _APPLY = """\
             yield _g_made_step, None
             return
         _g_copied = _set()
-        _g_last = None
-        for _g_ea, _g_x in _g_items:
-            _g_kind, _g_ident, _g_attr = _g_ea
-            if _g_ident is not _g_last or _g_kind is not _g_lkind:
-                _g_last = _g_ident
-                _g_lkind = _g_kind
-                _g_entity = (_g_kind, _g_ident)
-                _g_table = _g_fresh.get(_g_entity)
-                _g_found = _Iget(_g_entity) if _g_table is None else _g_table
-                if _g_found is None:
-                    raise _Replay
-            _g_old = _g_found[_g_attr]
-            _g_total = _g_old + _g_x  # a symbol raises
-            if _g_total - _g_total != 0.0:
+        _g_xs = _iter(_D.values())
+        for _g_kind, _g_entity, _g_changes in _g_plan:
+            _g_found = _Iget(_g_entity)
+            if _g_found is None:
                 raise _Replay
-            if _g_total == _g_old and (
-                _g_total != 0.0 or _copysign(1.0, _g_old) == _copysign(1.0, _g_total)
-            ):
-                continue
-            if _g_table is None:
-                _g_found = _g_table = _g_fresh[_g_entity] = _dict(_g_found)
-                _g_tables[_g_entity] = _g_table
-                _g_copied.add(_g_kind)
-            _g_table[_g_attr] = _g_total
-            _g_ea_add(_g_ea)
+            _g_table = _g_fresh.get(_g_entity)
+            for (_g_attr, _g_ea), _g_x in _zip(_g_changes, _g_xs):
+                _g_old = _g_found[_g_attr]
+                _g_total = _g_old + _g_x  # a symbol raises
+                if _g_total - _g_total != 0.0:
+                    raise _Replay
+                if _g_total == _g_old and (
+                    _g_total != 0.0
+                    or _copysign(1.0, _g_old) == _copysign(1.0, _g_total)
+                ):
+                    continue
+                if _g_table is None:
+                    _g_found = _g_table = _g_fresh[_g_entity] = _dict(_g_found)
+                    _g_tables[_g_entity] = _g_table
+                    _g_copied.add(_g_kind)
+                _g_table[_g_attr] = _g_total
+                _g_ea_add(_g_ea)
         for _g_kind in _g_copied:
             _g_ids = _g_idents.get(_g_kind)
             if _g_ids is None:
@@ -278,13 +296,14 @@ _END = """\
 
 
 _STEP = """\
+        _g_keys = _tuple(_D)
+        if _g_keys != _g_dkeys:
+            _g_dkeys = _g_keys
+            _g_dorder = _sorted(_range(_len(_g_keys)), key=_g_keys.__getitem__)
+            if _g_dorder == _list(_range(_len(_g_keys))):
+                _g_dorder = None  # in sorted order already
+            _g_plan = _plan(_g_keys)
         if _g_record:
-            _g_keys = _tuple(_D)
-            if _g_keys != _g_dkeys:
-                _g_dkeys = _g_keys
-                _g_dorder = _sorted(_range(_len(_g_keys)), key=_g_keys.__getitem__)
-                if _g_dorder == _list(_range(_len(_g_keys))):
-                    _g_dorder = None  # in sorted order already
             _g_items = _tuple(_zip(_g_dkeys, _D.values()))  # the keys kept
             _g_made_step = _tnew(_g_Step, (
                 _g_index, _g_state, _g_utilities, _g_active,
@@ -294,7 +313,6 @@ _STEP = """\
                 ),
             ))
         else:
-            _g_items = _D.items()
             _g_made_step = _tnew(
                 _g_Step, (_g_index, _g_state, _g_utilities, _g_active, (), ())
             )
@@ -306,7 +324,8 @@ is sorted, rows are sorted by id); the changes come in the processes'
 order (each entity's in attribute order: `pugu.kb.rulebody.process_code`),
 whose sorting permutation is found once for each new sequence of keys, and
 often is none; while the keys repeat, the records share the first ones.
-The changes are applied from the same items (``_g_items``).
+The changes are applied entity by entity, as planned once for the keys
+(`_plan`).
 """
 
 
