@@ -139,7 +139,7 @@ def _all_simple(
     tables: dict[str, dict[tuple[str, ...], BeliefRow]] = {
         c.name: {} for c in kb.simple
     }
-    fused(
+    found: int = fused(
         percepts.rows.get,
         percepts.tables.get,
         None,
@@ -149,6 +149,8 @@ def _all_simple(
         settings.inference_threshold,
         settings.max_beliefs,
     )
+    if found > settings.max_beliefs:  # the rules check only before inner loops
+        raise Replay
     return State(percepts, Beliefs.of_tables(tables, kb.ordered))
 
 

@@ -22,8 +22,13 @@ from pugu.errors import PugDefinitionError, PugResourceError, PugScenarioError
 from pugu.infer import infer
 from pugu.kb.check_graph import components
 from pugu.kb.check_index import MAX_SUGGESTION_CANDIDATES, name_span, suggest
+from pugu.kb.knowledge_base import compile_knowledge
 from pugu.kb.load import load_problem
+from pugu.lang.build import build_document
+from pugu.lang.reader import read_text
 from pugu.lang.span import Source, Span
+from pugu.mind.beliefs import Percept
+from pugu.mind.state import Percepts
 from pugu.processing import initial_percepts
 from pugu.settings import SETTINGS, Settings, apply_settings
 
@@ -78,6 +83,24 @@ def test_max_beliefs_stops_inference(capsys: pytest.CaptureFixture[str]) -> None
     code, _, err = run(capsys, "infer", "rover/obstacles", "--set", "max-beliefs=3")
     assert code == 3
     assert "more than 3 beliefs" in err and "max-beliefs" in err
+
+
+@pytest.mark.parametrize("rules", [1, 2], ids=["one loop", "two loops"])
+def test_max_beliefs_stops_generated_rules_as_the_reference(rules: int) -> None:
+    """Rules check the bound before inner loops; a one-loop rule at the end."""
+    concepts = ["((seen ^id (?b)) :elements ((blob ^id ?b)))"]
+    if rules == 2:
+        concepts.append("((pair ^id (?a ?b)) :elements ((blob ^id ?a) (blob ^id ?b)))")
+    text = f"(concepts {' '.join(concepts)})"
+    kb = compile_knowledge([build_document(read_text(text)).module], {})
+    blobs = Percepts.of(Percept.make("blob", f"B{i}", {}) for i in range(6))
+    chosen = Settings(max_beliefs=4)
+    with pytest.raises(PugResourceError) as reference:
+        infer(kb, blobs, chosen, reference=True)
+    with pytest.raises(PugResourceError) as default:
+        infer(kb, blobs, chosen)
+    assert "more than 4 beliefs" in str(default.value)
+    assert str(default.value) == str(reference.value)
 
 
 def test_step_limit_ends_a_simulation_that_never_reaches_its_target(

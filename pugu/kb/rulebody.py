@@ -47,15 +47,17 @@ def _matched(
     on_fail: str,
     bound: Mapping[str, str] | None = None,
     fixed: tuple[str, ...] = (),
+    budget: bool = False,
 ) -> tuple[RuleSource, bool] | None:
     """A writer that has matched `rule` and run its binds and tests.
 
     The flag is False when the rule can never match (the writer has already
     written the failure); the result is None for a rule left to the
     reference path. `bound` maps variables bound on entry to their locals;
-    `fixed` lists the locals the rule is bound to (`RuleSource.define_bound`).
+    `fixed` lists the locals the rule is bound to (`RuleSource.define_bound`);
+    with `budget` it counts its new beliefs (`RuleSource.open_loop`).
     """
-    source = RuleSource(library, params, on_fail, fixed=fixed)
+    source = RuleSource(library, params, on_fail, fixed=fixed, budget=budget)
     for name, local in (bound or {}).items():
         source.bind_variable(name, local, text=True)
     if not source.patterns((*rule.elements, *rule.conditions)):
@@ -87,7 +89,7 @@ def concept_code(
     With `fresh` (the predicate's only rule, which derives each key once:
     `pugu.kb.strata.in_key_order`), `_F` starts empty and nothing is compared.
     """
-    matched = _matched(rule, form, library, params, "_ch")
+    matched = _matched(rule, form, library, params, "_ch", budget=True)
     if matched is None:
         return None
     source, possible = matched
@@ -128,7 +130,7 @@ def _merge_lines(
     make = f"{made} = ({name}, {key}, {items}, {veracity}); _F[{key}] = {made}"
     start = [f"if {veracity} > _vt:", f"    {key} = {ids}"]
     if fresh:
-        return [*start, f"    {make}", "    _n += 1", "    if _n > _maxb: _replay()"]
+        return [*start, f"    {make}", "    _n += 1"]
     return [
         *start,
         f"    _old = _dget(_F, {key})",
@@ -136,7 +138,6 @@ def _merge_lines(
         f"        {make}",
         "        _ch = True",
         "        _n += 1",
-        "        if _n > _maxb: _replay()",
         f"    elif {veracity} > _bver(_old):",
         f"        {make}",
         "        _ch = True",

@@ -103,6 +103,7 @@ class RuleSource:
     count: int = 0
     leaves: bool = False  # whether a failure outside every loop leaves the body
     fixed: tuple[str, ...] = ()  # locals fixed when the rule is bound, in order
+    budget: bool = False  # whether it counts new beliefs (``_n``) against ``_maxb``
     constants: dict[str, str] = field(default_factory=dict)  # their tuples, named
 
     def fresh(self, prefix: str) -> str:
@@ -133,7 +134,14 @@ class RuleSource:
         return local
 
     def open_loop(self, header: str) -> None:
-        """Start ``for ...:`` and indent its body."""
+        """Start ``for ...:`` and indent its body.
+
+        A rule with a `budget` checks it before each inner loop: a loop adds
+        at most one belief per row, so the beliefs beyond the budget stay
+        fewer than an inner loop's rows (the caller checks the end).
+        """
+        if self.budget and self.loops > 1:
+            self.emit("if _n > _maxb: _replay()")
         self.emit(header)
         self.indent += 1
         self.loops += 1
