@@ -42,10 +42,11 @@ from pugu.lang.reader import read_text
 from pugu.lang.syntax import ControlSpec, Value
 from pugu.match import Scene
 from pugu.mind.beliefs import Percept
-from pugu.mind.intentions import Intention
+from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import Percepts, State
-from pugu.processing import Processing
+from pugu.processing import Processing, initial_percepts
 from pugu.settings import Settings
+from pugu.simulate import trajectory
 from pugu.task import plan_task
 from pugu.trace.tracer import ListTracer
 
@@ -592,6 +593,31 @@ def test_values_known_to_be_floats_are_checked_as_the_reference_checks_them(
         return
     assert expected.beliefs  # not vacuous
     assert text(inference.infer_compiled(kb, scene, Settings())) == text(expected)
+
+
+def test_the_rovers_rules_with_user_functions_equal_matching_along_a_plan() -> None:
+    """Processes whose changes call the rover's functions (inlined in generated
+    code), and its skills and motives, give what matching gives at every step."""
+    loaded = load_problem(resolve("rover/obstacles"))
+    intentions = [
+        Intention("move-to", ("R1", "O3")),
+        Intention("avoid-on-left", ("R1", "O1")),
+        Intention("avoid-on-right", ("R1", "O2")),
+    ]
+    processing = Processing.of(loaded, intentions)
+    target = Target(("robot-at", ("R1", "O3")), False)
+    steps = list(trajectory(loaded, initial_percepts(loaded), intentions, target))
+    assert len(steps) > 50
+    threshold = loaded.settings.satisfaction_threshold
+    for step in steps:
+        scene = Scene(step.state.percepts, step.state.beliefs, threshold)
+        controls = processing._controls(scene, True)
+        assert repr(controls) == repr(processing._controls(scene, False))
+        changes = sorted(processing._changes(scene, True).items())  # exact values
+        assert repr(changes) == repr(sorted(processing._changes(scene, False).items()))
+        for motive in loaded.kb.motives:
+            found = utility._values(motive, scene, True)
+            assert repr(found) == repr(utility._values(motive, scene, False))
 
 
 # ------------------------------------------- runs that share steps with others

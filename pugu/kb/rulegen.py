@@ -50,7 +50,7 @@ from pugu.kb.model import (
 from pugu.kb.ruleruntime import HELPERS
 from pugu.kb.ruletext import fuse, section
 from pugu.lang.span import Span
-from pugu.lang.syntax import Call, Cond, Expr, If, Num, Value, Var
+from pugu.lang.syntax import Call, Cond, Expr, If, Num, Sym, Value, Var
 
 INDEX_ARGS = "_Rget, _Iget, _Tget, _th"
 """The arguments every generated rule function starts with."""
@@ -338,9 +338,7 @@ class RuleSource:
         reports it): the value is then always a finite float.
         """
         writer = self._writer()
-        text = writer.value(expr)
-        for name in writer.called:
-            self.namespace[self.library.names[name]] = self.library.compiled[name]
+        text = self._inlined(expr, self.variables)
         local = self.fresh("_w")
         self.emit(f"{local} = {text}")
         if _literal(expr):
@@ -355,15 +353,49 @@ class RuleSource:
         )
         return local
 
-    def _writer(self) -> SourceWriter:
-        """A writer of this rule's expressions, into its namespace."""
+    def _writer(self, variables: Mapping[str, str] | None = None) -> SourceWriter:
+        """A writer of the rule's expressions (over `variables`), into its namespace."""
         return SourceWriter(
             self.library.names,
             self.params,
-            self.variables,
+            self.variables if variables is None else variables,
             self.namespace,
             floats=self.library.floats,
         )
+
+    def _inlined(self, expr: Expr, variables: Mapping[str, str]) -> str:
+        """The text of `expr` over `variables`, a user function it is a call of inlined.
+
+        The call's arguments (left to right) and the function's binds are
+        written as statements into locals, and its value is the text, so
+        the function's own code (`pugu.expr.library`) runs without a Python
+        call: the same operations in the same order. A variable or a
+        literal argument is used where the parameter is.
+        """
+        definition = None
+        if isinstance(expr, Call):
+            definition = self.library.definitions.get(expr.op)
+        if definition is None:
+            writer = self._writer(variables)
+            text = writer.value(expr)
+            for name in writer.called:
+                compiled = self.library.compiled[name]
+                self.namespace[self.library.names[name]] = compiled
+            return text
+        assert isinstance(expr, Call)
+        inner: dict[str, str] = {}
+        for param, arg in zip(definition.params, expr.args, strict=True):
+            text = self._inlined(arg, variables)
+            if not isinstance(arg, (Var, Num, Sym)):
+                local = self.fresh("_i")
+                self.emit(f"{local} = {text}")
+                text = local
+            inner[param.name] = text
+        for name, bind in definition.binds:
+            local = self.fresh("_i")
+            self.emit(f"{local} = {self._inlined(bind, inner)}")
+            inner[name] = local
+        return self._inlined(definition.value, inner)
 
     def binds(self, binds: tuple[tuple[str, Expr], ...]) -> None:
         """Evaluate ``:binds`` in order into new locals."""
