@@ -270,8 +270,8 @@ def _apply(
             if belief is None or belief.veracity <= settings.inference_threshold:
                 continue
             old = table.get(belief.ids)
-            if old is None or belief.veracity > old[3]:
-                table[belief.ids] = belief
+            if old is None or belief.veracity > old[2]:
+                table[belief.ids] = belief.row()
                 changed = True
                 if old is None and sum(map(len, found.values())) > settings.max_beliefs:
                     raise PugResourceError(

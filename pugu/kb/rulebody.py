@@ -127,7 +127,7 @@ def _merge_lines(
     items = _head_attrs(head.slots, source)
     made, key = source.fresh("_w"), source.fresh("_w")
     name = constant(head.predicate)
-    make = f"{made} = ({name}, {key}, {items}, {veracity}); _F[{key}] = {made}"
+    make = f"{made} = ({name}, {key}, {veracity}{items}); _F[{key}] = {made}"
     start = [f"if {veracity} > _vt:", f"    {key} = {ids}"]
     if fresh:
         return [*start, f"    {make}", "    _n += 1"]
@@ -145,15 +145,14 @@ def _merge_lines(
 
 
 def _head_attrs(slots: tuple[Slot, ...], source: RuleSource) -> str:
-    """The head's attribute items (sorted by name), as source text."""
+    """The head's attributes (sorted by name) as a row's end: ``, 'a', v, ...``."""
     values: dict[str, str] = {}
     for slot in slots:
         if slot.var is None:
             values[slot.attr] = constant(slot.const)
         elif slot.var in source.variables:
             values[slot.attr] = source.variables[slot.var]
-    names = sorted(values)
-    return "(" + "".join(f"({constant(n)}, {values[n]}), " for n in names) + ")"
+    return "".join(f", {constant(n)}, {values[n]}" for n in sorted(values))
 
 
 def _finish(source: RuleSource, extra: str, rule: Rule) -> Generated:

@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from operator import itemgetter
 from types import MappingProxyType
+from typing import Any
 
 from pugu.lang.syntax import Value
 
@@ -43,11 +44,9 @@ def _replay() -> None:
     raise Replay
 
 
-def _attributes(
-    belief: tuple[object, object, tuple[tuple[str, Value], ...]],
-) -> dict[str, Value]:
-    """A belief's attributes by name (generated rules read them so)."""
-    return dict(belief[2])
+def _attributes(row: tuple[Any, ...]) -> dict[str, Value]:
+    """A belief row's attributes by name (generated rules read them so)."""
+    return dict(zip(row[3::2], row[4::2], strict=True))
 
 
 HELPERS: Mapping[str, object] = MappingProxyType(
@@ -61,7 +60,7 @@ HELPERS: Mapping[str, object] = MappingProxyType(
         "_fin": _fin,
         "_num": _num,
         "_replay": _replay,
-        "_bver": itemgetter(3),  # a Belief's fields, by position
+        "_bver": itemgetter(2),  # a belief row's fields, by position
         "_btab": _attributes,
         "_bids": itemgetter(1),
         "_ONE": (None,),

@@ -12,6 +12,8 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from itertools import chain
+from typing import Any
 
 from pugu.lang.syntax import Value
 
@@ -75,18 +77,22 @@ class Percept:
 
 _TNEW = tuple.__new__
 
-BeliefRow = tuple[str, tuple[str, ...], tuple[tuple[str, Value], ...], float]
-"""A belief as generated rules make and read it: ``(predicate, ids, attrs,
-veracity)``, attributes sorted by name (`Belief` is this tuple with names)."""
+BeliefRow = tuple[Any, ...]
+"""A belief as generated rules make and read it, in one flat tuple:
+``(predicate, ids, veracity, name, value, name, value, ...)``, attributes
+sorted by name (`Belief.row`, `belief_of`)."""
+
+_BeliefFields = tuple[str, tuple[str, ...], tuple[tuple[str, Value], ...], float]
 
 
-class Belief(BeliefRow):
+class Belief(_BeliefFields):
     """An inferred relation with its veracity: ``(robot-at ^id (R1 O1))``.
 
-    A `BeliefRow` with named fields: inference makes rows (thousands per
-    state) and `pugu.mind.state.Beliefs` makes these records from them when
-    asked for. Equality and hash are the tuple's, so a record equals its
-    row; `table` makes the attributes' dictionary when asked for.
+    A tuple of ``(predicate, ids, attrs, veracity)`` with named fields:
+    inference makes flat rows (`BeliefRow`, thousands per state) and
+    `pugu.mind.state.Beliefs` makes these records from them when asked for
+    (`belief_of`). Equality and hash are the tuple's; `table` makes the
+    attributes' dictionary when asked for.
     """
 
     __slots__ = ()
@@ -101,7 +107,7 @@ class Belief(BeliefRow):
         """A belief from its fields (see `Belief.make` for the usual way)."""
         return _TNEW(cls, (predicate, ids, attrs, veracity))
 
-    def __getnewargs__(self) -> BeliefRow:
+    def __getnewargs__(self) -> _BeliefFields:
         return (self[0], self[1], self[2], self[3])
 
     def __repr__(self) -> str:
@@ -146,6 +152,10 @@ class Belief(BeliefRow):
         items = tuple(sorted(attrs.items()))
         return _TNEW(Belief, (predicate, ids, items, veracity))
 
+    def row(self) -> BeliefRow:
+        """This belief as a row (`BeliefRow`)."""
+        return (self[0], self[1], self[3], *chain.from_iterable(self[2]))
+
     @property
     def key(self) -> BeliefKey:
         """``(predicate, ids)``: one belief per key in a state."""
@@ -171,6 +181,12 @@ class Belief(BeliefRow):
             "attributes": dict(self.attrs),
             "text": self.text(),
         }
+
+
+def belief_of(row: BeliefRow) -> Belief:
+    """The `Belief` record of a row (`BeliefRow`)."""
+    attrs = tuple(zip(row[3::2], row[4::2], strict=True))
+    return _TNEW(Belief, (row[0], row[1], attrs, row[2]))
 
 
 def key_text(key: BeliefKey) -> str:

@@ -28,6 +28,7 @@ from pugu.mind.beliefs import (
     BeliefKey,
     BeliefRow,
     Percept,
+    belief_of,
     new_percept,
     same_value,
 )
@@ -164,8 +165,8 @@ class Beliefs:
 
     Its substance is `tables`: each predicate's beliefs (predicates in
     sorted order, none empty) as a dictionary from ids to the belief's row,
-    the 4-tuple ``(predicate, ids, attrs, veracity)`` that generated rules
-    make and read by position (a `Belief` is such a tuple), in sorted order
+    the flat tuple ``(predicate, ids, veracity, name, value, ...)`` that
+    generated rules make and read by position (`BeliefRow`), in sorted order
     of ids. Generated rules look a belief up in two steps, predicate then
     ids, so inference makes no key per belief and no flat index. The
     `Belief` records that `get`, iteration and `with_predicate` give are
@@ -177,15 +178,15 @@ class Beliefs:
     tables: BeliefTables
 
     @staticmethod
-    def of(beliefs: Mapping[BeliefKey, BeliefRow]) -> Beliefs:
+    def of(beliefs: Mapping[BeliefKey, Belief]) -> Beliefs:
         """Index `beliefs`, sorted by key."""
         tables: dict[str, dict[tuple[str, ...], BeliefRow]] = {}
         for (predicate, ids), belief in beliefs.items():
             table = tables.get(predicate)
             if table is None:
-                tables[predicate] = {ids: belief}
+                tables[predicate] = {ids: belief.row()}
             else:
-                table[ids] = belief
+                table[ids] = belief.row()
         return Beliefs.of_tables(tables)
 
     @staticmethod
@@ -215,7 +216,7 @@ class Beliefs:
 
     def __iter__(self) -> Iterator[Belief]:
         rows = chain.from_iterable(t.values() for t in self.tables.values())
-        return map(_record, rows)
+        return map(belief_of, rows)
 
     def __repr__(self) -> str:
         return f"Beliefs({list(self)!r})"
@@ -224,26 +225,20 @@ class Beliefs:
         """The belief with `key`, if inferred."""
         table = self.tables.get(key[0])
         row = None if table is None else table.get(key[1])
-        return None if row is None else _record(row)
+        return None if row is None else belief_of(row)
 
     def veracity(self, key: BeliefKey) -> float:
         """The veracity of `key`; an absent belief has veracity 0."""
         table = self.tables.get(key[0])
         row = None if table is None else table.get(key[1])
-        return 0.0 if row is None else row[3]
+        return 0.0 if row is None else row[2]
 
     def with_predicate(self, predicate: str) -> tuple[Belief, ...]:
         """The beliefs of `predicate`, sorted by key."""
         table = self.tables.get(predicate)
-        return () if table is None else tuple(map(_record, table.values()))
+        return () if table is None else tuple(map(belief_of, table.values()))
 
 
-def _record(row: BeliefRow) -> Belief:
-    """The `Belief` record of a row."""
-    return _TNEW(Belief, row)
-
-
-_TNEW = tuple.__new__
 _SET_TABLES = Beliefs.__dict__["tables"].__set__
 
 
