@@ -159,6 +159,7 @@ def _loop({args}):
     _g_first = True
     _g_dkeys = None
     _g_idents = _dict()
+    _g_tpred, _g_tids = _g_tkey
     _g_controlled = _controlled(_g_caps, _g_state.percepts.rows)
     if not _plain(_g_state.percepts.tables):
         raise _Replay
@@ -179,7 +180,7 @@ _SCORE = """\
 
 _ENDS = """\
         _g_utilities = _tuple(_g_ev)
-        _g_q = _dget(_Tget(_g_tkey[0], _NOB), _g_tkey[1])
+        _g_q = _dget(_Tget(_g_tpred, _NOB), _g_tids)
         _g_ver = 0.0 if _g_q is None else _bver(_g_q)
         if ((1.0 - _g_ver) if _g_neg else _g_ver) >= _th or _g_index + 1 >= _g_limit:
             _g_done.update(_g_ach)
@@ -392,7 +393,10 @@ def _inference(
     prologue, _, _ = layout([p for parts in grouped for p in parts], " " * 8)
     namespace["_g_ALL"] = frozenset().union(*(_inputs(s) for s in strata))
     lines = [
-        "        _g_changed = _g_ALL if _g_first else _g_attrs | _g_kinds",
+        "        if _g_first:",
+        "            _g_changed = _g_ALL",
+        "        else:",
+        "            _g_changed = _g_attrs | _g_kinds if _g_kinds else _g_attrs",
         *prologue,  # sets _n, the new beliefs of this cycle, to 0
         "        _maxb = _g_maxb",  # less the beliefs kept, as strata are kept
     ]
