@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from operator import itemgetter
 
 from pugu.errors import PugResourceError
 from pugu.expr.codegen import constant, define
@@ -70,9 +69,12 @@ Caps = Sequence[tuple[str, Sequence[tuple[str, float, float]]]]
 """The control caps by type (`pugu.processing.Processing.caps`)."""
 
 Controlled = tuple[
-    str, tuple[str, str], tuple[tuple[str, float, float, tuple[str, str, str]], ...]
+    str,
+    tuple[str, str],
+    tuple[tuple[str, float, float, tuple[str, str, str], tuple[str, str]], ...],
 ]
-"""An entity with controls: its type, ``(type, id)`` and capped attributes."""
+"""An entity with controls: its type, ``(type, id)`` and each capped attribute
+with its caps, its key and ``(type, attribute)``."""
 
 
 def _plain(tables: Mapping[tuple[str, str], Mapping[str, object]]) -> bool:
@@ -93,20 +95,20 @@ def _plain(tables: Mapping[tuple[str, str], Mapping[str, object]]) -> bool:
 def _plan(keys: Sequence[tuple[str, str, str]]) -> tuple[Planned, ...]:
     """The changes with `keys`, as runs of changes to one entity, in order.
 
-    Each run is ``(type, (type, id), ((attr, key), ...))``.
+    Each run is ``(type, (type, id), ((attr, (type, attr)), ...))``.
     """
     plan: list[Planned] = []
-    for key in keys:
-        kind, ident, attr = key
+    for kind, ident, attr in keys:
         if plan and plan[-1][1] == (kind, ident):
-            plan[-1] = (kind, plan[-1][1], (*plan[-1][2], (attr, key)))
+            plan[-1] = (kind, plan[-1][1], (*plan[-1][2], (attr, (kind, attr))))
         else:
-            plan.append((kind, (kind, ident), ((attr, key),)))
+            plan.append((kind, (kind, ident), ((attr, (kind, attr)),)))
     return tuple(plan)
 
 
-Planned = tuple[str, tuple[str, str], tuple[tuple[str, tuple[str, str, str]], ...]]
-"""Changes to one entity: its type, ``(type, id)`` and ``(attr, key)`` pairs."""
+Planned = tuple[str, tuple[str, str], tuple[tuple[str, tuple[str, str]], ...]]
+"""Changes to one entity: its type, ``(type, id)``, each attribute and
+``(type, attribute)``."""
 
 
 def _controlled(
@@ -120,7 +122,7 @@ def _controlled(
         (
             kind,
             (kind, ident),
-            tuple((a, lo, hi, (kind, ident, a)) for a, lo, hi in specs),
+            tuple((a, lo, hi, (kind, ident, a), (kind, a)) for a, lo, hi in specs),
         )
         for kind, specs in caps
         for ident, _ in rows.get(kind, ())
@@ -145,7 +147,6 @@ _NAMES: dict[str, object] = {
     "_range": range,
     "_g_ACH": MotiveKind.ACHIEVEMENT,
     "_g_MAINT": MotiveKind.MAINTENANCE,
-    "_kind_attr": itemgetter(0, 2),
     "_entities": _entities,
     "_controlled": _controlled,
     "_plan": _plan,
@@ -206,14 +207,14 @@ _WRITE = """\
         _g_rows = _dict(_g_R)
         _g_fresh = {}
         _g_kinds = _set()
-        _g_eas = []
-        _g_ea_add = _g_eas.append
+        _g_pairs = []
+        _g_pair_add = _g_pairs.append
         _g_written = {}
         _g_copied = _set()
         for _g_kind, _g_entity, _g_specs in _g_controlled:
             _g_table = _Iget(_g_entity)
             _g_copy = None
-            for _g_attr, _g_low, _g_high, _g_key in _g_specs:
+            for _g_attr, _g_low, _g_high, _g_key, _g_pair in _g_specs:
                 _g_x = _g_sget(_g_key, 0.0)
                 _g_x = _g_x if _g_x > _g_low else _g_low
                 _g_x = _g_written[_g_key] = _g_x if _g_x < _g_high else _g_high
@@ -226,7 +227,7 @@ _WRITE = """\
                     _g_copy = _g_fresh[_g_entity] = _dict(_g_table)
                     _g_copied.add(_g_kind)
                 _g_copy[_g_attr] = _g_x
-                _g_ea_add(_g_key)
+                _g_pair_add(_g_pair)
                 if _g_old is _MISSING:
                     _g_kinds.add(_g_kind)
         if not _g_sums.keys() <= _g_written.keys():
@@ -259,7 +260,7 @@ _APPLY = """\
             if _g_found is None:
                 raise _Replay
             _g_table = _g_fresh.get(_g_entity)
-            for (_g_attr, _g_ea), _g_x in _zip(_g_changes, _g_xs):
+            for (_g_attr, _g_pair), _g_x in _zip(_g_changes, _g_xs):
                 _g_old = _g_found[_g_attr]
                 _g_total = _g_old + _g_x  # a symbol raises
                 if _g_total - _g_total != 0.0:
@@ -274,13 +275,13 @@ _APPLY = """\
                     _g_tables[_g_entity] = _g_table
                     _g_copied.add(_g_kind)
                 _g_table[_g_attr] = _g_total
-                _g_ea_add(_g_ea)
+                _g_pair_add(_g_pair)
         for _g_kind in _g_copied:
             _g_ids = _g_idents.get(_g_kind)
             if _g_ids is None:
                 _g_ids = _g_idents[_g_kind] = _entities(_g_kind, _g_rows[_g_kind])
             _g_rows[_g_kind] = _tuple(_zip(_g_ids[0], _map(_Iget, _g_ids[1])))
-        _g_attrs = _set(_map(_kind_attr, _g_eas))
+        _g_attrs = _set(_g_pairs)
         _g_percepts = _g_Percepts(_g_rows, _g_tables)
 """
 
