@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import pickle
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -51,6 +52,16 @@ SCENARIOS = [
     "vacuum/doorway",
     "vacuum/recharge",
 ]
+
+
+def steps_text(
+    problem: Any, start: Percepts, intentions: list[Intention], target: Target
+) -> str:
+    """A trajectory's steps, or the error it ends with, as text."""
+    found = reference_or_error(
+        lambda: list(trajectory(problem, start, intentions, target))
+    )
+    return repr(found)
 
 
 def both(run: Callable[[], Any]) -> tuple[Any, Any]:
@@ -201,13 +212,7 @@ def test_a_control_outside_the_caps_is_handled_as_the_general_path_does(
     intentions = [Intention("push", ("B1", "B2"))]
     target = Target(("far", ("B1", "B2")), False)
 
-    def steps() -> str:
-        found = reference_or_error(
-            lambda: list(trajectory(made, scene, intentions, target))
-        )
-        return repr(found)
-
-    fast, slow = both(steps)
+    fast, slow = both(partial(steps_text, made, scene, intentions, target))
     assert fast == slow
     assert ("'z'" in fast) if what == "z" else ("not in the state" in fast)
 
@@ -246,12 +251,7 @@ def test_ints_and_bools_from_the_python_api_simulate_as_on_the_general_path(
     intentions = [Intention("move-to", ("R1", "O3"))]
     target = Target(("robot-at", ("R1", "O3")), False)
 
-    def steps() -> str:
-        found = reference_or_error(
-            lambda: list(trajectory(loaded, start, intentions, target))
-        )
-        return repr(found)
-
+    steps = partial(steps_text, loaded, start, intentions, target)
     fast = steps()
     assert general_cycles[:1] == [0]  # the loop left the first cycle to it
     assert len(general_cycles) < 10  # and took the floats that followed
