@@ -65,8 +65,10 @@ class RuleText:
     """A generated rule's source, kept so that rules can be fused into one function.
 
     `lines` are its body, indented inside the function and starting with the
-    one-pass loop that a failed match leaves; `namespace` holds the
-    generated names the lines use (`pugu.kb.ruletext.fuse`).
+    block a failed match leaves (a one-pass loop, or an ``if`` on the rows
+    it needs when no failure must leave it from outside its loops);
+    `namespace` holds the generated names the lines use
+    (`pugu.kb.ruletext.fuse`).
     """
 
     prologue: tuple[str, ...]

@@ -1,10 +1,10 @@
 """Generated rule text compiled into a function, alone or several rules fused.
 
 A generated rule (`pugu.kb.rulegen`) is kept as a `RuleText`: its body lines,
-inside a one-pass loop that a failed match leaves, with the generated names
-they use. `section` (and `layout`) lay out several of them to run in turn
-inside a larger function; `fuse` compiles such a section into a function of
-its own (a rule alone is the case of one).
+inside the block a failed match leaves (`pugu.kb.model.RuleText`), with the
+generated names they use. `section` (and `layout`) lay out several of them
+to run in turn inside a larger function; `fuse` compiles such a section into
+a function of its own (a rule alone is the case of one).
 """
 
 from __future__ import annotations

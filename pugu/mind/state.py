@@ -2,8 +2,8 @@
 
 A `State` is immutable. Its percepts are sorted by type and id, and indexed
 by type (so that a rule over a robot and an object costs O(objects), not
-O(entities squared)) and by ``(type, id)``; its beliefs are indexed by key
-and by predicate. Successor states are new objects.
+O(entities squared)) and by ``(type, id)``; its beliefs are indexed by
+predicate and then by ids. Successor states are new objects.
 
 The indexes generated rules read (`pugu.kb.rulegen`) are the substance of
 a percept set: `Percepts.rows` gives each type's ``(id, attribute table)``
