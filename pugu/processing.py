@@ -88,10 +88,7 @@ class Processing:
             (kind, tuple((a, s.low, s.high) for a, s in sorted(specs.items())))
             for kind, specs in sorted(_caps_by_kind(problem.controls).items())
         )
-        bound = tuple(
-            None if skill.code is None else skill.code(*intention.args)
-            for intention, skill in skills
-        )
+        bound = tuple(_bound(skill, intention) for intention, skill in skills)
         return Processing(problem, tuple(skills), caps, bound)
 
     def controls(
@@ -187,6 +184,18 @@ def add_controls(
     for entity_attr, value in values:
         sums[entity_attr] = sums.get(entity_attr, 0.0) + value
     active.append(ActiveIntention(intention, mismatch, values))
+
+
+def _bound(skill: Skill, intention: Intention) -> GeneratedRule | None:
+    """The skill's code bound to the intention's arguments, if it has code.
+
+    An intention with the wrong number of arguments (the Python API lets one
+    through) gets none: the reference path reports it.
+    """
+    if skill.code is None or len(intention.args) != len(skill.params):
+        return None
+    bound: GeneratedRule = skill.code(*intention.args)
+    return bound
 
 
 def compute_controls(

@@ -39,7 +39,7 @@ from pugu.lang.reader import read_text
 from pugu.mind.beliefs import Percept
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import Percepts
-from pugu.processing import Processing, initial_percepts
+from pugu.processing import Processing, compute_controls, initial_percepts
 from pugu.settings import Settings
 from pugu.simulate import trajectory
 from pugu.task import plan_task
@@ -332,3 +332,19 @@ def test_a_percept_set_cannot_be_given_other_rows() -> None:
         percepts.rows = {}  # type: ignore[misc]
     with pytest.raises(AttributeError):
         percepts.tables = {}  # type: ignore[misc]
+
+
+def test_an_intention_with_the_wrong_number_of_arguments_fails_as_the_reference() -> (
+    None
+):
+    """Skills are bound to their arguments only when the number fits (review)."""
+    loaded = load_problem(resolve("rover/navigation"))
+    state = infer(loaded.kb, initial_percepts(loaded), loaded.settings)
+    wrong = [Intention("move-to", ("R1",))]
+    with pytest.raises(Exception) as reference:
+        compute_controls(loaded, state, wrong, reference=True)
+    with pytest.raises(Exception) as default:
+        compute_controls(loaded, state, wrong)
+    assert "_bind" not in str(reference.value)  # matching's error, not generated code's
+    assert type(default.value) is type(reference.value)
+    assert str(default.value) == str(reference.value)
