@@ -14,7 +14,8 @@ general path it must agree with, value for value.
 Consecutive changes of one entity share its table lookups; a change is
 always a float (the processes' code checks each value it adds). A cycle
 never adds or removes entities (a change to an unknown one asks for the
-general path), so the ids of each type's rows are listed once per run.
+general path), so the ids of each type's rows are listed once per run
+(what the loop calls at run time is in `pugu.kb.loopruntime`).
 
 The loop raises (most often `Replay`) wherever the general path must decide:
 an undeclared control, a change to an unknown entity or to a value that is
@@ -29,14 +30,13 @@ argument from the layers above the knowledge base.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 
 from pugu.errors import PugResourceError
 from pugu.expr.codegen import constant, define
 from pugu.kb import fusion
+from pugu.kb.loopruntime import NAMES
 from pugu.kb.model import GeneratedRule, Motive, Process
-from pugu.kb.ruleruntime import HELPERS, Replay
 from pugu.kb.ruletext import Part, layout, section
 from pugu.kb.strata import Stratum
 from pugu.lang.syntax import MotiveKind
@@ -57,102 +57,6 @@ for knowledge that is not all simple); and ``(Step, State, Percepts,
 new_beliefs, UtilityEvent, ActiveIntention, check_controls)``.
 """
 
-
-def _entities(
-    kind: str, rows: Sequence[tuple[str, object]]
-) -> tuple[tuple[str, ...], tuple[tuple[str, str], ...]]:
-    """The ids of a type's rows and their ``(type, id)`` keys, in row order."""
-    return tuple(i for i, _ in rows), tuple((kind, i) for i, _ in rows)
-
-
-Caps = Sequence[tuple[str, Sequence[tuple[str, float, float]]]]
-"""The control caps by type (`pugu.processing.Processing.caps`)."""
-
-Controlled = tuple[
-    str,
-    tuple[str, str],
-    tuple[tuple[str, float, float, tuple[str, str, str], tuple[str, str]], ...],
-]
-"""An entity with controls: its type, ``(type, id)`` and each capped attribute
-with its caps, its key and ``(type, attribute)``."""
-
-
-def _plain(tables: Mapping[tuple[str, str], Mapping[str, object]]) -> bool:
-    """Whether every percept value is a float or a symbol.
-
-    The Python API lets ints and bools through; the loop leaves states with
-    them to the general path. Its writes and changes add only floats, so in
-    a run every value stays a float or a symbol, which lets it add to an
-    old value without testing its type (a symbol raises).
-    """
-    return all(
-        type(value) is float or type(value) is str
-        for table in tables.values()
-        for value in table.values()
-    )
-
-
-def _plan(keys: Sequence[tuple[str, str, str]]) -> tuple[Planned, ...]:
-    """The changes with `keys`, as runs of changes to one entity, in order.
-
-    Each run is ``(type, (type, id), ((attr, (type, attr)), ...))``.
-    """
-    plan: list[Planned] = []
-    for kind, ident, attr in keys:
-        if plan and plan[-1][1] == (kind, ident):
-            plan[-1] = (kind, plan[-1][1], (*plan[-1][2], (attr, (kind, attr))))
-        else:
-            plan.append((kind, (kind, ident), ((attr, (kind, attr)),)))
-    return tuple(plan)
-
-
-Planned = tuple[str, tuple[str, str], tuple[tuple[str, tuple[str, str]], ...]]
-"""Changes to one entity: its type, ``(type, id)``, each attribute and
-``(type, attribute)``."""
-
-
-def _controlled(
-    caps: Caps, rows: Mapping[str, Sequence[tuple[str, object]]]
-) -> tuple[Controlled, ...]:
-    """Each entity with controls, in sorted order, with its attributes' caps and keys.
-
-    The entities of a run never change, so the loop lists them once.
-    """
-    return tuple(
-        (
-            kind,
-            (kind, ident),
-            tuple((a, lo, hi, (kind, ident, a), (kind, a)) for a, lo, hi in specs),
-        )
-        for kind, specs in caps
-        for ident, _ in rows.get(kind, ())
-    )
-
-
-_NAMES: dict[str, object] = {
-    **HELPERS,
-    "_Replay": Replay,
-    "_copysign": math.copysign,
-    "_MISSING": object(),
-    "_STILL": 1e-12,
-    "_sorted": sorted,
-    "_tuple": tuple,
-    "_dict": dict,
-    "_list": list,
-    "_set": set,
-    "_abs": abs,
-    "_tnew": tuple.__new__,
-    "_map": map,
-    "_zip": zip,
-    "_range": range,
-    "_g_ACH": MotiveKind.ACHIEVEMENT,
-    "_g_MAINT": MotiveKind.MAINTENANCE,
-    "_entities": _entities,
-    "_controlled": _controlled,
-    "_plan": _plan,
-    "_iter": iter,
-    "_plain": _plain,
-}
 
 _START = """\
 def _loop({args}):
@@ -235,15 +139,19 @@ _WRITE = """\
         _g_tables = _dict(_g_I)
         _g_tables.update(_g_fresh)
         _Iget = _g_tables.get
+{rows}        _Rget = _g_rows.get
+        _D = {}
+        _Dget = _D.get
+"""
+
+_ROWS = """\
         for _g_kind in _g_copied:
             _g_ids = _g_idents.get(_g_kind)
             if _g_ids is None:
                 _g_ids = _g_idents[_g_kind] = _entities(_g_kind, _g_rows[_g_kind])
             _g_rows[_g_kind] = _tuple(_zip(_g_ids[0], _map(_Iget, _g_ids[1])))
-        _Rget = _g_rows.get
-        _D = {}
-        _Dget = _D.get
 """
+"""New rows for the types whose tables were copied (``_g_copied``)."""
 
 _APPLY = """\
         for _g_x in _D.values():
@@ -276,12 +184,7 @@ _APPLY = """\
                     _g_copied.add(_g_kind)
                 _g_table[_g_attr] = _g_total
                 _g_pair_add(_g_pair)
-        for _g_kind in _g_copied:
-            _g_ids = _g_idents.get(_g_kind)
-            if _g_ids is None:
-                _g_ids = _g_idents[_g_kind] = _entities(_g_kind, _g_rows[_g_kind])
-            _g_rows[_g_kind] = _tuple(_zip(_g_ids[0], _map(_Iget, _g_ids[1])))
-        _g_attrs = _set(_g_pairs)
+{rows}        _g_attrs = _set(_g_pairs)
         _g_percepts = _g_Percepts(_g_rows, _g_tables)
 """
 
@@ -349,13 +252,13 @@ def simulation_loop(
     process_parts = fusion.process_parts(processes)
     if motive_parts is None or process_parts is None:
         return None
-    namespace: dict[str, object] = dict(_NAMES)
+    namespace: dict[str, object] = dict(NAMES)
     lines = [_START.format(args=LOOP_ARGS, emitters=_emitters(len(motives))), _SCORE]
     lines += _section(motive_parts, namespace)
     lines += _scoring(motives)
-    lines += [_ENDS, _WRITE]
+    lines += [_ENDS, _WRITE.replace("{rows}", _ROWS)]
     lines += _section(process_parts, namespace)
-    lines += [_STEP, _APPLY]
+    lines += [_STEP, _APPLY.replace("{rows}", _ROWS)]
     simple = all(s.simple for s in strata)
     inference = _inference(strata, namespace) if simple else [_INFER_GENERAL]
     if inference is None:

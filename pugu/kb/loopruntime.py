@@ -1,0 +1,114 @@
+"""What the generated simulation loop (`pugu.kb.loop`) calls at run time.
+
+Beside the rules' helpers (`pugu.kb.ruleruntime.HELPERS`), the loop lists
+once per run what its cycles would otherwise rebuild: the entities with
+controls (`controlled`), the ids of each type's rows (`entities`), the
+plan of a sequence of changes (`plan`); and it checks once that every
+percept value is a float or a symbol (`plain`). `NAMES` is its namespace.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+from pugu.kb.ruleruntime import HELPERS, Replay
+from pugu.lang.syntax import MotiveKind
+
+
+def entities(
+    kind: str, rows: Sequence[tuple[str, object]]
+) -> tuple[tuple[str, ...], tuple[tuple[str, str], ...]]:
+    """The ids of a type's rows and their ``(type, id)`` keys, in row order."""
+    return tuple(i for i, _ in rows), tuple((kind, i) for i, _ in rows)
+
+
+Caps = Sequence[tuple[str, Sequence[tuple[str, float, float]]]]
+"""The control caps by type (`pugu.processing.Processing.caps`)."""
+
+Controlled = tuple[
+    str,
+    tuple[str, str],
+    tuple[tuple[str, float, float, tuple[str, str, str], tuple[str, str]], ...],
+]
+"""An entity with controls: its type, ``(type, id)`` and each capped attribute
+with its caps, its key and ``(type, attribute)``."""
+
+
+def plain(tables: Mapping[tuple[str, str], Mapping[str, object]]) -> bool:
+    """Whether every percept value is a float or a symbol.
+
+    The Python API lets ints and bools through; the loop leaves states with
+    them to the general path. Its writes and changes add only floats, so in
+    a run every value stays a float or a symbol, which lets it add to an
+    old value without testing its type (a symbol raises).
+    """
+    return all(
+        type(value) is float or type(value) is str
+        for table in tables.values()
+        for value in table.values()
+    )
+
+
+def plan(keys: Sequence[tuple[str, str, str]]) -> tuple[Planned, ...]:
+    """The changes with `keys`, as runs of changes to one entity, in order.
+
+    Each run is ``(type, (type, id), ((attr, (type, attr)), ...))``.
+    """
+    plan: list[Planned] = []
+    for kind, ident, attr in keys:
+        if plan and plan[-1][1] == (kind, ident):
+            plan[-1] = (kind, plan[-1][1], (*plan[-1][2], (attr, (kind, attr))))
+        else:
+            plan.append((kind, (kind, ident), ((attr, (kind, attr)),)))
+    return tuple(plan)
+
+
+Planned = tuple[str, tuple[str, str], tuple[tuple[str, tuple[str, str]], ...]]
+"""Changes to one entity: its type, ``(type, id)``, each attribute and
+``(type, attribute)``."""
+
+
+def controlled(
+    caps: Caps, rows: Mapping[str, Sequence[tuple[str, object]]]
+) -> tuple[Controlled, ...]:
+    """Each entity with controls, in sorted order, with its attributes' caps and keys.
+
+    The entities of a run never change, so the loop lists them once.
+    """
+    return tuple(
+        (
+            kind,
+            (kind, ident),
+            tuple((a, lo, hi, (kind, ident, a), (kind, a)) for a, lo, hi in specs),
+        )
+        for kind, specs in caps
+        for ident, _ in rows.get(kind, ())
+    )
+
+
+NAMES: dict[str, object] = {
+    **HELPERS,
+    "_Replay": Replay,
+    "_copysign": math.copysign,
+    "_MISSING": object(),
+    "_STILL": 1e-12,
+    "_sorted": sorted,
+    "_tuple": tuple,
+    "_dict": dict,
+    "_list": list,
+    "_set": set,
+    "_abs": abs,
+    "_tnew": tuple.__new__,
+    "_map": map,
+    "_zip": zip,
+    "_range": range,
+    "_g_ACH": MotiveKind.ACHIEVEMENT,
+    "_g_MAINT": MotiveKind.MAINTENANCE,
+    "_entities": entities,
+    "_controlled": controlled,
+    "_plan": plan,
+    "_iter": iter,
+    "_plain": plain,
+}
+"""The loop's namespace: the rules' helpers, these and a few builtins."""
