@@ -176,15 +176,10 @@ class Loop:
     @staticmethod
     def of(processing: Processing) -> Loop | None:
         """The loop, or None where only the general path can run."""
-        kb = processing.problem.kb
-        code = kb.fused.loop.get()
-        intentions = (i for i, _ in processing.skills)
-        skills = tuple(
-            (i, code)
-            for i, code in zip(intentions, processing.bound, strict=True)
-            if code is not None
-        )
-        if code is None or len(skills) < len(processing.skills):
+        code = processing.problem.kb.fused.loop.get()
+        pairs = zip(processing.skills, processing.bound, strict=True)
+        skills = tuple((i, skill) for (i, _), skill in pairs if skill is not None)
+        if code is None or len(skills) < len(processing.bound):
             return None
         return Loop(processing, code, skills)
 

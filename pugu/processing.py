@@ -74,7 +74,7 @@ class Processing:
     problem: Problem
     skills: tuple[tuple[Intention, Skill], ...]  # the intentions whose skill exists
     caps: tuple[tuple[str, tuple[tuple[str, float, float], ...]], ...]  # sorted
-    bound: tuple[GeneratedRule | None, ...] = ()  # each skill's code, bound to its args
+    bound: tuple[GeneratedRule | None, ...]  # each skill's code, bound to its args
 
     @staticmethod
     def of(problem: Problem, intentions: Sequence[Intention] = ()) -> Processing:

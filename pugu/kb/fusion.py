@@ -112,16 +112,14 @@ class Deferred:
     and processes of the general path).
     """
 
-    __slots__ = ("_made", "_make", "_value")
+    __slots__ = ("_make", "_value")
 
     def __init__(self, make: Callable[[], GeneratedRule | None]):
         self._make: Callable[[], GeneratedRule | None] | None = make
         self._value: GeneratedRule | None = None
-        self._made = False
 
     def get(self) -> GeneratedRule | None:
         """The function, made on the first call."""
-        if not self._made and self._make is not None:
-            self._value = self._make()
-            self._made, self._make = True, None
+        if self._make is not None:
+            self._value, self._make = self._make(), None
         return self._value
