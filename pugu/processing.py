@@ -110,7 +110,7 @@ class Processing:
     ) -> tuple[dict[EntityAttr, float], tuple[ActiveIntention, ...]]:
         sums: dict[EntityAttr, float] = {}
         active: list[ActiveIntention] = []
-        indexes = _indexes(scene)
+        indexes = scene.indexes()
         for (intention, skill), code in zip(self.skills, self.bound, strict=True):
             found: Found | None
             if compiled and code is not None:
@@ -162,7 +162,7 @@ class Processing:
 
     def _changes(self, scene: Scene, compiled: bool) -> dict[EntityAttr, float]:
         deltas: dict[EntityAttr, float] = {}
-        indexes = _indexes(scene)
+        indexes = scene.indexes()
         for process in self.problem.kb.processes:
             if compiled and process.code is not None:
                 process.code(*indexes, deltas, deltas.get)
@@ -226,17 +226,6 @@ def process_changes(
 def apply_changes(percepts: Percepts, deltas: Mapping[EntityAttr, float]) -> Percepts:
     """Percepts with each delta added to its attribute."""
     return _with_values_checked(percepts, deltas, add=True)
-
-
-def _indexes(scene: Scene) -> tuple[object, ...]:
-    """The arguments every generated rule starts with (`pugu.kb.rulegen`)."""
-    percepts, beliefs = scene.percepts, scene.beliefs
-    return (
-        percepts.rows.get,
-        percepts.tables.get,
-        beliefs.tables.get,
-        scene.threshold,
-    )
 
 
 def _skill_by_matching(

@@ -62,13 +62,7 @@ def score_state(
     scene = Scene(state.percepts, state.beliefs, threshold)
     scored: list[tuple[Motive, list[tuple[tuple[str, ...], float]]]] | None = None
     if not reference:
-        percepts, beliefs = state.percepts, state.beliefs
-        indexes = (
-            percepts.rows.get,
-            percepts.tables.get,
-            beliefs.tables.get,
-            threshold,
-        )
+        indexes = scene.indexes()
         try:
             fused = kb.fused.motives.get()
             scored = _fused(kb, fused, indexes) if fused else None
@@ -112,14 +106,7 @@ def _values(
     """Each match's head ids and non-zero value, in match order."""
     found: list[tuple[tuple[str, ...], float]] = []
     if compiled and motive.code is not None:
-        percepts, beliefs = scene.percepts, scene.beliefs
-        motive.code(
-            percepts.rows.get,
-            percepts.tables.get,
-            beliefs.tables.get,
-            scene.threshold,
-            found.append,
-        )
+        motive.code(*scene.indexes(), found.append)
         return found
     for env in match_rule(motive.rule, scene):
         key = _head_key(motive, env)
