@@ -199,15 +199,16 @@ class RuleSource:
         whatever the order. The others follow in order: each binds its
         variable, or tests it when a slot before it in the pattern bound it.
         """
-        first = [s for s in slots if s.var is None or s.var in self.variables]
-        self._read([(slot, True) for slot in first], table)
+        first: list[tuple[Slot, bool]] = []
         rest: list[tuple[Slot, bool]] = []
-        bound: set[str] = set()
+        bound: set[str] = set()  # bound by a slot before, in this pattern
         for slot in slots:
-            if not any(slot is other for other in first):
-                assert slot.var is not None
+            if slot.var is None or slot.var in self.variables:
+                first.append((slot, True))
+            else:
                 rest.append((slot, slot.var in bound))
                 bound.add(slot.var)
+        self._read(first, table)
         self._read(rest, table)
 
     def _read(self, slots: list[tuple[Slot, bool]], table: str) -> None:
@@ -363,6 +364,11 @@ class RuleSource:
             floats=self.library.floats,
         )
 
+    def _add_called(self, writer: SourceWriter) -> None:
+        """Put the user functions `writer`'s text calls into the namespace."""
+        for name in writer.called:
+            self.namespace[self.library.names[name]] = self.library.compiled[name]
+
     def _inlined(self, expr: Expr, variables: Mapping[str, str]) -> str:
         """The text of `expr` over `variables`, a user function it is a call of inlined.
 
@@ -378,9 +384,7 @@ class RuleSource:
         if definition is None:
             writer = self._writer(variables)
             text = writer.value(expr)
-            for name in writer.called:
-                compiled = self.library.compiled[name]
-                self.namespace[self.library.names[name]] = compiled
+            self._add_called(writer)
             return text
         assert isinstance(expr, Call)
         inner: dict[str, str] = {}
@@ -409,9 +413,7 @@ class RuleSource:
             if _boolean(expr):
                 writer = self._writer()
                 text = writer.test(expr)
-                for name in writer.called:
-                    compiled = self.library.compiled[name]
-                    self.namespace[self.library.names[name]] = compiled
+                self._add_called(writer)
                 self.emit(f"if not {text}: {self.fail()}")
             else:
                 self.emit(f"if not {self.value(expr)}: {self.fail()}")
