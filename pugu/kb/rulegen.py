@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from pugu.expr.builtins import BUILTINS, Emit
-from pugu.expr.codegen import SourceWriter, constant, define
+from pugu.expr.codegen import SourceWriter, constant
 from pugu.expr.library import FunctionLibrary
 from pugu.kb.model import (
     BeliefPattern,
@@ -48,7 +48,7 @@ from pugu.kb.model import (
     Slot,
 )
 from pugu.kb.ruleruntime import HELPERS
-from pugu.kb.ruletext import fuse, section
+from pugu.kb.ruletext import fuse, fuse_bound
 from pugu.lang.span import Span
 from pugu.lang.syntax import Call, Cond, Expr, If, Num, Sym, Value, Var
 
@@ -451,20 +451,16 @@ class RuleSource:
         `fixed` names the arguments of ``_bind``; the tuples made of them
         (`tuple_text`) are made once per binding.
         """
-        lines, namespace = section([((), self.rule_text())], " " * 8)
-        source = "".join(
-            [
-                f"def _bind({', '.join(self.fixed)}):\n",
-                *(f"    {name} = {text}\n" for text, name in self.constants.items()),
-                f"    def _rule({INDEX_ARGS}):\n",
-                *(f"{line}\n" for line in lines),
-                f"        return {self.on_fail}\n",
-                "    return _rule\n",
-            ]
+        constants = [f"{name} = {text}" for text, name in self.constants.items()]
+        return fuse_bound(
+            self.rule_text(),
+            self.fixed,
+            constants,
+            INDEX_ARGS,
+            self.on_fail,
+            label,
+            span,
         )
-        defined = define(source, namespace, f"{label} (whole)", span)
-        bound: GeneratedRule = defined["_bind"]
-        return bound
 
 
 def _boolean(expr: Expr) -> bool:

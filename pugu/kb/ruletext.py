@@ -4,7 +4,8 @@ A generated rule (`pugu.kb.rulegen`) is kept as a `RuleText`: its body lines,
 inside the block a failed match leaves (`pugu.kb.model.RuleText`), with the
 generated names they use. `section` (and `layout`) lay out several of them
 to run in turn inside a larger function; `fuse` compiles such a section into
-a function of its own (a rule alone is the case of one).
+a function of its own (a rule alone is the case of one), and `fuse_bound` a
+rule inside a function that binds some of its locals first.
 """
 
 from __future__ import annotations
@@ -71,6 +72,36 @@ def fuse(
     defined = define(source, namespace, f"{label} (whole)", span)
     rule: GeneratedRule = defined["_rule"]
     return rule
+
+
+def fuse_bound(
+    text: RuleText,
+    params: Sequence[str],
+    setup: Sequence[str],
+    header: str,
+    result: str,
+    label: str,
+    span: Span,
+) -> GeneratedRule:
+    """``_bind(PARAMS) -> _rule(HEADER)``: a rule whose `params` are bound first.
+
+    ``_bind`` runs the `setup` lines, then returns the rule (returning
+    `result`), which reads `params` and what `setup` made as its closure.
+    """
+    lines, namespace = section([((), text)], " " * 8)
+    source = "".join(
+        [
+            f"def _bind({', '.join(params)}):\n",
+            *(f"    {line}\n" for line in setup),
+            f"    def _rule({header}):\n",
+            *(f"{line}\n" for line in lines),
+            f"        return {result}\n",
+            "    return _rule\n",
+        ]
+    )
+    defined = define(source, namespace, f"{label} (whole)", span)
+    bound: GeneratedRule = defined["_bind"]
+    return bound
 
 
 def _indentation(line: str) -> str:
