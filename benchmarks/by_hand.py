@@ -9,7 +9,7 @@ and sensors, with no knowledge base, matcher or generated code:
   keeping veracities above 0 (the default inference threshold);
 * `simulate`: one trajectory of a set of intentions, as one `Record` per
   step (beliefs, active intentions with mismatches, controls written,
-  utilities), what `pugu.simulate.trajectory` produces.
+  utilities), what `pugu.simulation.trajectory` produces.
 
 A `World` is mutable: the simulation updates it in place, as a hand-written
 simulation would. `World.of` reads one from a pugu percept set. The rover's
@@ -345,7 +345,7 @@ def apply_processes(world: World) -> bool:
 
 @dataclass(frozen=True, slots=True)
 class Record:
-    """One simulated step: what `pugu.simulate.Step` holds, as plain data."""
+    """One simulated step: what `pugu.simulation.Step` holds, as plain data."""
 
     beliefs: Beliefs
     active: tuple[tuple[Intention, float], ...]

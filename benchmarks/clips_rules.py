@@ -27,7 +27,7 @@ from typing import Any
 from benchmarks import by_hand
 from benchmarks.scenes import rover_problem, scene
 from benchmarks.timing import Timing, compare
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.mind.state import Percepts
 
 try:

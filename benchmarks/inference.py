@@ -16,7 +16,7 @@ from functools import partial
 from benchmarks import by_hand
 from benchmarks.scenes import rover_problem, scene
 from benchmarks.timing import Timing, compare
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.kb.load import Problem
 from pugu.mind.state import Percepts, State
 

@@ -21,7 +21,7 @@ from pugu.kb.load import Problem, load_problem
 from pugu.mind.intentions import Intention, Target, target_of
 from pugu.mind.state import Percepts
 from pugu.processing import initial_percepts
-from pugu.simulate import Step, problem_goals, simulate, trajectory
+from pugu.simulation import Step, problem_goals, simulate, trajectory
 
 
 @dataclass(frozen=True, slots=True)

@@ -12,8 +12,8 @@ motions and tasks with it. The Python API (`pugu.api`)::
     result = pugu.plan(problem)
 
 The names `infer` and `simulate` here are the API functions; the engine
-modules of the same names are still imported as ``from pugu.infer import
-infer`` and ``from pugu.simulate import simulate``.
+modules of the same names are still imported as ``from pugu.inference import
+infer`` and ``from pugu.simulation import simulate``.
 """
 
 from __future__ import annotations

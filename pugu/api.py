@@ -26,7 +26,7 @@ from pathlib import Path
 
 from pugu.domains import resolve
 from pugu.errors import PugScenarioError
-from pugu.infer import infer as _infer
+from pugu.inference import infer as _infer
 from pugu.kb.load import Problem, load_problem
 from pugu.lang.syntax import Value
 from pugu.mind.beliefs import Percept
@@ -40,7 +40,7 @@ from pugu.mind.intentions import (
 from pugu.mind.state import Percepts, State
 from pugu.plans import PlanResult
 from pugu.processing import initial_percepts
-from pugu.simulate import Ending, Simulation, Step, summarize, trajectory
+from pugu.simulation import Ending, Simulation, Step, summarize, trajectory
 from pugu.task import plan_task
 from pugu.trace.tracer import Tracer
 

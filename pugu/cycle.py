@@ -25,7 +25,7 @@ from functools import partial
 from typing import NamedTuple
 
 from pugu.faults import check_controls
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.kb.load import Problem
 from pugu.kb.model import GeneratedRule
 from pugu.mind.beliefs import BeliefKey
@@ -230,5 +230,5 @@ _KIT = (
 def _infer(
     problem: Problem, percepts: Percepts, since: State, changes: Changes
 ) -> State:
-    """The next state of knowledge that is not all simple (`pugu.infer`)."""
+    """The next state of knowledge that is not all simple (`pugu.inference`)."""
     return infer(problem.kb, percepts, problem.settings, since=since, changes=changes)

@@ -12,7 +12,7 @@ loses; candidates compare by average utility, then fewer states, then skill
 order in the knowledge file, then entity names. Within one planning call no
 simulation runs twice (`Simulations` memoises them), and a candidate that
 adds one intention to a set already simulated takes the steps before that
-intention first applies from the earlier run (`pugu.simulate.shared_with`).
+intention first applies from the earlier run (`pugu.simulation.shared_with`).
 
 Entry points: `plan_motion`, `Simulations`.
 """
@@ -29,7 +29,7 @@ from pugu.mind.beliefs import BeliefKey, key_text
 from pugu.mind.intentions import Intention, Target, target_of
 from pugu.mind.state import State
 from pugu.plans import MotionPlan
-from pugu.simulate import Shared, Simulation, Step, shared_with, simulate
+from pugu.simulation import Shared, Simulation, Step, shared_with, simulate
 from pugu.trace.events import MotionCandidate, MotionPlanned, source_summary
 from pugu.trace.tracer import NullTracer, Tracer
 

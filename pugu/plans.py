@@ -18,7 +18,7 @@ from pugu.kb.load import Problem
 from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import State
-from pugu.simulate import Simulation, Step, trajectory
+from pugu.simulation import Simulation, Step, trajectory
 from pugu.utility import UtilityEvent
 
 

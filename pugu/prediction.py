@@ -5,7 +5,7 @@ cycle: the capped controls written, the summed process changes, and the
 next percept set. It works on percept rows: a table is copied only for an
 entity whose values change, the records of unchanged entities are shared,
 and it notes which types and attributes changed so that inference can reuse
-what does not depend on them (`pugu.infer`). Anything unusual (an
+what does not depend on them (`pugu.inference`). Anything unusual (an
 undeclared control, a process left to the reference matcher, a change that
 names an unknown entity or a non-numeric attribute, a sum that is not
 finite, generated code that fails) takes the general path of

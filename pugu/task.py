@@ -23,7 +23,7 @@ import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
 
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.kb.load import Problem
 from pugu.kb.model import Rule
 from pugu.mind.beliefs import BeliefKey
@@ -40,7 +40,7 @@ from pugu.plans import (
 from pugu.processing import initial_percepts
 from pugu.ranking import rank
 from pugu.retrieval import retrieve
-from pugu.simulate import problem_goals
+from pugu.simulation import problem_goals
 from pugu.trace.events import TaskNode
 from pugu.trace.tracer import NullTracer, Tracer
 

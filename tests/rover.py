@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 from pugu.domains import resolve
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.kb.load import Problem, load_problem
 from pugu.lang.syntax import Value
 from pugu.mind.intentions import Intention, Target, target_of
 from pugu.mind.state import State
 from pugu.processing import initial_percepts
-from pugu.simulate import Simulation, simulate
+from pugu.simulation import Simulation, simulate
 
 
 def rover(name: str, **overrides: Value) -> Problem:

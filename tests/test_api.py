@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import importlib
+import pkgutil
+import types
 from pathlib import Path
 
 import pytest
@@ -13,7 +15,7 @@ from pugu.errors import PugDefinitionError, PugError, PugScenarioError
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import State
 from pugu.plans import PlanResult, PlanStatus
-from pugu.simulate import Ending
+from pugu.simulation import Ending
 from pugu.trace.events import SimulationFinished, TaskNode
 from pugu.trace.tracer import ListTracer
 
@@ -24,11 +26,24 @@ def test_public_names_are_exported() -> None:
         assert getattr(pugu, name) is not None
 
 
-def test_engine_modules_stay_importable_under_the_api_names() -> None:
-    # pugu.infer and pugu.simulate are the API functions; the modules remain.
+def test_no_package_attribute_shadows_a_submodule() -> None:
+    # pugu.infer and pugu.simulate are the API functions; the engine modules
+    # are pugu.inference and pugu.simulation, so no name means two things.
     assert callable(pugu.infer) and callable(pugu.simulate)
-    assert importlib.import_module("pugu.infer").infer is not pugu.infer
-    assert importlib.import_module("pugu.simulate").simulate is not pugu.simulate
+    for package in [pugu, *_subpackages(pugu)]:
+        for info in pkgutil.iter_modules(package.__path__):
+            found = getattr(package, info.name, None)
+            if found is not None:
+                module = importlib.import_module(f"{package.__name__}.{info.name}")
+                assert found is module, f"{package.__name__}.{info.name}"
+
+
+def _subpackages(package: types.ModuleType) -> list[types.ModuleType]:
+    return [
+        importlib.import_module(f"{package.__name__}.{info.name}")
+        for info in pkgutil.iter_modules(package.__path__)
+        if info.ispkg
+    ]
 
 
 def test_load_scenario_by_shipped_name_or_path() -> None:

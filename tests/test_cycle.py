@@ -31,7 +31,7 @@ from test_rule_codegen import (
 from pugu import cycle, prediction
 from pugu.cli import main
 from pugu.domains import resolve
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.kb.knowledge_base import compile_knowledge
 from pugu.kb.load import load_problem
 from pugu.lang.build import build_document
@@ -41,7 +41,7 @@ from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import Percepts
 from pugu.processing import Processing, compute_controls, initial_percepts
 from pugu.settings import Settings
-from pugu.simulate import trajectory
+from pugu.simulation import trajectory
 from pugu.task import plan_task
 
 SCENARIOS = [
@@ -141,7 +141,7 @@ def test_a_cycle_the_loop_cannot_finish_is_replayed(
 def test_knowledge_that_is_not_all_simple_runs_in_the_loop(
     general_cycles: list[int],
 ) -> None:
-    """Concepts that read beliefs: the loop infers by `pugu.infer`, no fallback."""
+    """Concepts that read beliefs: the loop infers by `pugu.inference`, no fallback."""
     document = build_document(read_text(LAYERED))
     kb = compile_knowledge([document.module], {})
     assert not all(stratum.simple for stratum in kb.strata)

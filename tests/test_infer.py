@@ -3,7 +3,7 @@ from __future__ import annotations
 import pytest
 from rover import rover, start_state
 
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.mind.beliefs import Percept
 from pugu.mind.state import Percepts, percept_changes
 

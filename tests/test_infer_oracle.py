@@ -1,6 +1,6 @@
 """Indexed inference agrees with a naive rematch-until-fixpoint oracle.
 
-The oracle below shares nothing with `pugu.match` or `pugu.infer` except the
+The oracle below shares nothing with `pugu.match` or `pugu.inference` except the
 rules' compiled evaluators: it tries every assignment of percepts to a
 concept's ``:elements`` by `itertools.product` over *all* percepts (no type
 or id index), checks types, ids, attribute slots, constants and repeated
@@ -33,7 +33,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pugu.domains import DOMAINS_DIR
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.kb.knowledge_base import KnowledgeBase
 from pugu.kb.load import Problem, load_problem
 from pugu.kb.model import BeliefPattern, Concept, EntityPattern, Slot

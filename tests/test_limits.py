@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from pugu.cli import CpuLimitExpired, _signals, arm_cpu_limit, main
 from pugu.domains import DOMAINS_DIR
 from pugu.errors import PugDefinitionError, PugResourceError, PugScenarioError
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.kb.check_graph import components
 from pugu.kb.check_index import MAX_SUGGESTION_CANDIDATES, name_span, suggest
 from pugu.kb.knowledge_base import compile_knowledge

@@ -6,7 +6,7 @@ import pytest
 from rover import intention, rover, start_state
 
 from pugu.motion import Simulations, candidates, plan_motion
-from pugu.simulate import simulate as engine_simulate
+from pugu.simulation import simulate as engine_simulate
 from pugu.task import plan_task
 
 

@@ -32,7 +32,7 @@ from pugu.plots.world import (  # noqa: E402
     world_of,
 )
 from pugu.processing import initial_percepts  # noqa: E402
-from pugu.simulate import trajectory  # noqa: E402
+from pugu.simulation import trajectory  # noqa: E402
 from pugu.task import plan_task  # noqa: E402
 
 PNG = b"\x89PNG\r\n\x1a\n"

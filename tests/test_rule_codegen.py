@@ -14,7 +14,7 @@ deltas and controls; and when the reference raises, the default path raises
 the same error. Incremental inference (`since`) must equal a fresh one.
 
 Last, planning with simulations that share steps with earlier runs
-(`pugu.simulate.shared_with`) must give the same plans, statistics and trace
+(`pugu.simulation.shared_with`) must give the same plans, statistics and trace
 events as planning that simulates every run from its start.
 """
 
@@ -46,13 +46,13 @@ from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import Percepts, State
 from pugu.processing import Processing, initial_percepts
 from pugu.settings import Settings
-from pugu.simulate import trajectory
+from pugu.simulation import trajectory
 from pugu.task import plan_task
 from pugu.trace.tracer import ListTracer
 
-# `pugu.infer` and `pugu.utility` the modules (the package exports functions
+# `pugu.inference` and `pugu.utility` the modules (the package exports functions
 # of the same names).
-inference = importlib.import_module("pugu.infer")
+inference = importlib.import_module("pugu.inference")
 utility = importlib.import_module("pugu.utility")
 motion = importlib.import_module("pugu.motion")
 

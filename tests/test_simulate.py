@@ -5,11 +5,11 @@ import math
 import pytest
 from rover import intention, primary_target, rover, run, start_state
 
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.mind.beliefs import Percept
 from pugu.mind.state import Percepts
 from pugu.processing import compute_controls, process_changes, write_controls
-from pugu.simulate import Ending, simulate, trajectory
+from pugu.simulation import Ending, simulate, trajectory
 
 THETA = 0.99
 

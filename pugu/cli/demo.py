@@ -37,7 +37,7 @@ from pugu.kb.load import Problem
 from pugu.plans import PlanResult, PlanStatus
 from pugu.plots.world import Motion, Run, World, motions_of, place_run, world_of
 from pugu.processing import initial_percepts
-from pugu.simulate import trajectory
+from pugu.simulation import trajectory
 from pugu.task import plan_task
 from pugu.trace.render import count, plan_heading, render_plan
 

@@ -7,7 +7,7 @@ from rich.console import Console
 from rich.table import Table
 
 from pugu.cli.options import emit_json, inputs, json_option, load, set_option
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.mind.state import State
 from pugu.processing import initial_percepts
 

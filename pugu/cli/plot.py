@@ -48,7 +48,7 @@ from pugu.plots.world import (
     world_of,
 )
 from pugu.processing import initial_percepts
-from pugu.simulate import trajectory
+from pugu.simulation import trajectory
 from pugu.task import plan_task
 from pugu.trace.render import count
 

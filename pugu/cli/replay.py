@@ -42,7 +42,7 @@ from pugu.mind.intentions import (
 )
 from pugu.processing import initial_percepts
 from pugu.settings import SETTINGS
-from pugu.simulate import Simulation, Step, summarize, trajectory
+from pugu.simulation import Simulation, Step, summarize, trajectory
 from pugu.trace.tracer import Tracer
 
 F = TypeVar("F", bound=Callable[..., Any])

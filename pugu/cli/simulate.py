@@ -35,7 +35,7 @@ from pugu.mind.intentions import (
     target_of,
 )
 from pugu.processing import initial_percepts
-from pugu.simulate import Simulation, Step, problem_goals, summarize, trajectory
+from pugu.simulation import Simulation, Step, problem_goals, summarize, trajectory
 
 
 @click.command("simulate")

@@ -23,7 +23,7 @@ from pugu.execution.monitoring import (
     unexpected_motive,
 )
 from pugu.execution.replanning import perceived_problem, plan_motions
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.kb.load import Problem
 from pugu.lang.syntax import MotiveKind
 from pugu.mind.state import Percepts, State
@@ -34,7 +34,7 @@ from pugu.processing import (
     initial_percepts,
     write_controls,
 )
-from pugu.simulate import Step, problem_goals
+from pugu.simulation import Step, problem_goals
 from pugu.trace.events import CycleExecuted, DivergenceFound, Replanned
 from pugu.trace.tracer import NullTracer, Tracer
 from pugu.utility import score_state

@@ -8,7 +8,7 @@ from pugu.kb.load import Problem
 from pugu.lang import syntax
 from pugu.mind.state import Percepts
 from pugu.plans import MotionPlan, PlanResult
-from pugu.simulate import Step
+from pugu.simulation import Step
 from pugu.task import plan_task
 
 

@@ -7,7 +7,7 @@ same arithmetic:
 
 * a concept (`concept_code`) derives its head belief with the clamped
   veracity and merges it into the inference table (``_F``): new ids, or a
-  strictly higher veracity, wins (`pugu.infer`);
+  strictly higher veracity, wins (`pugu.inference`);
 * a motive (`motive_code`) appends ``(ids, value)`` for each non-zero value
   (`pugu.utility`);
 * a process (`process_code`) adds its changes to the deltas (``_D``) in

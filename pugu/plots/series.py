@@ -31,7 +31,7 @@ from pugu.plots.figure import (
 )
 from pugu.plots.world import Run
 from pugu.processing import EntityAttr
-from pugu.simulate import Step
+from pugu.simulation import Step
 
 
 def draw_series(run: Run, beliefs: Sequence[BeliefKey], title: str) -> Figure:

@@ -23,7 +23,7 @@ from matplotlib.figure import Figure
 from pugu.kb.load import Problem
 from pugu.plans import TaskPlan
 from pugu.plots.figure import PATH_COLOURS, mark_motion_plans, new_figure
-from pugu.simulate import Step
+from pugu.simulation import Step
 
 Segment = tuple[str, Sequence[Step]]
 """A labelled run: the intentions of one motion plan and its steps."""

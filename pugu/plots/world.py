@@ -35,7 +35,7 @@ from pugu.mind.beliefs import BeliefKey, Percept
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import Percepts
 from pugu.plans import TaskPlan
-from pugu.simulate import Step, problem_goals
+from pugu.simulation import Step, problem_goals
 
 
 @dataclass(frozen=True, slots=True)

@@ -29,7 +29,7 @@ from pugu.settings import Settings
 
 if TYPE_CHECKING:
     from pugu.plans import PlanNode, PlanResult, TaskPlan
-    from pugu.simulate import Simulation, Step
+    from pugu.simulation import Simulation, Step
 
 THRESHOLD = Settings().satisfaction_threshold
 """The default satisfaction threshold, for records that do not carry one."""

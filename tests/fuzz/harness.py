@@ -44,7 +44,7 @@ from unittest import mock
 from pugu import cycle, prediction
 from pugu.domains import DOMAINS_DIR
 from pugu.errors import PugError
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.kb.check import check_documents
 from pugu.kb.load import LoadedFile, Problem, problem_of
 from pugu.lang.build import Document, build_document
@@ -54,7 +54,7 @@ from pugu.lang.span import Source, Span
 from pugu.mind.intentions import Intention, parse_intention, target_of
 from pugu.mind.state import Percepts, State
 from pugu.processing import initial_percepts
-from pugu.simulate import Step, simulate, trajectory
+from pugu.simulation import Step, simulate, trajectory
 from pugu.task import plan_task
 from pugu.trace.tracer import ListTracer
 

@@ -51,7 +51,7 @@ from pathlib import Path
 import pytest
 
 from pugu.domains import DOMAINS_DIR
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.kb.load import Problem, load_problem
 from pugu.lang.syntax import MotiveKind
 from pugu.mind.beliefs import BeliefKey
@@ -59,7 +59,7 @@ from pugu.mind.intentions import Intention
 from pugu.mind.state import State
 from pugu.plans import MotionPlan, PlanStatus, TaskPlan
 from pugu.processing import initial_percepts
-from pugu.simulate import problem_goals, simulate, trajectory
+from pugu.simulation import problem_goals, simulate, trajectory
 from pugu.task import plan_task
 
 ROVER = DOMAINS_DIR / "rover" / "rover.pug"

@@ -23,7 +23,7 @@ from pugu.cycle import Step as Step  # re-exported: planners and faces use it
 from pugu.cycle import cycles
 from pugu.errors import PugError, PugEvaluationError
 from pugu.faults import check_utility
-from pugu.infer import infer
+from pugu.inference import infer
 from pugu.kb.load import Problem
 from pugu.lang.syntax import MotiveKind
 from pugu.mind.beliefs import BeliefKey
