@@ -33,7 +33,7 @@ class Scene:
     threshold: float
 
     def indexes(self) -> tuple[object, ...]:
-        """The arguments every generated rule starts with (`pugu.kb.rulegen`)."""
+        """The arguments every generated rule starts with (`pugu.fast.rulegen`)."""
         percepts = self.percepts
         return (
             percepts.rows.get,

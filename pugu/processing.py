@@ -9,11 +9,10 @@ range; every declared control attribute not driven this cycle is 0. Then
 every matching process gives changes (deltas), summed per entity and
 attribute, and added to the percepts.
 
-Skills and processes run as their generated functions (`pugu.kb.rulebody`);
-``reference=True`` matches them with `pugu.match.match_rule` instead, and
-when generated code fails the step is replayed that way, so errors are
-reported exactly as before. This is the general path; a simulation takes
-`pugu.prediction`'s faster one on percept rows, with the same results.
+Skills and processes are matched by `pugu.match.match_rule`: this is the
+reference. A simulation the fast tier runs does the same in its generated
+loop (`pugu.fast.loop`), with the same results (`pugu.cycle.cycles` is the
+door).
 
 Entry points: `initial_percepts`, `compute_controls`, `write_controls`,
 `process_changes`, `apply_changes`, and `Processing` (the same, prepared once
@@ -25,28 +24,20 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import NamedTuple
 
 from pugu.errors import PugEvaluationError
 from pugu.kb.load import Problem
-from pugu.kb.model import GeneratedRule, Skill, Update
+from pugu.kb.model import Skill, Update
 from pugu.lang.syntax import ControlSpec, Value
 from pugu.match import Env, Scene, ground_ids, match_rule, pattern_veracity
 from pugu.mind.beliefs import Percept
 from pugu.mind.intentions import Intention, bind_skill
 from pugu.mind.state import EntityAttr as EntityAttr  # re-exported: engines use it
 from pugu.mind.state import Percepts, State
+from pugu.mind.steps import ActiveIntention as ActiveIntention  # engines use it here
 
 Found = tuple[float, tuple[tuple[EntityAttr, float], ...]]
 """A skill's mismatch and control values on one cycle."""
-
-
-class ActiveIntention(NamedTuple):
-    """An intention that applied on a cycle, with its mismatch and controls."""
-
-    intention: Intention
-    mismatch: float
-    controls: tuple[tuple[EntityAttr, float], ...]
 
 
 def initial_percepts(problem: Problem) -> Percepts:
@@ -74,7 +65,6 @@ class Processing:
     problem: Problem
     skills: tuple[tuple[Intention, Skill], ...]  # the intentions whose skill exists
     caps: tuple[tuple[str, tuple[tuple[str, float, float], ...]], ...]  # sorted
-    bound: tuple[GeneratedRule | None, ...]  # each skill's code, bound to its args
 
     @staticmethod
     def of(problem: Problem, intentions: Sequence[Intention] = ()) -> Processing:
@@ -88,35 +78,19 @@ class Processing:
             (kind, tuple((a, s.low, s.high) for a, s in sorted(specs.items())))
             for kind, specs in sorted(_caps_by_kind(problem.controls).items())
         )
-        bound = tuple(_bound(skill, intention) for intention, skill in skills)
-        return Processing(problem, tuple(skills), caps, bound)
+        return Processing(problem, tuple(skills), caps)
 
     def controls(
-        self, state: State, reference: bool = False
+        self, state: State
     ) -> tuple[dict[EntityAttr, float], tuple[ActiveIntention, ...]]:
         """Summed (uncapped) control values and the intentions that applied."""
         scene = Scene(
             state.percepts, state.beliefs, self.problem.settings.satisfaction_threshold
         )
-        if not reference:
-            try:
-                return self._controls(scene, compiled=True)
-            except Exception:  # the reference path reports what went wrong
-                pass
-        return self._controls(scene, compiled=False)
-
-    def _controls(
-        self, scene: Scene, compiled: bool
-    ) -> tuple[dict[EntityAttr, float], tuple[ActiveIntention, ...]]:
         sums: dict[EntityAttr, float] = {}
         active: list[ActiveIntention] = []
-        indexes = scene.indexes()
-        for (intention, skill), code in zip(self.skills, self.bound, strict=True):
-            found: Found | None
-            if compiled and code is not None:
-                found = code(*indexes)
-            else:
-                found = _skill_by_matching(skill, scene, intention)
+        for intention, skill in self.skills:
+            found = _skill_by_matching(skill, scene, intention)
             if found is not None:
                 add_controls(intention, found, sums, active)
         return sums, tuple(active)
@@ -147,26 +121,12 @@ class Processing:
                     values[key] = min(high, max(low, sums.get(key, 0.0)))
         return values
 
-    def changes(
-        self, percepts: Percepts, state: State, reference: bool = False
-    ) -> dict[EntityAttr, float]:
+    def changes(self, percepts: Percepts, state: State) -> dict[EntityAttr, float]:
         """The summed deltas of every matching process instance."""
         threshold = self.problem.settings.satisfaction_threshold
         scene = Scene(percepts, state.beliefs, threshold)
-        if not reference:
-            try:
-                return self._changes(scene, compiled=True)
-            except Exception:  # the reference path reports what went wrong
-                pass
-        return self._changes(scene, compiled=False)
-
-    def _changes(self, scene: Scene, compiled: bool) -> dict[EntityAttr, float]:
         deltas: dict[EntityAttr, float] = {}
-        indexes = scene.indexes()
         for process in self.problem.kb.processes:
-            if compiled and process.code is not None:
-                process.code(*indexes, deltas, deltas.get)
-                continue
             for env in match_rule(process.rule, scene):
                 for entity_attr, value in _evaluate_updates(process.changes, env, 0.0):
                     deltas[entity_attr] = deltas.get(entity_attr, 0.0) + value
@@ -186,27 +146,13 @@ def add_controls(
     active.append(ActiveIntention(intention, mismatch, values))
 
 
-def _bound(skill: Skill, intention: Intention) -> GeneratedRule | None:
-    """The skill's code bound to the intention's arguments, if it has code.
-
-    An intention with the wrong number of arguments (the Python API lets one
-    through) gets none: the reference path reports it.
-    """
-    if skill.code is None or len(intention.args) != len(skill.params):
-        return None
-    bound: GeneratedRule = skill.code(*intention.args)
-    return bound
-
-
 def compute_controls(
     problem: Problem,
     state: State,
     intentions: Sequence[Intention],
-    *,
-    reference: bool = False,
 ) -> tuple[dict[EntityAttr, float], tuple[ActiveIntention, ...]]:
     """Summed (uncapped) control values and the intentions that applied."""
-    return Processing.of(problem, intentions).controls(state, reference)
+    return Processing.of(problem, intentions).controls(state)
 
 
 def write_controls(
@@ -217,10 +163,10 @@ def write_controls(
 
 
 def process_changes(
-    problem: Problem, percepts: Percepts, state: State, *, reference: bool = False
+    problem: Problem, percepts: Percepts, state: State
 ) -> dict[EntityAttr, float]:
     """The summed deltas of every matching process instance."""
-    return Processing.of(problem).changes(percepts, state, reference)
+    return Processing.of(problem).changes(percepts, state)
 
 
 def apply_changes(percepts: Percepts, deltas: Mapping[EntityAttr, float]) -> Percepts:

@@ -7,9 +7,9 @@ first state where its conditions match and its function is non-zero, and
 only for beliefs that are top-level goals; the set of beliefs already
 achieved travels along the plan (rover-domain.md, section 0, item 3).
 
-Each motive runs as its generated function (`pugu.kb.rulebody`);
-``reference=True`` matches it with `pugu.match.match_rule` instead, and when
-generated code fails the state is scored that way, which reports the error.
+Each motive is matched by `pugu.match.match_rule`; a simulation that the
+fast tier runs scores its states in the generated loop instead
+(`pugu.fast.loop`), with the same results.
 
 Entry point: `score_state`.
 """
@@ -17,35 +17,15 @@ Entry point: `score_state`.
 from __future__ import annotations
 
 from collections.abc import Set
-from typing import NamedTuple
 
 from pugu.errors import PugEvaluationError
 from pugu.kb.knowledge_base import KnowledgeBase
-from pugu.kb.model import GeneratedRule, Motive
+from pugu.kb.model import Motive
 from pugu.lang.syntax import MotiveKind, Value
 from pugu.match import Env, Scene, ground_ids, match_rule
-from pugu.mind.beliefs import BeliefKey, key_text
+from pugu.mind.beliefs import BeliefKey
 from pugu.mind.state import State
-
-
-class UtilityEvent(NamedTuple):
-    """A motive's contribution at one step of a trajectory."""
-
-    step: int
-    motive: str
-    key: BeliefKey
-    value: float
-    kind: MotiveKind
-
-    def to_json(self) -> dict[str, object]:
-        """``{step, motive, belief, value, type}``."""
-        return {
-            "step": self.step,
-            "motive": self.motive,
-            "belief": key_text(self.key),
-            "value": self.value,
-            "type": self.kind.value,
-        }
+from pugu.mind.steps import UtilityEvent as UtilityEvent  # engines use it here
 
 
 def score_state(
@@ -55,30 +35,10 @@ def score_state(
     threshold: float,
     goals: Set[BeliefKey],
     achieved: set[BeliefKey],
-    *,
-    reference: bool = False,
 ) -> list[UtilityEvent]:
     """The non-zero utilities of `state`; adds newly achieved goals to `achieved`."""
     scene = Scene(state.percepts, state.beliefs, threshold)
-    scored: list[tuple[Motive, list[tuple[tuple[str, ...], float]]]] | None = None
-    if not reference:
-        indexes = scene.indexes()
-        try:
-            fused = kb.fused.motives.get()
-            scored = _fused(kb, fused, indexes) if fused else None
-            if scored is None:
-                scored = []
-                for motive in kb.motives:
-                    found: list[tuple[tuple[str, ...], float]] = []
-                    if motive.code is None:
-                        found = _values(motive, scene, compiled=False)
-                    else:
-                        motive.code(*indexes, found.append)
-                    scored.append((motive, found))
-        except Exception:  # the reference path reports what went wrong
-            scored = None
-    if scored is None:
-        scored = [(m, _values(m, scene, compiled=False)) for m in kb.motives]
+    scored = [(m, _values(m, scene)) for m in kb.motives]
     events: list[UtilityEvent] = []
     for motive, values in scored:
         for ids, value in values:
@@ -91,23 +51,9 @@ def score_state(
     return events
 
 
-def _fused(
-    kb: KnowledgeBase, fused: GeneratedRule, indexes: tuple[object, ...]
-) -> list[tuple[Motive, list[tuple[tuple[str, ...], float]]]]:
-    """Every motive's values, by the motives' fused function."""
-    found: list[list[tuple[tuple[str, ...], float]]] = [[] for _ in kb.motives]
-    fused(*indexes, [group.append for group in found])
-    return list(zip(kb.motives, found, strict=True))
-
-
-def _values(
-    motive: Motive, scene: Scene, compiled: bool
-) -> list[tuple[tuple[str, ...], float]]:
+def _values(motive: Motive, scene: Scene) -> list[tuple[tuple[str, ...], float]]:
     """Each match's head ids and non-zero value, in match order."""
     found: list[tuple[tuple[str, ...], float]] = []
-    if compiled and motive.code is not None:
-        motive.code(*scene.indexes(), found.append)
-        return found
     for env in match_rule(motive.rule, scene):
         key = _head_key(motive, env)
         if key is None:

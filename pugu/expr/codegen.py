@@ -28,6 +28,8 @@ yield 1.0 or 0.0; in a test position
 
 from __future__ import annotations
 
+import hashlib
+import linecache
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -227,19 +229,26 @@ def define(
     """Run generated `source` with no Python builtins; return the names it defines.
 
     The globals hold only `namespace` (generated names of builtin
-    implementations and user functions) and an empty ``__builtins__``.
+    implementations and user functions) and an empty ``__builtins__``. The
+    source is registered with `linecache` under its file name, ``<pugu
+    LABEL HASH>`` (the hash of the source), so that tracebacks, pdb and
+    `inspect.getsource` show the generated lines.
 
     Raises:
         PugResourceError: if CPython cannot compile the text because it is
             too large or too deeply nested.
     """
     scope: dict[str, Any] = {"__builtins__": {}, **namespace}
+    digest = hashlib.sha256(source.encode()).hexdigest()[:12]
+    filename = f"<pugu {label} {digest}>"
     try:
-        code = compile(source, f"<pugu {label}>", "exec", dont_inherit=True)
+        code = compile(source, filename, "exec", dont_inherit=True)
     except (SyntaxError, RecursionError, MemoryError) as exc:
         raise PugResourceError(
             f"in {label}: expression too large for the compiler ({exc})", span
         ) from None
+    lines = source.splitlines(keepends=True)
+    linecache.cache[filename] = (len(source), None, lines, filename)
     exec(code, scope)
     return {
         name: value

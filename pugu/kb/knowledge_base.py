@@ -2,31 +2,27 @@
 
 `compile_knowledge` turns the syntax of one or more knowledge modules into a
 `KnowledgeBase`: every pattern split into slots, every expression compiled
-once (with the parameter values in force), each whole rule compiled to one
-generated function (`pugu.kb.rulebody`), and indexes by concept name and by
-the predicate a skill targets, which inference, the motion planner and the
-task planner use.
+once (with the parameter values in force), and indexes by concept name and
+by the predicate a skill targets, which inference, the motion planner and
+the task planner use. The fast tier (`pugu.fast`) generates code for the
+rules from the syntax each record keeps, when first asked, and keeps it in
+the knowledge base's `memo`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from functools import partial
 from types import MappingProxyType
 from typing import TypeVar
 
 from pugu.expr.compile import Evaluator, compile_expr
 from pugu.expr.library import FunctionLibrary, build_library
-from pugu.kb import fusion
-from pugu.kb.fusion import Deferred
-from pugu.kb.loop import simulation_loop
 from pugu.kb.model import (
     BeliefPattern,
     Concept,
     Condition,
     EntityPattern,
-    GeneratedRule,
     Motive,
     Process,
     Rule,
@@ -34,30 +30,11 @@ from pugu.kb.model import (
     Slot,
     Update,
 )
-from pugu.kb.rulebody import concept_code, motive_code, process_code, skill_code
-from pugu.kb.strata import Stratum, in_key_order, stratify
+from pugu.kb.strata import Stratum, stratify
 from pugu.lang import syntax as syn
 from pugu.lang.syntax import Value
 
 T = TypeVar("T")
-
-
-@dataclass(frozen=True, slots=True)
-class Fused:
-    """Rules of one kind as one generated function each (`pugu.kb.fusion`)."""
-
-    concepts: GeneratedRule | None
-    motives: Deferred
-    processes: Deferred
-    loop: Deferred
-    """The whole simulation cycle (`pugu.kb.loop`)."""
-
-    @staticmethod
-    def none() -> Fused:
-        """No fused functions: every engine calls the rules one by one."""
-        return Fused(
-            None, Deferred(lambda: None), Deferred(lambda: None), Deferred(lambda: None)
-        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -74,11 +51,15 @@ class KnowledgeBase:
     strata: tuple[Stratum, ...] = field(repr=False)
     by_skill: Mapping[str, Skill] = field(default_factory=dict, repr=False)
     ordered: frozenset[str] = field(default=frozenset(), repr=False)
-    """Concepts whose generated rule derives beliefs in key order (strata)."""
+    """Concepts whose rules derive beliefs in key order (strata)."""
     simple: tuple[Concept, ...] = field(default=(), repr=False)
     """The concepts of the simple strata, in stratum order."""
-    fused: Fused = field(default_factory=lambda: Fused.none(), repr=False)
-    """`simple`, the motives and the processes, each fused into one function."""
+    library: FunctionLibrary = field(
+        default_factory=lambda: build_library((), {}), repr=False, compare=False
+    )
+    """The user functions, compiled with `parameters`."""
+    memo: dict[str, object] = field(default_factory=dict, repr=False, compare=False)
+    """The fast tier's generated code for this knowledge, made on first use."""
 
     def concept_names(self) -> frozenset[str]:
         """The predicates some concept defines."""
@@ -105,8 +86,7 @@ def compile_knowledge(
     functions = [f for m in modules for f in m.functions]
     library = build_library(functions, parameters)
     heads = [c.head.name for m in modules for c in m.concepts]
-    single = frozenset(name for name in heads if heads.count(name) == 1)
-    unit = _Unit(library, parameters, frozenset(heads), single)
+    unit = _Unit(library, parameters, frozenset(heads))
     concepts = tuple(
         unit.concept(c, i) for i, c in enumerate(c for m in modules for c in m.concepts)
     )
@@ -122,12 +102,6 @@ def compile_knowledge(
     )
     strata = stratify(concepts)
     simple = tuple(c for s in strata if s.simple for c in s.concepts)
-    fused = Fused(
-        fusion.concepts(simple),
-        Deferred(partial(fusion.motives, motives)),
-        Deferred(partial(fusion.processes, processes)),
-        Deferred(partial(simulation_loop, strata, motives, processes)),
-    )
     return KnowledgeBase(
         concepts=concepts,
         skills=skills,
@@ -140,7 +114,7 @@ def compile_knowledge(
         by_skill=MappingProxyType({s.name: s for s in reversed(skills)}),
         ordered=frozenset().union(*(s.ordered for s in strata)),
         simple=simple,
-        fused=fused,
+        library=library,
     )
 
 
@@ -202,7 +176,6 @@ class _Unit:
     library: FunctionLibrary
     parameters: Mapping[str, Value]
     concepts: frozenset[str]
-    single: frozenset[str]  # concepts defined by one rule
 
     def expr(self, expr: syn.Expr, label: str) -> Evaluator:
         return compile_expr(expr, self.library, self.parameters, label)
@@ -237,35 +210,27 @@ class _Unit:
             None if c.veracity is None else self.expr(c.veracity, f"{label} :veracity")
         )
         head, rule = self.belief(c.head), self.rule(label, order, c)
-        fresh = c.name in self.single and in_key_order(head, rule)
-        made = concept_code(head, rule, c, self.library, self.parameters, fresh)
-        code, text = made if made is not None else (None, None)
-        return Concept(c.name, head, rule, veracity, code, text)
+        return Concept(c.name, head, rule, veracity, c)
 
     def skill(self, s: syn.SkillDef, order: int) -> Skill:
         label = f"skill {s.name}"
         control = tuple(self.update(u, f"{label} :control") for u in s.control)
         params = tuple(p.name for p in s.params)
         rule, target = self.rule(label, order, s), self.belief(s.target)
-        code = skill_code(target, params, rule, s, self.library, self.parameters)
-        return Skill(s.name, params, rule, control, target, code)
+        return Skill(s.name, params, rule, control, target, s)
 
     def motive(self, m: syn.MotiveDef, order: int) -> Motive:
         label = f"motive {m.name}"
         function = self.expr(m.function, f"{label} :function")
         head, rule = self.belief(m.head), self.rule(label, order, m)
-        made = motive_code(head, rule, m, self.library, self.parameters)
-        code, text = made if made is not None else (None, None)
-        return Motive(m.name, head, rule, function, m.kind, code, text)
+        return Motive(m.name, head, rule, function, m.kind, m)
 
     def process(self, p: syn.ProcessDef, order: int) -> Process:
         label = f"process {p.name}"
         changes = tuple(self.update(u, f"{label} :changes") for u in p.changes)
         rule = self.rule(label, order, p)
-        made = process_code(rule, p, self.library, self.parameters)
-        code, text = made if made is not None else (None, None)
         params = tuple(v.name for v in p.params)
-        return Process(p.name, params, rule, changes, code, text)
+        return Process(p.name, params, rule, changes, p)
 
 
 _RuleForm = syn.ConceptDef | syn.SkillDef | syn.MotiveDef | syn.ProcessDef

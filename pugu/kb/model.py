@@ -3,19 +3,18 @@
 Each record is frozen. Patterns are turned into `EntityPattern` (matches a
 percept) and `BeliefPattern` (matches a belief) with their slots split into
 constants to filter on and variables to bind, so matching never inspects
-syntax. Every expression is an `Evaluator` compiled once at load time, and
-each concept, skill, motive and process also carries its whole rule as one
-generated function (`pugu.kb.rulegen`), or None where the reference matcher
-`pugu.match.match_rule` is used.
+syntax. Every expression is an `Evaluator` compiled once at load time. Each
+concept, skill, motive and process keeps the syntax it was compiled from
+(`form`): the fast tier (`pugu.fast`) writes its generated code from it when
+first asked, and the reference engines never read it.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
 
 from pugu.expr.compile import Evaluator
+from pugu.lang import syntax as syn
 from pugu.lang.span import Span
 from pugu.lang.syntax import MotiveKind, Value
 
@@ -56,25 +55,6 @@ class BeliefPattern:
 
 Condition = EntityPattern | BeliefPattern
 
-GeneratedRule = Callable[..., Any]
-"""A whole rule as one generated function (see `pugu.kb.rulebody`)."""
-
-
-@dataclass(frozen=True, slots=True)
-class RuleText:
-    """A generated rule's source, kept so that rules can be fused into one function.
-
-    `lines` are its body, indented inside the function and starting with the
-    block a failed match leaves (a one-pass loop, or an ``if`` on the rows
-    it needs when no failure must leave it from outside its loops);
-    `namespace` holds the generated names the lines use
-    (`pugu.kb.ruletext.fuse`).
-    """
-
-    prologue: tuple[str, ...]
-    lines: tuple[str, ...]
-    namespace: Mapping[str, object]
-
 
 @dataclass(frozen=True, slots=True)
 class Rule:
@@ -106,8 +86,7 @@ class Concept:
     head: BeliefPattern
     rule: Rule
     veracity: Evaluator | None  # None: crisp, veracity 1
-    code: GeneratedRule | None = field(default=None, compare=False, repr=False)
-    text: RuleText | None = field(default=None, compare=False, repr=False)
+    form: syn.ConceptDef = field(compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -119,7 +98,7 @@ class Skill:
     rule: Rule
     control: tuple[Update, ...]
     target: BeliefPattern
-    code: GeneratedRule | None = field(default=None, compare=False, repr=False)
+    form: syn.SkillDef = field(compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -131,8 +110,7 @@ class Motive:
     rule: Rule
     function: Evaluator
     kind: MotiveKind
-    code: GeneratedRule | None = field(default=None, compare=False, repr=False)
-    text: RuleText | None = field(default=None, compare=False, repr=False)
+    form: syn.MotiveDef = field(compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -143,5 +121,4 @@ class Process:
     params: tuple[str, ...]
     rule: Rule
     changes: tuple[Update, ...]
-    code: GeneratedRule | None = field(default=None, compare=False, repr=False)
-    text: RuleText | None = field(default=None, compare=False, repr=False)
+    form: syn.ProcessDef = field(compare=False, repr=False)

@@ -29,8 +29,8 @@ class Stratum:
     `names` are the predicates it defines; `kinds`, `attributes` and
     `predicates` what its rules' patterns read (`attributes` as ``(type,
     attribute)`` pairs, `predicates` those of belief patterns, negated or not).
-    `simple`: not recursive, no belief patterns, and every rule generated, so
-    inference can run its rules one after the other with no snapshot.
+    `simple`: not recursive and no belief patterns, so its rules can run one
+    after the other with no snapshot (the fast tier fuses them).
     `ordered`: the predicates whose one rule derives keys in sorted order (see
     `_in_key_order`), whose beliefs need no sorting.
     """
@@ -94,7 +94,7 @@ def _stratum(concepts: tuple[Concept, ...], recursive: bool) -> Stratum:
         frozenset(kinds),
         frozenset(attributes),
         frozenset(predicates),
-        not recursive and not predicates and all(c.code for c in concepts),
+        not recursive and not predicates,
         ordered,
     )
 

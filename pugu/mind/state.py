@@ -5,7 +5,7 @@ by type (so that a rule over a robot and an object costs O(objects), not
 O(entities squared)) and by ``(type, id)``; its beliefs are indexed by
 predicate and then by ids. Successor states are new objects.
 
-The indexes generated rules read (`pugu.kb.rulegen`) are the substance of
+The indexes generated rules read (`pugu.fast.rulegen`) are the substance of
 a percept set: `Percepts.rows` gives each type's ``(id, attribute table)``
 pairs and `Percepts.tables` a table by ``(type, id)``; the `Percept` records
 are made from them on demand. Successive percept sets of a simulation share

@@ -6,7 +6,7 @@ functions generated here do the same work as straight-line code: one nested
 loop per pattern over the state's indexes, ``?variables`` as Python locals,
 ``:binds``, ``:tests`` and the rule's own expressions inlined (written by
 `pugu.expr.codegen`), then the rule's body (a belief, a utility, changes or
-controls, `pugu.kb.rulebody`). Matching order, evaluation order and float
+controls, `pugu.fast.rulebody`). Matching order, evaluation order and float
 arithmetic are those of the reference path, so results are identical.
 
 Safety follows `pugu.expr.compile`: the source is written from the checked
@@ -26,8 +26,8 @@ itself: an evaluation that fails or gives a value the reference path would
 reject raises, and the caller replays the reference path, which raises the
 located `PugEvaluationError` it always has.
 
-Entry point: `RuleSource` (used by `pugu.kb.rulebody`); what the generated
-code calls at run time is in `pugu.kb.ruleruntime`.
+Entry point: `RuleSource` (used by `pugu.fast.rulebody`); what the generated
+code calls at run time is in `pugu.fast.ruleruntime`.
 """
 
 from __future__ import annotations
@@ -39,16 +39,15 @@ from types import MappingProxyType
 from pugu.expr.builtins import BUILTINS, Emit
 from pugu.expr.codegen import SourceWriter, constant
 from pugu.expr.library import FunctionLibrary
+from pugu.fast.kinds import Generated, RuleText
+from pugu.fast.ruleruntime import HELPERS
+from pugu.fast.ruletext import fuse, fuse_bound
 from pugu.kb.model import (
     BeliefPattern,
     Condition,
     EntityPattern,
-    GeneratedRule,
-    RuleText,
     Slot,
 )
-from pugu.kb.ruleruntime import HELPERS
-from pugu.kb.ruletext import fuse, fuse_bound
 from pugu.lang.span import Span
 from pugu.lang.syntax import Call, Cond, Expr, If, Num, Sym, Value, Var
 
@@ -441,11 +440,11 @@ class RuleSource:
             MappingProxyType(dict(self.namespace)),
         )
 
-    def define(self, header: str, label: str, span: Span) -> GeneratedRule:
+    def define(self, header: str, label: str, span: Span) -> Generated:
         """Compile the written function with `header` as its arguments."""
         return fuse([((), self.rule_text())], header, self.on_fail, label, span)
 
-    def define_bound(self, label: str, span: Span) -> GeneratedRule:
+    def define_bound(self, label: str, span: Span) -> Generated:
         """Compile ``_bind(FIXED) -> _rule(INDEX)``: the rule with `fixed` bound.
 
         `fixed` names the arguments of ``_bind``; the tuples made of them

@@ -1,7 +1,7 @@
 """Generated rule text compiled into a function, alone or several rules fused.
 
-A generated rule (`pugu.kb.rulegen`) is kept as a `RuleText`: its body lines,
-inside the block a failed match leaves (`pugu.kb.model.RuleText`), with the
+A generated rule (`pugu.fast.rulegen`) is kept as a `RuleText`: its body lines,
+inside the block a failed match leaves (`pugu.fast.kinds.RuleText`), with the
 generated names they use. `section` (and `layout`) lay out several of them
 to run in turn inside a larger function; `fuse` compiles such a section into
 a function of its own (a rule alone is the case of one), and `fuse_bound` a
@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from pugu.expr.codegen import define
-from pugu.kb.model import GeneratedRule, RuleText
+from pugu.fast.kinds import Generated, RuleText
 from pugu.lang.span import Span
 
 Part = tuple[tuple[str, ...], RuleText]
@@ -59,7 +59,7 @@ def fuse(
     result: str,
     label: str,
     span: Span,
-) -> GeneratedRule:
+) -> Generated:
     """One function ``_rule(HEADER)`` running each rule's body in turn (`section`).
 
     The function returns `result`.
@@ -70,7 +70,7 @@ def fuse(
         + [f"    return {result}\n"]
     )
     defined = define(source, namespace, f"{label} (whole)", span)
-    rule: GeneratedRule = defined["_rule"]
+    rule: Generated = defined["_rule"]
     return rule
 
 
@@ -82,7 +82,7 @@ def fuse_bound(
     result: str,
     label: str,
     span: Span,
-) -> GeneratedRule:
+) -> Generated:
     """``_bind(PARAMS) -> _rule(HEADER)``: a rule whose `params` are bound first.
 
     ``_bind`` runs the `setup` lines, then returns the rule (returning
@@ -100,7 +100,7 @@ def fuse_bound(
         ]
     )
     defined = define(source, namespace, f"{label} (whole)", span)
-    bound: GeneratedRule = defined["_bind"]
+    bound: Generated = defined["_bind"]
     return bound
 
 

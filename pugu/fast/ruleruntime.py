@@ -1,11 +1,11 @@
 """What generated rules call at run time, and how they ask for the reference path.
 
-Generated code (`pugu.kb.rulegen`, `pugu.kb.loop`) runs with an empty
+Generated code (`pugu.fast.rulegen`, `pugu.fast.loop`) runs with an empty
 ``__builtins__``; besides the builtins' implementations and the user
 functions, it has these names (`HELPERS`): the checks that turn a value
 into a finite float or a symbol as the evaluators do (`_fin`, `_num`),
 accessors of a belief's fields by position, a few Python types and
-functions under generated names, and `Replay`'s raiser.
+functions under generated names, and a raiser of `Decline` (``_replay``).
 """
 
 from __future__ import annotations
@@ -15,11 +15,8 @@ from operator import itemgetter
 from types import MappingProxyType
 from typing import Any
 
+from pugu.fast.decline import Decline
 from pugu.lang.syntax import Value
-
-
-class Replay(Exception):
-    """Raised by generated code (and engines) where the reference path must report."""
 
 
 def _fin(value: object) -> Value:
@@ -28,7 +25,7 @@ def _fin(value: object) -> Value:
         return value
     number = float(value)  # type: ignore[arg-type]
     if number - number != 0.0:
-        raise Replay
+        raise Decline
     return number
 
 
@@ -36,12 +33,12 @@ def _num(value: object) -> float:
     """`_fin` for a value that must be a number (a veracity, utility, control)."""
     found = _fin(value)
     if isinstance(found, str):
-        raise Replay
+        raise Decline
     return found
 
 
 def _replay() -> None:
-    raise Replay
+    raise Decline
 
 
 def _attributes(row: tuple[Any, ...]) -> dict[str, Value]:

@@ -1,6 +1,6 @@
 """The bodies of generated rules: what each kind of rule does with a match.
 
-`pugu.kb.rulegen` writes a rule's matching, binds and tests; the functions
+`pugu.fast.rulegen` writes a rule's matching, binds and tests; the functions
 here finish each kind of rule as the reference engines do after
 `pugu.match.match_rule` yields an environment, in the same order and with the
 same arithmetic:
@@ -8,16 +8,18 @@ same arithmetic:
 * a concept (`concept_code`) derives its head belief with the clamped
   veracity and merges it into the inference table (``_F``): new ids, or a
   strictly higher veracity, wins (`pugu.inference`);
-* a motive (`motive_code`) appends ``(ids, value)`` for each non-zero value
+* a motive (`motive_text`) appends ``(ids, value)`` for each non-zero value
   (`pugu.utility`);
-* a process (`process_code`) adds its changes to the deltas (``_D``) in
+* a process (`process_text`) adds its changes to the deltas (``_D``) in
   order (`pugu.processing`);
 * a skill (`skill_code`), with its parameters bound, returns the mismatch
   and control values of its first match, or None (`pugu.processing`).
 
-Each returns None when a rule has a shape the generator leaves to the
-reference path (a variable a position needs but no pattern binds); the
-checker rejects such rules anyway.
+Motives and processes only ever run inside the simulation loop, so only
+their texts are made. Each returns None when a rule has a shape the
+generator does not write (a variable a position needs but no pattern
+binds): the checker rejects such rules anyway, and the fast tier declines
+knowledge with one.
 """
 
 from __future__ import annotations
@@ -26,8 +28,9 @@ from collections.abc import Mapping
 
 from pugu.expr.codegen import constant
 from pugu.expr.library import FunctionLibrary
-from pugu.kb.model import BeliefPattern, GeneratedRule, Rule, RuleText, Slot
-from pugu.kb.rulegen import INDEX_ARGS, RuleSource, belief_lookup
+from pugu.fast.kinds import Generated, RuleText
+from pugu.fast.rulegen import INDEX_ARGS, RuleSource, belief_lookup
+from pugu.kb.model import BeliefPattern, Rule, Slot
 from pugu.lang import syntax as syn
 from pugu.lang.syntax import Value
 
@@ -35,8 +38,8 @@ RuleForm = syn.ConceptDef | syn.SkillDef | syn.MotiveDef | syn.ProcessDef
 
 _CONCEPT_ARGS = "_F, _vt, _maxb"
 
-Generated = tuple[GeneratedRule, RuleText]
-"""A rule's generated function and its text (for `pugu.kb.ruletext.fuse`)."""
+Made = tuple[Generated, RuleText]
+"""A rule's generated function and its text (for `pugu.fast.ruletext.fuse`)."""
 
 
 def _matched(
@@ -79,7 +82,7 @@ def concept_code(
     library: FunctionLibrary,
     params: Mapping[str, Value],
     fresh: bool = False,
-) -> Generated | None:
+) -> Made | None:
     """``_rule(INDEX, _F, _vt, _maxb) -> changed``.
 
     `_F` is the inference table of the head's predicate (ids to belief row),
@@ -155,32 +158,32 @@ def _head_attrs(slots: tuple[Slot, ...], source: RuleSource) -> str:
     return "".join(f", {constant(n)}, {values[n]}" for n in sorted(values))
 
 
-def _finish(source: RuleSource, extra: str, rule: Rule) -> Generated:
+def _finish(source: RuleSource, extra: str, rule: Rule) -> Made:
     """Compile `source`; falling off a loop body moves on to the next match."""
     header = f"{INDEX_ARGS}, {extra}" if extra else INDEX_ARGS
     return source.define(header, rule.label, rule.span), source.rule_text()
 
 
-def motive_code(
+def motive_text(
     head: BeliefPattern,
     rule: Rule,
     form: syn.MotiveDef,
     library: FunctionLibrary,
     params: Mapping[str, Value],
-) -> Generated | None:
-    """``_rule(INDEX, _emit)``: ``_emit((ids, value))`` for each non-zero value."""
+) -> RuleText | None:
+    """The body of ``_rule(INDEX, _emit)``: ``_emit((ids, value))`` if non-zero."""
     matched = _matched(rule, form, library, params, "None")
     if matched is None:
         return None
     source, possible = matched
     ids = source.ids(head.ids) if possible else None
     if ids is None:
-        return _finish(source, "_emit", rule)
+        return source.rule_text()
     if not source.bound(form.function):
         return None
     value = source.value(form.function, number=True)
     source.emit(f"if {value} != 0.0: _emit(({ids}, {value}))")
-    return _finish(source, "_emit", rule)
+    return source.rule_text()
 
 
 def _updates(
@@ -216,13 +219,13 @@ def _updates(
     return found
 
 
-def process_code(
+def process_text(
     rule: Rule,
     form: syn.ProcessDef,
     library: FunctionLibrary,
     params: Mapping[str, Value],
-) -> Generated | None:
-    """``_rule(INDEX, _D, _Dget)``: each change added to the deltas ``_D``.
+) -> RuleText | None:
+    """The body of ``_rule(INDEX, _D, _Dget)``: each change added to the deltas ``_D``.
 
     The values are computed in the order written; each entity's changes are
     then added in attribute order, so that the deltas' keys often come
@@ -233,7 +236,7 @@ def process_code(
         return None
     source, possible = matched
     if not possible:
-        return _finish(source, "_D, _Dget", rule)
+        return source.rule_text()
     values = _updates(source, form.changes, by_attribute=True)
     if values is None:
         return None
@@ -241,7 +244,7 @@ def process_code(
         name = source.fresh("_w")
         source.emit(f"{name} = {key}")
         source.emit(f"_D[{name}] = _Dget({name}, 0.0) + {local}")
-    return _finish(source, "_D, _Dget", rule)
+    return source.rule_text()
 
 
 def skill_code(
@@ -251,7 +254,7 @@ def skill_code(
     form: syn.SkillDef,
     library: FunctionLibrary,
     params: Mapping[str, Value],
-) -> GeneratedRule | None:
+) -> Generated | None:
     """``_bind(_s0, ...) -> _rule(INDEX)``: ``(mismatch, controls)`` of the first match.
 
     ``_bind``'s arguments are the skill's parameters, bound to an

@@ -1,6 +1,6 @@
-"""What the generated simulation loop (`pugu.kb.loop`) calls at run time.
+"""What the generated simulation loop (`pugu.fast.loop`) calls at run time.
 
-Beside the rules' helpers (`pugu.kb.ruleruntime.HELPERS`), the loop lists
+Beside the rules' helpers (`pugu.fast.ruleruntime.HELPERS`), the loop lists
 once per run what its cycles would otherwise rebuild: the entities with
 controls (`controlled`), the ids of each type's rows (`entities`), the
 plan of a sequence of changes (`plan`); and it checks once that every
@@ -12,8 +12,11 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 
-from pugu.kb.ruleruntime import HELPERS, Replay
+from pugu.fast.decline import Decline
+from pugu.fast.ruleruntime import HELPERS
 from pugu.lang.syntax import MotiveKind
+from pugu.mind.state import Percepts, State, new_beliefs
+from pugu.mind.steps import ActiveIntention, Step, UtilityEvent
 
 
 def entities(
@@ -89,7 +92,7 @@ def controlled(
 
 NAMES: dict[str, object] = {
     **HELPERS,
-    "_Replay": Replay,
+    "_Replay": Decline,
     "_copysign": math.copysign,
     "_MISSING": object(),
     "_STILL": 1e-12,
@@ -110,5 +113,12 @@ NAMES: dict[str, object] = {
     "_plan": plan,
     "_iter": iter,
     "_plain": plain,
+    "_Step": Step,
+    "_State": State,
+    "_Percepts": Percepts,
+    "_new_beliefs": new_beliefs,
+    "_UE": UtilityEvent,
+    "_AI": ActiveIntention,
 }
-"""The loop's namespace: the rules' helpers, these and a few builtins."""
+"""The loop's namespace: the rules' helpers, these, the records it makes and a
+few builtins."""

@@ -15,53 +15,66 @@ Consecutive changes of one entity share its table lookups; a change is
 always a float (the processes' code checks each value it adds). A cycle
 never adds or removes entities (a change to an unknown one asks for the
 general path), so the ids of each type's rows are listed once per run
-(what the loop calls at run time is in `pugu.kb.loopruntime`).
+(what the loop calls at run time is in `pugu.fast.loopruntime`).
 
-The loop raises (most often `Replay`) wherever the general path must decide:
-an undeclared control, a change to an unknown entity or to a value that is
-not a float, a sum that is not finite, too many beliefs, any fault in a
-rule. It changes nothing it is given until it yields a cycle, so the
-caller can replay that cycle on the general path and go on.
-
-It needs only the rules' texts (it is made when first asked for,
-`pugu.kb.fusion.Deferred`): the records it makes come in its ``_g_kit``
-argument from the layers above the knowledge base.
+The loop raises `Decline` (or a fault of the user's arithmetic, which
+`pugu.fast.simulation` turns into one) wherever the reference path must
+decide: an undeclared control, a change to an unknown entity or to a value
+that is not a float, a sum that is not finite, too many beliefs, any fault
+in a rule. It changes nothing it is given until it yields a cycle, so the
+door (`pugu.cycle.cycles`) can replay that cycle on the reference path and
+go on. It needs only the rules' texts (`pugu.fast.compiled` makes it when
+first asked for).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 from pugu.errors import PugResourceError
 from pugu.expr.codegen import constant, define
-from pugu.kb import fusion
-from pugu.kb.loopruntime import NAMES
-from pugu.kb.model import GeneratedRule, Motive, Process
-from pugu.kb.ruletext import Part, layout, section
+from pugu.fast import fusion
+from pugu.fast.kinds import RuleText, SimulationLoop
+from pugu.fast.loopruntime import NAMES
+from pugu.fast.ruletext import Part, layout, section
+from pugu.kb.model import Motive, Process
 from pugu.kb.strata import Stratum
 from pugu.lang.syntax import MotiveKind
 
-LOOP_ARGS = (
-    "_g_state, _g_index, _g_limit, _g_tkey, _g_neg, _g_goals, _g_done, _g_record, "
-    "_g_skills, _g_caps, _th, _vt, _g_maxb, _g_infer, _g_kit"
+LOCALS = (
+    ("_g_state", "state"),
+    ("_g_index", "index"),
+    ("_g_limit", "limit"),
+    ("_g_tkey", "target"),
+    ("_g_neg", "negated"),
+    ("_g_goals", "goals"),
+    ("_g_done", "done"),
+    ("_g_record", "record"),
+    ("_g_skills", "skills"),
+    ("_g_caps", "caps"),
+    ("_th", "threshold"),
+    ("_vt", "inference_threshold"),
+    ("_g_maxb", "max_beliefs"),
+    ("_g_infer", "infer"),
 )
-"""The loop's arguments (`pugu.cycle` passes them).
+"""The loop's locals set from its one argument (`pugu.fast.kinds.LoopArgs`).
 
-The start state and its step index; the step limit; the primary target's
-key and whether it is negated; the goals and the goals achieved (updated
-as cycles are yielded); whether steps record their controls and changes;
-``(intention, skill code bound to its args)`` for each intention; the control caps by
-entity type; the satisfaction and inference thresholds; the belief limit;
-the inference entry point (``infer(percepts, state, changes) -> state``,
-for knowledge that is not all simple); and ``(Step, State, Percepts,
-new_beliefs, UtilityEvent, ActiveIntention, check_controls)``.
+They hold the start state and its step index; the step limit; the primary
+target's key and whether it is negated; the goals and the goals achieved
+(updated as cycles are yielded); whether steps record their controls and
+changes; ``(intention, skill rule bound to its args)`` for each intention;
+the control caps by entity type; the satisfaction and inference
+thresholds; the belief limit; and the inference entry point (``infer(
+percepts, state, changes) -> state``, for knowledge that is not all simple).
+The records it makes (``Step``, ``State``, ...) are in its namespace
+(`pugu.fast.loopruntime.NAMES`).
 """
 
 
 _START = """\
-def _loop({args}):
-    _g_Step, _g_State, _g_Percepts, _g_Beliefs, _g_UE, _g_AI, _g_check = _g_kit
-    _g_first = True
+def _loop(_g_args):
+{locals}    _g_first = True
     _g_dkeys = None
     _g_idents = _dict()
     _g_tpred, _g_tids = _g_tkey
@@ -89,7 +102,7 @@ _ENDS = """\
         _g_ver = 0.0 if _g_q is None else _bver(_g_q)
         if ((1.0 - _g_ver) if _g_neg else _g_ver) >= _th or _g_index + 1 >= _g_limit:
             _g_done.update(_g_ach)
-            yield _tnew(_g_Step, (_g_index, _g_state, _g_utilities, (), (), ())), None
+            yield _tnew(_Step, (_g_index, _g_state, _g_utilities, (), (), ())), None
             return
         _g_sums = {}
         _g_sget = _g_sums.get
@@ -100,11 +113,11 @@ _ENDS = """\
                 _g_mm, _g_values = _g_found
                 for _g_ea, _g_x in _g_values:
                     _g_sums[_g_ea] = _g_sget(_g_ea, 0.0) + _g_x
-                _g_active.append(_tnew(_g_AI, (_g_intention, _g_mm, _g_values)))
+                _g_active.append(_tnew(_AI, (_g_intention, _g_mm, _g_values)))
         _g_active = _tuple(_g_active)
         for _g_x in _g_sums.values():
             if _g_x - _g_x != 0.0:
-                _g_check(_g_sums, _g_active)
+                raise _Replay  # the reference path names the intentions
 """
 
 _WRITE = """\
@@ -185,7 +198,7 @@ _APPLY = """\
                 _g_table[_g_attr] = _g_total
                 _g_pair_add(_g_pair)
 {rows}        _g_attrs = _set(_g_pairs)
-        _g_percepts = _g_Percepts(_g_rows, _g_tables)
+        _g_percepts = _Percepts(_g_rows, _g_tables)
 """
 
 _INFER_GENERAL = """\
@@ -210,7 +223,7 @@ _STEP = """\
             _g_plan = _plan(_g_keys)
         if _g_record:
             _g_items = _tuple(_zip(_g_dkeys, _D.values()))  # the keys kept
-            _g_made_step = _tnew(_g_Step, (
+            _g_made_step = _tnew(_Step, (
                 _g_index, _g_state, _g_utilities, _g_active,
                 _tuple(_g_written.items()),
                 _g_items if _g_dorder is None else _tuple(
@@ -219,14 +232,14 @@ _STEP = """\
             ))
         else:
             _g_made_step = _tnew(
-                _g_Step, (_g_index, _g_state, _g_utilities, _g_active, (), ())
+                _Step, (_g_index, _g_state, _g_utilities, _g_active, (), ())
             )
 """
 """The cycle's step; its controls and changes, sorted, only when recorded.
 
 The controls are written in sorted order (`pugu.processing.Processing.caps`
 is sorted, rows are sorted by id); the changes come in the processes'
-order (each entity's in attribute order: `pugu.kb.rulebody.process_code`),
+order (each entity's in attribute order: `pugu.fast.rulebody.process_code`),
 whose sorting permutation is found once for each new sequence of keys, and
 often is none; while the keys repeat, the records share the first ones.
 The changes are applied entity by entity, as planned once for the keys
@@ -238,7 +251,8 @@ def simulation_loop(
     strata: Sequence[Stratum],
     motives: Sequence[Motive],
     processes: Sequence[Process],
-) -> GeneratedRule | None:
+    texts: Texts,
+) -> SimulationLoop | None:
     """The loop of these rules; None where a rule has no generated text (or none).
 
     When every stratum is simple its concepts are inlined (`_inference`);
@@ -247,20 +261,25 @@ def simulation_loop(
     rules = [m.rule for m in motives] + [p.rule for p in processes]
     rules += [c.rule for s in strata for c in s.concepts]
     if not rules:
-        return None  # nothing changes: the general path is as fast
-    motive_parts = fusion.motive_parts(motives)
-    process_parts = fusion.process_parts(processes)
+        return None  # nothing changes: the reference path is as fast
+    motive_parts = fusion.motive_parts([texts.motives[m.rule.order] for m in motives])
+    process_parts = fusion.process_parts(
+        [texts.processes[p.rule.order] for p in processes]
+    )
     if motive_parts is None or process_parts is None:
         return None
     namespace: dict[str, object] = dict(NAMES)
-    lines = [_START.format(args=LOOP_ARGS, emitters=_emitters(len(motives))), _SCORE]
+    start = _START.format(locals=_locals(), emitters=_emitters(len(motives)))
+    lines = [start, _SCORE]
     lines += _section(motive_parts, namespace)
     lines += _scoring(motives)
     lines += [_ENDS, _WRITE.replace("{rows}", _ROWS)]
     lines += _section(process_parts, namespace)
     lines += [_STEP, _APPLY.replace("{rows}", _ROWS)]
     simple = all(s.simple for s in strata)
-    inference = _inference(strata, namespace) if simple else [_INFER_GENERAL]
+    inference = (
+        _inference(strata, texts.concepts, namespace) if simple else [_INFER_GENERAL]
+    )
     if inference is None:
         return None
     lines += [*inference, _END]
@@ -269,12 +288,28 @@ def simulation_loop(
         defined = define(source, namespace, "simulation loop", rules[0].span)
     except PugResourceError:
         return None
-    loop: GeneratedRule = defined["_loop"]
+    loop: SimulationLoop = defined["_loop"]
     return loop
 
 
+@dataclass(frozen=True, slots=True)
+class Texts:
+    """The rules' generated texts, by their order in the knowledge file."""
+
+    concepts: Sequence[RuleText | None]
+    motives: Sequence[RuleText | None]
+    processes: Sequence[RuleText | None]
+
+
+def _locals() -> str:
+    """The prologue lines that set the loop's locals from its argument."""
+    return "".join(f"    {local} = _g_args.{field}\n" for local, field in LOCALS)
+
+
 def _inference(
-    strata: Sequence[Stratum], namespace: dict[str, object]
+    strata: Sequence[Stratum],
+    texts: Sequence[RuleText | None],
+    namespace: dict[str, object],
 ) -> list[str] | None:
     """The next state's beliefs by the simple strata's concepts, inlined.
 
@@ -290,9 +325,10 @@ def _inference(
     for stratum in strata:
         parts: list[Part] = []
         for concept in stratum.concepts:
-            if concept.text is None:
+            text = texts[concept.rule.order]
+            if text is None:
                 return None
-            parts.append(((f"_F = {table[concept.name]}",), concept.text))
+            parts.append(((f"_F = {table[concept.name]}",), text))
         grouped.append(parts)
     prologue, _, _ = layout([p for parts in grouped for p in parts], " " * 8)
     namespace["_g_ALL"] = frozenset().union(*(_inputs(s) for s in strata))
@@ -313,8 +349,8 @@ def _inference(
         lines += _indexed(name, table[name], name in ordered)
     return [
         *lines,
-        "        _g_beliefs = _g_Beliefs(_g_bt)",
-        "        _g_following = _tnew(_g_State, (_g_percepts, _g_beliefs))",
+        "        _g_beliefs = _new_beliefs(_g_bt)",
+        "        _g_following = _tnew(_State, (_g_percepts, _g_beliefs))",
         "        _g_first = False",
     ]
 
@@ -402,7 +438,7 @@ def _scoring(motives: Sequence[Motive]) -> list[str]:
                 "                _g_ach.append(_g_key)",
             ]
         lines += [
-            f"                _g_ev.append(_tnew(_g_UE, (_g_index, "
+            f"                _g_ev.append(_tnew(_UE, (_g_index, "
             f"{constant(motive.name)}, _g_key, _g_x, {kind})))",
             f"            _g_m{index}.clear()",
         ]

@@ -1,0 +1,103 @@
+"""The fast tier's mental simulation: cycles run by the generated loop, one door.
+
+`Runner.of` prepares the knowledge base's simulation loop
+(`pugu.fast.loop`) for one set of intentions: each skill's generated rule
+bound to its intention's entities. `Runner.run` yields ``(step, next
+state)`` for every cycle from a state, as `pugu.cycle.reference_cycle`
+would, value for value. Either declines (`pugu.fast.decline.Decline`)
+where the reference must decide: knowledge or a skill without generated
+code, an intention whose arguments do not fit its skill, and anything the
+loop declines or a fault in a rule. The loop changes nothing it is given
+until it yields a cycle, so the door (`pugu.cycle.cycles`) can run that
+cycle by the reference and start the loop again after it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence, Set
+from dataclasses import dataclass
+
+from pugu.fast.compiled import compiled
+from pugu.fast.decline import Decline, declining
+from pugu.fast.inference import closure
+from pugu.fast.kinds import LoopArgs, SimulationLoop, SkillRule
+from pugu.kb.load import Problem
+from pugu.kb.model import Skill
+from pugu.mind.beliefs import BeliefKey
+from pugu.mind.intentions import Intention, Target
+from pugu.mind.state import Changes, Percepts, State
+from pugu.mind.steps import Step
+
+Caps = tuple[tuple[str, tuple[tuple[str, float, float], ...]], ...]
+"""The control caps by entity type, sorted (`pugu.processing.Processing.caps`)."""
+
+
+@dataclass(frozen=True, slots=True)
+class Runner:
+    """The generated simulation loop, ready for one set of intentions."""
+
+    problem: Problem
+    loop: SimulationLoop
+    skills: tuple[tuple[Intention, SkillRule], ...]  # bound to their args
+    caps: Caps
+
+    @staticmethod
+    def of(
+        problem: Problem, skills: Sequence[tuple[Intention, Skill]], caps: Caps
+    ) -> Runner:
+        """The loop with each intention's skill bound to its arguments.
+
+        Raises:
+            Decline: where the knowledge or a skill has no generated code, or
+                an intention's arguments do not fit its skill's parameters.
+        """
+        code = compiled(problem.kb)
+        loop = code.loop()
+        if loop is None:
+            raise Decline("the knowledge has no simulation loop")
+        bound: list[tuple[Intention, SkillRule]] = []
+        for intention, skill in skills:
+            binder = code.skill(skill)
+            if binder is None or len(intention.args) != len(skill.params):
+                raise Decline(f"no generated code for {intention.text()}")
+            bound.append((intention, binder(*intention.args)))
+        return Runner(problem, loop, tuple(bound), caps)
+
+    def run(
+        self,
+        state: State,
+        index: int,
+        target: Target,
+        goals: Set[BeliefKey],
+        done: set[BeliefKey],
+        record: bool,
+    ) -> Iterator[tuple[Step, State | None]]:
+        """The loop's cycles from `state`; `done` changes as each is yielded.
+
+        Raises:
+            Decline: where the reference must run a cycle (none yielded then).
+        """
+        settings = self.problem.settings
+        args = LoopArgs(
+            state=state,
+            index=index,
+            limit=settings.step_limit,
+            target=target.key,
+            negated=target.negated,
+            goals=goals,
+            done=done,
+            record=record,
+            skills=self.skills,
+            caps=self.caps,
+            threshold=settings.satisfaction_threshold,
+            inference_threshold=settings.inference_threshold,
+            max_beliefs=settings.max_beliefs,
+            infer=self._infer,
+        )
+        with declining():
+            yield from self.loop(args)
+
+    def _infer(self, percepts: Percepts, since: State, changes: Changes) -> State:
+        """The next state of knowledge the loop does not infer inline."""
+        problem = self.problem
+        return closure(problem.kb, percepts, problem.settings, since, changes)
