@@ -3,7 +3,7 @@
 On each scene (`benchmarks.scenes`) pugu's `infer` (generated rules) is
 timed against the hand-written closure of the same six concepts
 (`benchmarks.by_hand.beliefs`), and against pugu's reference matcher
-(`infer(..., reference=True)`, the interpreted path) up to 1,000 objects;
+(`pugu.inference.closure`, the reference path) up to 1,000 objects;
 all of them are first checked to give the same beliefs, value for value.
 """
 
@@ -16,7 +16,7 @@ from functools import partial
 from benchmarks import by_hand
 from benchmarks.scenes import rover_problem, scene
 from benchmarks.timing import Timing, compare
-from pugu.inference import infer
+from pugu.inference import closure, infer
 from pugu.kb.load import Problem
 from pugu.mind.state import Percepts, State
 
@@ -32,7 +32,7 @@ def ours(problem: Problem, percepts: Percepts) -> State:
 
 def reference(problem: Problem, percepts: Percepts) -> State:
     """Pugu's closure with every rule interpreted by `pugu.match.match_rule`."""
-    return infer(problem.kb, percepts, problem.settings, reference=True)
+    return closure(problem.kb, percepts, problem.settings)
 
 
 def as_table(state: State) -> by_hand.Beliefs:

@@ -30,6 +30,7 @@ from pugu.kb.model import Concept
 from pugu.lang.syntax import Value
 from pugu.match import Env, Scene, ground_ids, match_rule
 from pugu.mind.beliefs import Belief, BeliefRow
+from pugu.mind.semantics import clamped, replaces
 from pugu.mind.state import Beliefs, BeliefTables, Changes, Percepts, State
 from pugu.settings import Settings
 
@@ -93,7 +94,7 @@ def _apply(
             if belief is None or belief.veracity <= settings.inference_threshold:
                 continue
             old = table.get(belief.ids)
-            if old is None or belief.veracity > old[2]:
+            if old is None or replaces(belief.veracity, old[2]):
                 table[belief.ids] = belief.row()
                 changed = True
                 if old is None and sum(map(len, found.values())) > settings.max_beliefs:
@@ -132,7 +133,7 @@ def clamp_veracity(value: Value | bool, concept: Concept, env: Env) -> float:
             f"concept {concept.name} :veracity is NaN with bindings {_bindings(env)}",
             concept.rule.span,
         )
-    return min(1.0, max(0.0, number))
+    return clamped(number)
 
 
 def _bindings(env: Env) -> str:

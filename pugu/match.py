@@ -19,6 +19,8 @@ from dataclasses import dataclass
 from pugu.kb.model import BeliefPattern, Condition, EntityPattern, Rule, Slot
 from pugu.lang.syntax import Value
 from pugu.mind.beliefs import Belief, BeliefKey, Percept
+from pugu.mind.semantics import negated as negation
+from pugu.mind.semantics import satisfied
 from pugu.mind.state import Beliefs, Percepts
 
 Env = dict[str, Value]
@@ -135,7 +137,7 @@ def _match_belief(pattern: BeliefPattern, scene: Scene, env: Env) -> Iterator[En
     if pattern.negated:
         if ids is not None:
             veracity = scene.beliefs.veracity((pattern.predicate, ids))
-            if 1.0 - veracity >= scene.threshold:
+            if satisfied(negation(veracity), scene.threshold):
                 yield env
         return
     if ids is not None:
@@ -144,7 +146,9 @@ def _match_belief(pattern: BeliefPattern, scene: Scene, env: Env) -> Iterator[En
     else:
         candidates = scene.beliefs.with_predicate(pattern.predicate)
     for belief in candidates:
-        if belief.veracity >= scene.threshold and len(belief.ids) == len(pattern.ids):
+        if satisfied(belief.veracity, scene.threshold) and len(belief.ids) == len(
+            pattern.ids
+        ):
             extended = _bind_ids(pattern.ids, belief.ids, env)
             if extended is not None:
                 extended = _bind_slots(pattern.slots, belief.table, extended)
@@ -164,4 +168,4 @@ def _bind_ids(slots: tuple[Slot, ...], ids: tuple[str, ...], env: Env) -> Env | 
 def pattern_veracity(key: BeliefKey, negated: bool, beliefs: Beliefs) -> float:
     """The veracity of a ground belief pattern: v, or 1 - v when negated."""
     veracity = beliefs.veracity(key)
-    return 1.0 - veracity if negated else veracity
+    return negation(veracity) if negated else veracity

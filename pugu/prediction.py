@@ -14,18 +14,16 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from pugu.faults import check_changes
+from pugu.mind.semantics import still
 from pugu.mind.state import Changes, EntityAttr, Percepts, State
 from pugu.processing import Processing, apply_changes
-
-STILL = 1e-12
-"""Deltas below this in absolute value count as no change."""
 
 
 @dataclass(frozen=True, slots=True)
 class Prediction:
     """One cycle's state processing.
 
-    `percepts` is None when nothing changes (every delta below `STILL`);
+    `percepts` is None when nothing changes (every delta `still`);
     `changes` says what differs from the state's percepts (None: not known).
     """
 
@@ -41,7 +39,7 @@ def predict(
     """Write the capped controls, run the processes and add their changes."""
     percepts, written = processing.write(state.percepts, sums)
     deltas = processing.changes(percepts, state)
-    if all(map(STILL.__gt__, map(abs, deltas.values()))):
+    if all(map(still, deltas.values())):
         return Prediction(written, deltas, None, None)
     check_changes(processing.problem, percepts, state, deltas)
     return Prediction(written, deltas, apply_changes(percepts, deltas), None)

@@ -32,6 +32,7 @@ from pugu.lang.syntax import ControlSpec, Value
 from pugu.match import Env, Scene, ground_ids, match_rule, pattern_veracity
 from pugu.mind.beliefs import Percept
 from pugu.mind.intentions import Intention, bind_skill
+from pugu.mind.semantics import added, capped, mismatch
 from pugu.mind.state import EntityAttr as EntityAttr  # re-exported: engines use it
 from pugu.mind.state import Percepts, State
 from pugu.mind.steps import ActiveIntention as ActiveIntention  # engines use it here
@@ -118,7 +119,7 @@ class Processing:
             for ident, _ in percepts.rows.get(kind, ()):
                 for attr, low, high in specs:
                     key = (kind, ident, attr)
-                    values[key] = min(high, max(low, sums.get(key, 0.0)))
+                    values[key] = capped(sums.get(key, 0.0), low, high)
         return values
 
     def changes(self, percepts: Percepts, state: State) -> dict[EntityAttr, float]:
@@ -129,7 +130,7 @@ class Processing:
         for process in self.problem.kb.processes:
             for env in match_rule(process.rule, scene):
                 for entity_attr, value in _evaluate_updates(process.changes, env, 0.0):
-                    deltas[entity_attr] = deltas.get(entity_attr, 0.0) + value
+                    deltas[entity_attr] = added(deltas.get(entity_attr, 0.0), value)
         return deltas
 
 
@@ -142,7 +143,7 @@ def add_controls(
     """Add an applying intention's control values to `sums`; note it in `active`."""
     mismatch, values = found
     for entity_attr, value in values:
-        sums[entity_attr] = sums.get(entity_attr, 0.0) + value
+        sums[entity_attr] = added(sums.get(entity_attr, 0.0), value)
     active.append(ActiveIntention(intention, mismatch, values))
 
 
@@ -185,8 +186,8 @@ def _skill_by_matching(
     veracity = pattern_veracity(
         (skill.target.predicate, ids), skill.target.negated, scene.beliefs
     )
-    mismatch = 1.0 - veracity
-    return mismatch, tuple(_evaluate_updates(skill.control, env, mismatch))
+    found = mismatch(veracity)
+    return found, tuple(_evaluate_updates(skill.control, env, found))
 
 
 def _evaluate_updates(
@@ -250,7 +251,7 @@ def _merged(
                 f"a process changes ^{attr} of {percept.kind} {percept.ident}, which "
                 f"{what} ^{attr}: expected a numeric attribute"
             )
-        merged[attr] = old + value
+        merged[attr] = added(old, value)
         if not math.isfinite(float(merged[attr])):
             raise PugEvaluationError(
                 f"^{attr} of {percept.ident} became {merged[attr]}"

@@ -28,6 +28,7 @@ from pugu.kb.load import Problem
 from pugu.kb.model import Rule
 from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target, target_of
+from pugu.mind.semantics import satisfied
 from pugu.mind.state import State
 from pugu.motion import Simulations, plan_motion
 from pugu.plans import (
@@ -135,7 +136,9 @@ class _Search:
 
     def satisfied_keys(self, state: State) -> frozenset[BeliefKey]:
         threshold = self.problem.settings.satisfaction_threshold
-        return frozenset(b.key for b in state.beliefs if b.veracity >= threshold)
+        return frozenset(
+            b.key for b in state.beliefs if satisfied(b.veracity, threshold)
+        )
 
 
 def plan_task(problem: Problem, tracer: Tracer | None = None) -> PlanResult:

@@ -11,6 +11,7 @@ from typing import Any
 import pytest
 
 from pugu import cycle
+from pugu.fast.simulation import Runner
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -86,27 +87,27 @@ def traces_follow_the_schema(
 
 @pytest.fixture
 def general_cycles(monkeypatch: pytest.MonkeyPatch) -> list[int]:
-    """The step of every cycle run on the general path (`cycle.general_cycle`)."""
+    """The step of every cycle run by the reference (`cycle.reference_cycle`)."""
     calls: list[int] = []
-    real = cycle.general_cycle
+    real = cycle.reference_cycle
 
     def counted(*args: Any) -> Any:
         calls.append(args[2])
         return real(*args)
 
-    monkeypatch.setattr(cycle, "general_cycle", counted)
+    monkeypatch.setattr(cycle, "reference_cycle", counted)
     return calls
 
 
 @pytest.fixture
 def loop_starts(monkeypatch: pytest.MonkeyPatch) -> list[int]:
-    """The step at which each run of the generated loop (`cycle.Loop.run`) starts."""
+    """The step at which each run of the fast tier's loop (`Runner.run`) starts."""
     starts: list[int] = []
-    real = cycle.Loop.run
+    real = Runner.run
 
-    def counted(self: cycle.Loop, state: Any, index: int, *rest: Any) -> Any:
+    def counted(self: Runner, state: Any, index: int, *rest: Any) -> Any:
         starts.append(index)
         return real(self, state, index, *rest)
 
-    monkeypatch.setattr(cycle.Loop, "run", counted)
+    monkeypatch.setattr(Runner, "run", counted)
     return starts

@@ -1,9 +1,9 @@
-"""The generated simulation loop (`pugu.cycle.Loop`) against the general path.
+"""The fast tier's simulation loop against the reference cycle, at the door.
 
-`Loop` runs whole cycles in the knowledge base's generated loop
-(`pugu.kb.loop`); `general_cycle` calls the engines' entry points. Every
-trajectory, plan, trace and error must be the same whichever runs: here the
-general path is forced by making `Loop.of` give None.
+`pugu.fast.simulation.Runner` runs whole cycles in the knowledge base's
+generated loop (`pugu.fast.loop`); `pugu.cycle.reference_cycle` calls the
+reference engines. Every trajectory, plan, trace and error must be the same
+whichever runs: here the reference is forced by making `Runner.of` decline.
 """
 
 from __future__ import annotations
@@ -28,9 +28,11 @@ from test_rule_codegen import (
     scenes,
 )
 
-from pugu import cycle, prediction
+from pugu import cycle
 from pugu.cli import main
 from pugu.domains import resolve
+from pugu.fast.decline import Decline
+from pugu.fast.simulation import Runner
 from pugu.inference import infer
 from pugu.kb.knowledge_base import compile_knowledge
 from pugu.kb.load import load_problem
@@ -87,7 +89,7 @@ def test_no_cycle_of_a_shipped_scenario_falls_back(
     name: str, monkeypatch: pytest.MonkeyPatch, general_cycles: list[int]
 ) -> None:
     """The generated loop runs every cycle the planner simulates."""
-    monkeypatch.setattr(prediction, "_general", None)  # would fail if reached
+    monkeypatch.setattr(cycle, "predict", None)  # would fail if reached
     assert plan_task(load_problem(resolve(name))).status.value == "solved"
     assert general_cycles == []
 
@@ -96,7 +98,8 @@ def test_the_rover_takes_the_generated_loop() -> None:
     """The shipped rover knowledge is all generated and all simple."""
     loaded = load_problem(resolve("rover/obstacles"))
     intentions = (Intention("move-to", ("R1", "O3")),)
-    assert cycle.Loop.of(Processing.of(loaded, intentions)) is not None
+    processing = Processing.of(loaded, intentions)
+    assert Runner.of(loaded, processing.skills, processing.caps) is not None
     assert all(stratum.simple for stratum in loaded.kb.strata)
 
 
@@ -111,31 +114,80 @@ def test_a_cycle_the_loop_cannot_finish_is_replayed(
         Intention("avoid-on-left", ("R1", "O1")),
     ]
     target = Target(("robot-at", ("R1", "O3")), False)
-    real_of = cycle.Loop.of
+    real_of = Runner.of
     calls: list[int] = []
 
-    def flaky_of(processing: Processing) -> cycle.Loop | None:
-        loop = real_of(processing)
-        assert loop is not None
+    def flaky_of(*given_to_of: Any) -> Runner:
+        loop = real_of(*given_to_of)
         (intention, code), *rest = loop.skills
 
         def flaky(*given: Any) -> Any:
             calls.append(len(calls))
             if len(calls) % 3 == 2:
-                raise RuntimeError("replay this cycle")
+                raise Decline("replay this cycle")
             return code(*given)
 
-        return dataclasses.replace(loop, skills=((intention, flaky), *rest))
+        skills: Any = ((intention, flaky), *rest)
+        return dataclasses.replace(loop, skills=skills)
 
     def steps() -> list[Any]:
         return list(trajectory(loaded, start.percepts, intentions, target))
 
     expected = steps()
     del loop_starts[:]
-    monkeypatch.setattr(cycle.Loop, "of", staticmethod(flaky_of))
+    monkeypatch.setattr(Runner, "of", staticmethod(flaky_of))
     assert steps() == expected
     assert len(expected) > 30
     assert len(loop_starts) > 10 and loop_starts[0] == 0  # again after each replay
+
+
+@pytest.mark.parametrize("error", [RuntimeError, NameError, AssertionError])
+def test_a_bug_in_the_fast_tier_propagates(
+    error: type[Exception], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Only `Decline` (and faults raised in generated code) reach the reference."""
+    loaded = load_problem(resolve("rover/obstacles"))
+    start = infer(loaded.kb, initial_percepts(loaded), loaded.settings)
+    intentions = [Intention("move-to", ("R1", "O3"))]
+    target = Target(("robot-at", ("R1", "O3")), False)
+    real_of = Runner.of
+
+    def broken_of(*given_to_of: Any) -> Runner:
+        loop = real_of(*given_to_of)
+
+        def broken(*_: Any) -> Any:
+            raise error("a bug")
+
+        skills: Any = ((intentions[0], broken),)
+        return dataclasses.replace(loop, skills=skills)
+
+    monkeypatch.setattr(Runner, "of", staticmethod(broken_of))
+    with pytest.raises(error, match="a bug"):
+        list(trajectory(loaded, start.percepts, intentions, target))
+
+
+def test_a_fault_raised_outside_generated_code_is_a_bug(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A ZeroDivisionError from the fast tier's own Python is not a decline."""
+    loaded = load_problem(resolve("rover/obstacles"))
+    start = infer(loaded.kb, initial_percepts(loaded), loaded.settings)
+    intentions = [Intention("move-to", ("R1", "O3"))]
+    target = Target(("robot-at", ("R1", "O3")), False)
+    real_of = Runner.of
+
+    def broken_of(*given_to_of: Any) -> Runner:
+        loop = real_of(*given_to_of)
+        skills: Any = ((intentions[0], _divide),)
+        return dataclasses.replace(loop, skills=skills)
+
+    monkeypatch.setattr(Runner, "of", staticmethod(broken_of))
+    with pytest.raises(ZeroDivisionError):
+        list(trajectory(loaded, start.percepts, intentions, target))
+
+
+def _divide(*_: Any) -> Any:
+    return 1.0 / 0.0
 
 
 def test_knowledge_that_is_not_all_simple_runs_in_the_loop(
@@ -341,10 +393,14 @@ def test_an_intention_with_the_wrong_number_of_arguments_fails_as_the_reference(
     loaded = load_problem(resolve("rover/navigation"))
     state = infer(loaded.kb, initial_percepts(loaded), loaded.settings)
     wrong = [Intention("move-to", ("R1",))]
+    processing = Processing.of(loaded, wrong)
+    with pytest.raises(Decline):
+        Runner.of(loaded, processing.skills, processing.caps)
     with pytest.raises(Exception) as reference:
-        compute_controls(loaded, state, wrong, reference=True)
-    with pytest.raises(Exception) as default:
         compute_controls(loaded, state, wrong)
+    target = Target(("robot-at", ("R1", "O1")), False)
+    with pytest.raises(Exception) as default:
+        list(trajectory(loaded, state.percepts, wrong, target))
     assert "_bind" not in str(reference.value)  # matching's error, not generated code's
     assert type(default.value) is type(reference.value)
     assert str(default.value) == str(reference.value)

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from pugu.cli import CpuLimitExpired, _signals, arm_cpu_limit, main
 from pugu.domains import DOMAINS_DIR
 from pugu.errors import PugDefinitionError, PugResourceError, PugScenarioError
-from pugu.inference import infer
+from pugu.inference import closure, infer
 from pugu.kb.check_graph import components
 from pugu.kb.check_index import MAX_SUGGESTION_CANDIDATES, name_span, suggest
 from pugu.kb.knowledge_base import compile_knowledge
@@ -96,7 +96,7 @@ def test_max_beliefs_stops_generated_rules_as_the_reference(rules: int) -> None:
     blobs = Percepts.of(Percept.make("blob", f"B{i}", {}) for i in range(6))
     chosen = Settings(max_beliefs=4)
     with pytest.raises(PugResourceError) as reference:
-        infer(kb, blobs, chosen, reference=True)
+        closure(kb, blobs, chosen)
     with pytest.raises(PugResourceError) as default:
         infer(kb, blobs, chosen)
     assert "more than 4 beliefs" in str(default.value)

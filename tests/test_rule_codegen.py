@@ -1,4 +1,4 @@
-"""Fast paths agree with the slow, obviously right ones.
+"""The fast tier agrees with the reference, at its two doors.
 
 Mostly: whole rules as generated code against the interpreted matcher, on
 random rules.
@@ -7,11 +7,14 @@ Random knowledge (concepts, motives, processes and skills over two entity
 types, with constants and repeated variables in patterns, numeric and symbol
 values, positive and negated conditions with bound and unbound ids, binds,
 tests and expressions that can fail) is compiled; on random percepts the
-generated path (`pugu.kb.rulebody`, called without the fallback) must give
-exactly what `pugu.match.match_rule` gives: the same beliefs (values
-compared by their text, so ``-0.0`` differs from ``0.0``), utilities,
-deltas and controls; and when the reference raises, the default path raises
-the same error. Incremental inference (`since`) must equal a fresh one.
+fast tier's closure (`pugu.fast.inference.closure`) must give exactly what
+the reference closure (`pugu.inference.closure`, by `pugu.match.match_rule`)
+gives: the same beliefs (values compared by their text, so ``-0.0`` differs
+from ``0.0``); one cycle of its loop (`pugu.fast.simulation.Runner`) the
+same utilities, controls, changes and next state as the reference cycle
+(`pugu.cycle.reference_cycle`), or a decline; and when the reference
+raises, the doors raise the same error. Incremental inference (`since`)
+must equal a fresh one.
 
 Last, planning with simulations that share steps with earlier runs
 (`pugu.simulation.shared_with`) must give the same plans, statistics and trace
@@ -31,8 +34,13 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
+from pugu import cycle
 from pugu.domains import DOMAINS_DIR, resolve
 from pugu.errors import PugError
+from pugu.fast import inference as fast
+from pugu.fast.compiled import compiled as generated
+from pugu.fast.decline import Decline
+from pugu.fast.simulation import Runner
 from pugu.kb.check import check_documents
 from pugu.kb.diagnostics import Severity
 from pugu.kb.knowledge_base import KnowledgeBase, compile_knowledge
@@ -40,7 +48,6 @@ from pugu.kb.load import Problem, load_problem
 from pugu.lang.build import build_document
 from pugu.lang.reader import read_text
 from pugu.lang.syntax import ControlSpec, Value
-from pugu.match import Scene
 from pugu.mind.beliefs import Percept
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import Percepts, State
@@ -286,6 +293,51 @@ def reference_or_error(function: Any, *args: Any, **kwargs: Any) -> Any:
         return error
 
 
+NEVER = Target(("never", ()), False)
+"""A target no knowledge here reaches."""
+
+
+def one_cycle(
+    made: Problem, state: State, intentions: list[Intention], fast_tier: bool
+) -> Any:
+    """One cycle from `state` by the fast tier's loop or the reference, as text.
+
+    The fast tier's answer is None where it declines; the reference's is
+    the error it raises, if it raises one.
+    """
+    processing = Processing.of(made, intentions)
+    goals = frozenset(b.key for b in state.beliefs)
+    done: set[Any] = set()
+    if not fast_tier:
+        found = reference_or_error(
+            cycle.reference_cycle, processing, state, 0, NEVER, goals, done, True
+        )
+        return repr(found) + repr(sorted(done))
+    try:
+        runner = Runner.of(made, processing.skills, processing.caps)
+        step = next(iter(runner.run(state, 0, NEVER, goals, done, True)))
+    except Decline:
+        return None
+    return repr(step) + repr(sorted(done))
+
+
+def check_one_cycle_of_each_tier(
+    made: Problem, state: State, intentions: list[Intention]
+) -> None:
+    """The fast tier's cycle equals the reference one, or it declines; and the
+    door (`pugu.cycle.cycles`) gives the reference's step or error."""
+    expected = one_cycle(made, state, intentions, fast_tier=False)
+    found = one_cycle(made, state, intentions, fast_tier=True)
+    assert found is None or found == expected
+    processing = Processing.of(made, intentions)
+    goals = frozenset(b.key for b in state.beliefs)
+    door = reference_or_error(_first, cycle.cycles, processing, state, NEVER, goals)
+    reference = reference_or_error(
+        _first, _reference_cycles, processing, state, NEVER, goals
+    )
+    assert repr(door) == repr(reference)
+
+
 thresholds = st.sampled_from([0.99, 0.5, 0.0, 1.0])
 floors = st.sampled_from([0.0, 0.0, 0.3])
 
@@ -304,13 +356,13 @@ def check_generated_inference_equals_matching(
 ) -> None:
     kb = compiled(source)
     chosen = Settings(satisfaction_threshold=satisfied, inference_threshold=floor)
-    expected = reference_or_error(inference.infer, kb, scene, chosen, reference=True)
+    expected = reference_or_error(inference.closure, kb, scene, chosen)
     if isinstance(expected, PugError):
         with pytest.raises(PugError) as raised:
             inference.infer(kb, scene, chosen)
         assert str(raised.value) == str(expected)
         return
-    assert text(inference.infer_compiled(kb, scene, chosen)) == text(expected)
+    assert text(fast.closure(kb, scene, chosen)) == text(expected)
 
 
 def check_incremental_inference_equals_a_fresh_one(
@@ -319,11 +371,11 @@ def check_incremental_inference_equals_a_fresh_one(
     kb = compiled(source)
     chosen = Settings(satisfaction_threshold=satisfied)
     try:
-        previous = inference.infer_compiled(kb, before, chosen)
-        fresh = inference.infer_compiled(kb, after, chosen)
-    except Exception:
+        previous = fast.closure(kb, before, chosen)
+        fresh = fast.closure(kb, after, chosen)
+    except Decline:
         assume(False)
-    again = inference.infer_compiled(kb, after, chosen, since=previous)
+    again = fast.closure(kb, after, chosen, since=previous)
     assert text(again) == text(fresh)
 
 
@@ -340,11 +392,11 @@ def check_reuse_with_some_percepts_unchanged(
     chosen = Settings(satisfaction_threshold=satisfied)
     later = _mixed(before, after)
     try:
-        previous = inference.infer_compiled(kb, before, chosen)
-        fresh = inference.infer_compiled(kb, later, chosen)
-    except Exception:
+        previous = fast.closure(kb, before, chosen)
+        fresh = fast.closure(kb, later, chosen)
+    except Decline:
         assume(False)
-    assert text(inference.infer_compiled(kb, later, chosen, previous)) == text(fresh)
+    assert text(fast.closure(kb, later, chosen, previous)) == text(fresh)
 
 
 def check_generated_motives_processes_and_skills_equal_matching(
@@ -353,22 +405,13 @@ def check_generated_motives_processes_and_skills_equal_matching(
     kb = compiled(source)
     chosen = Settings(satisfaction_threshold=satisfied)
     try:
-        state = inference.infer(kb, scene, chosen, reference=True)
+        state = inference.closure(kb, scene, chosen)
     except PugError:
         assume(False)
-    scene_ = Scene(state.percepts, state.beliefs, satisfied)
-    for motive in kb.motives:
-        expected = reference_or_error(utility._values, motive, scene_, False)
-        if not isinstance(expected, PugError):
-            assert repr(utility._values(motive, scene_, True)) == repr(expected)
     names = ["B1", "B2", "B1", "B2", "B3", "L1", "X"]
     args = data.draw(st.lists(st.tuples(*[st.sampled_from(names)] * 2), max_size=3))
     intentions = [Intention(s.name, a) for s in kb.skills for a in args]
-    processing = Processing.of(problem(kb, chosen), intentions)
-    for method in ("_controls", "_changes"):
-        expected = reference_or_error(getattr(processing, method), scene_, False)
-        if not isinstance(expected, PugError):
-            assert repr(getattr(processing, method)(scene_, True)) == repr(expected)
+    check_one_cycle_of_each_tier(problem(kb, chosen), state, intentions)
 
 
 def check_default_paths_report_what_the_reference_reports(
@@ -380,29 +423,26 @@ def check_default_paths_report_what_the_reference_reports(
         state = inference.infer(kb, scene, chosen)
     except PugError:
         assume(False)
+    made = problem(kb, chosen)
+    processing = Processing.of(made)
+    target = Target(("never", ()), False)
     goals = frozenset(b.key for b in state.beliefs)
-    outcomes = []
-    for reference in (True, False):
-        outcomes.append(
-            repr(
-                reference_or_error(
-                    utility.score_state,
-                    kb,
-                    state,
-                    3,
-                    satisfied,
-                    goals,
-                    set(),
-                    reference=reference,
-                )
-            )
-        )
-        processing = Processing.of(problem(kb, chosen))
-        outcomes.append(
-            repr(reference_or_error(processing.changes, scene, state, reference))
-        )
-    assert outcomes[0] == outcomes[2]
-    assert outcomes[1] == outcomes[3]
+    outcomes = [
+        repr(reference_or_error(_first, run, processing, state, target, goals))
+        for run in (cycle.cycles, _reference_cycles)
+    ]
+    assert outcomes[0] == outcomes[1]
+
+
+def _first(run: Any, processing: Processing, state: State, *rest: Any) -> Any:
+    """The first step `run` gives from `state` at step 0, recorded."""
+    target, goals = rest
+    return next(run(processing, state, 0, target, goals, set(), True))
+
+
+def _reference_cycles(*args: Any) -> Any:
+    """`pugu.cycle.reference_cycle`'s step, as the first of `cycles`."""
+    yield cycle.reference_cycle(*args)[0]
 
 
 def test_the_generator_makes_rules_that_load() -> None:
@@ -415,9 +455,9 @@ def test_the_generator_makes_rules_that_load() -> None:
     )
     kb = compile_knowledge([document.module], {})
     scene = Percepts.of([Percept.make("blob", "B1", {"x": 2.0})])
-    state = inference.infer_compiled(kb, scene, Settings())
+    state = fast.closure(kb, scene, Settings())
     assert [b.to_json()["veracity"] for b in state.beliefs] == [0.5]
-    assert kb.concepts[0].code is not None
+    assert generated(kb).concepts()[0] is not None
 
 
 PROPERTIES: dict[str, tuple[Callable[..., None], tuple[Any, ...]]] = {
@@ -528,20 +568,16 @@ def test_veracities_exactly_at_the_thresholds(threshold: float, floor: float) ->
         [Percept.make("blob", f"B{i}", {"x": x, "y": 0.0}) for i, x in enumerate(xs)]
     )
     chosen = Settings(satisfaction_threshold=threshold, inference_threshold=floor)
-    expected = inference.infer(kb, scene, chosen, reference=True)
-    assert text(inference.infer_compiled(kb, scene, chosen)) == text(expected)
+    expected = inference.closure(kb, scene, chosen)
+    assert text(fast.closure(kb, scene, chosen)) == text(expected)
     assert {b.predicate for b in expected.beliefs} >= {"base", "negated"}
-    scene_ = Scene(expected.percepts, expected.beliefs, threshold)
-    for motive in kb.motives:
-        got = utility._values(motive, scene_, True)
-        assert got == utility._values(motive, scene_, False)
     intentions = [
         Intention("push", (f"B{i}", f"B{j}")) for i in range(5) for j in (0, 4)
     ]
-    processing = Processing.of(problem(kb, chosen), intentions)
-    assert repr(processing._controls(scene_, True)) == repr(
-        processing._controls(scene_, False)
-    )
+    made = problem(kb, chosen)
+    cycled = one_cycle(made, expected, intentions, fast_tier=True)
+    assert cycled is not None  # the loop takes it
+    assert cycled == one_cycle(made, expected, intentions, fast_tier=False)
 
 
 SURELY_FLOAT = """
@@ -578,13 +614,12 @@ def test_values_known_to_be_floats_are_checked_as_the_reference_checks_them(
     still gives what matching gives, or the same error."""
     document = build_document(read_text(SURELY_FLOAT))
     kb = compile_knowledge([document.module], {})
-    lines = [line for c in kb.simple if c.text for line in c.text.lines]
+    codes = generated(kb).concepts()
+    lines = [line for code in codes if code for line in code[1].lines]
     assert sum("- _w" in line and "!= 0.0" in line for line in lines) == 6
     assert not any("_type(" in line for line in lines)  # only finite checks
     scene = Percepts.of([Percept.make("blob", "B1", {"x": x, "y": y})])
-    expected = reference_or_error(
-        inference.infer, kb, scene, Settings(), reference=True
-    )
+    expected = reference_or_error(inference.closure, kb, scene, Settings())
     if isinstance(expected, PugError):
         assert isinstance(x, str) or isinstance(y, str)
         with pytest.raises(PugError) as raised:
@@ -592,7 +627,7 @@ def test_values_known_to_be_floats_are_checked_as_the_reference_checks_them(
         assert str(raised.value) == str(expected)
         return
     assert expected.beliefs  # not vacuous
-    assert text(inference.infer_compiled(kb, scene, Settings())) == text(expected)
+    assert text(fast.closure(kb, scene, Settings())) == text(expected)
 
 
 def test_the_rovers_rules_with_user_functions_equal_matching_along_a_plan() -> None:
@@ -604,20 +639,13 @@ def test_the_rovers_rules_with_user_functions_equal_matching_along_a_plan() -> N
         Intention("avoid-on-left", ("R1", "O1")),
         Intention("avoid-on-right", ("R1", "O2")),
     ]
-    processing = Processing.of(loaded, intentions)
     target = Target(("robot-at", ("R1", "O3")), False)
     steps = list(trajectory(loaded, initial_percepts(loaded), intentions, target))
     assert len(steps) > 50
-    threshold = loaded.settings.satisfaction_threshold
-    for step in steps:
-        scene = Scene(step.state.percepts, step.state.beliefs, threshold)
-        controls = processing._controls(scene, True)
-        assert repr(controls) == repr(processing._controls(scene, False))
-        changes = sorted(processing._changes(scene, True).items())  # exact values
-        assert repr(changes) == repr(sorted(processing._changes(scene, False).items()))
-        for motive in loaded.kb.motives:
-            found = utility._values(motive, scene, True)
-            assert repr(found) == repr(utility._values(motive, scene, False))
+    for step in steps[:-1]:
+        cycled = one_cycle(loaded, step.state, intentions, fast_tier=True)
+        assert cycled is not None  # the loop takes every state of the plan
+        assert cycled == one_cycle(loaded, step.state, intentions, fast_tier=False)
 
 
 # ------------------------------------------- runs that share steps with others

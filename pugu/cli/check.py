@@ -19,8 +19,11 @@ from pugu.cli import EXIT_BAD_INPUT, EXIT_OK, EXIT_PROBLEMS, EXIT_RESOURCE
 from pugu.cli.options import emit_json, json_option
 from pugu.domains import resolve
 from pugu.errors import PugError, PugResourceError, PugScenarioError
+from pugu.fast.sources import sources
+from pugu.files import write_atomic
 from pugu.kb.check import check_documents, error_code
 from pugu.kb.diagnostics import Diagnostic, Severity
+from pugu.kb.knowledge_base import compile_knowledge, declared_parameters
 from pugu.kb.load import files_documents, read_documents
 from pugu.lang.reader import ReaderLimits
 
@@ -58,6 +61,26 @@ def check_file(name: str, limits: ReaderLimits | None = None) -> FileCheck:
         )
         return FileCheck((name,), (diagnostic,), EXIT_RESOURCE)
     return FileCheck(tuple(str(f.path) for f in loaded), tuple(found), EXIT_OK)
+
+
+def emit_sources(name: str, folder: Path) -> list[Path]:
+    """Write the generated sources of `name`'s knowledge into ``folder/STEM/``.
+
+    The file is checked already; each source is written atomically.
+    """
+    loaded = read_documents(resolve(name))
+    modules = [f.document.module for f in loaded]
+    kb = compile_knowledge(modules, declared_parameters(modules))
+    target = folder / Path(loaded[-1].path).stem
+    try:
+        target.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise PugScenarioError(f"cannot write {target}: {exc.strerror}") from None
+    written = []
+    for file_name, text in sources(kb).items():
+        write_atomic(target / file_name, text.encode())
+        written.append(target / file_name)
+    return written
 
 
 def _exit_for(problem: PugError) -> int:
@@ -117,8 +140,19 @@ def summary(errors: int, warnings: int, files: int) -> str:
 @click.command("check")
 @click.argument("files", nargs=-1, required=True, metavar="FILE...")
 @click.option("--strict", is_flag=True, help="Exit 1 on warnings as well.")
+@click.option(
+    "--emit",
+    "emit_dir",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=None,
+    metavar="DIR",
+    help="Also write the Python the fast tier generates for each file's "
+    "knowledge into DIR/NAME/ (only when there are no errors).",
+)
 @json_option
-def check_command(files: tuple[str, ...], strict: bool, as_json: bool) -> int:
+def check_command(
+    files: tuple[str, ...], strict: bool, emit_dir: Path | None, as_json: bool
+) -> int:
     """Report every error and warning in knowledge and problem files.
 
     Each FILE is a path or a shipped name such as rover/navigation; a problem
@@ -134,6 +168,9 @@ def check_command(files: tuple[str, ...], strict: bool, as_json: bool) -> int:
     diagnostics = unique(d for r in reports for d in r.diagnostics)
     errors = sum(d.severity is Severity.ERROR for d in diagnostics)
     warnings = len(diagnostics) - errors
+    if emit_dir is not None and not errors:
+        for name in files:
+            emit_sources(name, emit_dir)
     if as_json:
         emit_json(
             {

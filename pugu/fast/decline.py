@@ -11,18 +11,21 @@ give, so the fast tier never has to word one.
 `declining` draws the line between a fault and a bug. An exception counts
 as a fault of the user's knowledge, and becomes `Decline`, when it is a
 pugu error, or when it is an arithmetic, value, type or lookup error (or a
-recursion too deep) that was raised in generated code or in something
-generated code called. Anything else (a name or attribute error, an
-assertion, an exception from the fast tier's own Python) is a bug and
-propagates, so tests see it.
+recursion too deep) raised by a line of generated code, of an
+expression's builtins (`pugu.expr`) or of what generated rules call at run
+time (`pugu.fast.ruleruntime`). Anything else (a name or attribute error,
+an assertion, an exception raised in the fast tier's other Python or in
+code it calls) is a bug and propagates, so tests see it.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator
 from contextlib import contextmanager
+from pathlib import Path
 from types import TracebackType
 
+import pugu.expr
 from pugu.errors import PugError
 
 
@@ -36,6 +39,9 @@ _FAULTS = (ArithmeticError, ValueError, TypeError, LookupError, RecursionError)
 GENERATED = "<pugu "
 """How the file names of generated code start (`pugu.expr.codegen.define`)."""
 
+_EXPRESSIONS = str(Path(pugu.expr.__file__).parent)
+_RUNTIME = str(Path(__file__).with_name("ruleruntime.py"))
+
 
 @contextmanager
 def declining() -> Iterator[None]:
@@ -47,15 +53,20 @@ def declining() -> Iterator[None]:
     except PugError as error:
         raise Decline(str(error)) from error
     except _FAULTS as error:
-        if not through_generated(error.__traceback__):
+        if not raised_by_rules(error.__traceback__):
             raise
         raise Decline(f"{type(error).__name__}: {error}") from error
 
 
-def through_generated(traceback: TracebackType | None) -> bool:
-    """Whether the traceback passes through a frame of generated code."""
-    while traceback is not None:
-        if traceback.tb_frame.f_code.co_filename.startswith(GENERATED):
-            return True
+def raised_by_rules(traceback: TracebackType | None) -> bool:
+    """Whether the innermost frame is generated code, an expression or its runtime."""
+    if traceback is None:
+        return False
+    while traceback.tb_next is not None:
         traceback = traceback.tb_next
-    return False
+    name = traceback.tb_frame.f_code.co_filename
+    return (
+        name.startswith(GENERATED)
+        or name == _RUNTIME
+        or str(Path(name).parent) == _EXPRESSIONS
+    )

@@ -41,6 +41,7 @@ from pugu.fast.ruletext import Part, layout, section
 from pugu.kb.model import Motive, Process
 from pugu.kb.strata import Stratum
 from pugu.lang.syntax import MotiveKind
+from pugu.mind import semantics
 
 LOCALS = (
     ("_g_state", "state"),
@@ -100,7 +101,7 @@ _ENDS = """\
         _g_utilities = _tuple(_g_ev)
         _g_q = _dget(_Tget(_g_tpred, _NOB), _g_tids)
         _g_ver = 0.0 if _g_q is None else _bver(_g_q)
-        if ((1.0 - _g_ver) if _g_neg else _g_ver) >= _th or _g_index + 1 >= _g_limit:
+        if @REACHED@ or _g_index + 1 >= _g_limit:
             _g_done.update(_g_ach)
             yield _tnew(_Step, (_g_index, _g_state, _g_utilities, (), (), ())), None
             return
@@ -112,7 +113,7 @@ _ENDS = """\
             if _g_found is not None:
                 _g_mm, _g_values = _g_found
                 for _g_ea, _g_x in _g_values:
-                    _g_sums[_g_ea] = _g_sget(_g_ea, 0.0) + _g_x
+                    _g_sums[_g_ea] = @SUM@
                 _g_active.append(_tnew(_AI, (_g_intention, _g_mm, _g_values)))
         _g_active = _tuple(_g_active)
         for _g_x in _g_sums.values():
@@ -133,12 +134,10 @@ _WRITE = """\
             _g_copy = None
             for _g_attr, _g_low, _g_high, _g_key, _g_pair in _g_specs:
                 _g_x = _g_sget(_g_key, 0.0)
-                _g_x = _g_x if _g_x > _g_low else _g_low
-                _g_x = _g_written[_g_key] = _g_x if _g_x < _g_high else _g_high
+                _g_x = @CAP_LOW@
+                _g_x = _g_written[_g_key] = @CAP_HIGH@
                 _g_old = _g_table.get(_g_attr, _MISSING)
-                if _g_old == _g_x and (
-                    _g_x != 0.0 or _copysign(1.0, _g_old) == _copysign(1.0, _g_x)
-                ):
+                if @SAME_WRITTEN@:
                     continue
                 if _g_copy is None:
                     _g_copy = _g_fresh[_g_entity] = _dict(_g_table)
@@ -168,7 +167,7 @@ _ROWS = """\
 
 _APPLY = """\
         for _g_x in _D.values():
-            if not _STILL > _abs(_g_x):
+            if not @STILL@:
                 break
         else:
             _g_done.update(_g_ach)
@@ -183,13 +182,10 @@ _APPLY = """\
             _g_table = _g_fresh.get(_g_entity)
             for (_g_attr, _g_pair), _g_x in _zip(_g_changes, _g_xs):
                 _g_old = _g_found[_g_attr]
-                _g_total = _g_old + _g_x  # a symbol raises
+                _g_total = @TOTAL@  # a symbol raises
                 if _g_total - _g_total != 0.0:
                     raise _Replay
-                if _g_total == _g_old and (
-                    _g_total != 0.0
-                    or _copysign(1.0, _g_old) == _copysign(1.0, _g_total)
-                ):
+                if @SAME_TOTAL@:
                     continue
                 if _g_table is None:
                     _g_found = _g_table = _g_fresh[_g_entity] = _dict(_g_found)
@@ -283,7 +279,9 @@ def simulation_loop(
     if inference is None:
         return None
     lines += [*inference, _END]
-    source = "".join(line if line.endswith("\n") else f"{line}\n" for line in lines)
+    source = _rules(
+        "".join(line if line.endswith("\n") else f"{line}\n" for line in lines)
+    )
     try:
         defined = define(source, namespace, "simulation loop", rules[0].span)
     except PugResourceError:
@@ -299,6 +297,30 @@ class Texts:
     concepts: Sequence[RuleText | None]
     motives: Sequence[RuleText | None]
     processes: Sequence[RuleText | None]
+
+
+def _rules(source: str) -> str:
+    """`source` with each ``@RULE@`` mark written as `pugu.mind.semantics` says."""
+    for mark, text in _RULES.items():
+        source = source.replace(f"@{mark}@", text)
+    return source
+
+
+_RULES = {
+    "REACHED": semantics.SATISFIED.format(
+        veracity=f"(({semantics.NEGATED.format(veracity='_g_ver')}) "
+        "if _g_neg else _g_ver)",
+        threshold="_th",
+    ),
+    "SUM": semantics.ADDED.format(old="_g_sget(_g_ea, 0.0)", value="_g_x"),
+    "CAP_LOW": semantics.CAPPED_LOW.format(value="_g_x", low="_g_low"),
+    "CAP_HIGH": semantics.CAPPED_HIGH.format(value="_g_x", high="_g_high"),
+    "SAME_WRITTEN": semantics.SAME_FLOAT.format(old="_g_old", new="_g_x"),
+    "STILL": semantics.STILL_TEXT.format(change="_g_x"),
+    "TOTAL": semantics.ADDED.format(old="_g_old", value="_g_x"),
+    "SAME_TOTAL": semantics.SAME_FLOAT.format(old="_g_old", new="_g_total"),
+}
+"""The architecture's rules the loop's templates mark (``@NAME@``)."""
 
 
 def _locals() -> str:

@@ -15,6 +15,7 @@ from collections.abc import Mapping, Sequence
 from pugu.fast.decline import Decline
 from pugu.fast.ruleruntime import HELPERS
 from pugu.lang.syntax import MotiveKind
+from pugu.mind.semantics import STILL
 from pugu.mind.state import Percepts, State, new_beliefs
 from pugu.mind.steps import ActiveIntention, Step, UtilityEvent
 
@@ -95,7 +96,7 @@ NAMES: dict[str, object] = {
     "_Replay": Decline,
     "_copysign": math.copysign,
     "_MISSING": object(),
-    "_STILL": 1e-12,
+    "_STILL": STILL,
     "_sorted": sorted,
     "_tuple": tuple,
     "_dict": dict,

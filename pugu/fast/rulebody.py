@@ -33,6 +33,7 @@ from pugu.fast.rulegen import INDEX_ARGS, RuleSource, belief_lookup
 from pugu.kb.model import BeliefPattern, Rule, Slot
 from pugu.lang import syntax as syn
 from pugu.lang.syntax import Value
+from pugu.mind.semantics import ADDED, CLAMPED, MISMATCH, NEGATED, REPLACES
 
 RuleForm = syn.ConceptDef | syn.SkillDef | syn.MotiveDef | syn.ProcessDef
 
@@ -111,10 +112,7 @@ def concept_code(
     else:
         veracity = source.value(form.veracity, number=True)
     clamped = source.fresh("_w")  # min(1.0, max(0.0, v)) of a finite v
-    source.emit(
-        f"{clamped} = 0.0 if {veracity} <= 0.0 else "
-        f"1.0 if {veracity} >= 1.0 else {veracity}"
-    )
+    source.emit(f"{clamped} = {CLAMPED.format(veracity=veracity)}")
     for line in _merge_lines(source, head, ids, clamped, fresh):
         source.emit(line)
     return _finish(source, _CONCEPT_ARGS, rule)
@@ -141,7 +139,7 @@ def _merge_lines(
         f"        {make}",
         "        _ch = True",
         "        _n += 1",
-        f"    elif {veracity} > _bver(_old):",
+        f"    elif {REPLACES.format(new=veracity, old='_bver(_old)')}:",
         f"        {make}",
         "        _ch = True",
     ]
@@ -243,7 +241,8 @@ def process_text(
     for key, local in values:
         name = source.fresh("_w")
         source.emit(f"{name} = {key}")
-        source.emit(f"_D[{name}] = _Dget({name}, 0.0) + {local}")
+        total = ADDED.format(old=f"_Dget({name}, 0.0)", value=local)
+        source.emit(f"_D[{name}] = {total}")
     return source.rule_text()
 
 
@@ -278,8 +277,8 @@ def skill_code(
     source.emit(f"{found} = {belief_lookup(constant(target.predicate), ids)}")
     source.emit(f"{veracity} = 0.0 if {found} is None else _bver({found})")
     if target.negated:
-        source.emit(f"{veracity} = 1.0 - {veracity}")
-    source.emit(f"_mismatch = 1.0 - {veracity}")
+        source.emit(f"{veracity} = {NEGATED.format(veracity=veracity)}")
+    source.emit(f"_mismatch = {MISMATCH.format(veracity=veracity)}")
     values = _updates(source, form.control)
     if values is None:
         return None

@@ -50,6 +50,7 @@ from pugu.kb.model import (
 )
 from pugu.lang.span import Span
 from pugu.lang.syntax import Call, Cond, Expr, If, Num, Sym, Value, Var
+from pugu.mind.semantics import NEGATED, SATISFIED
 
 INDEX_ARGS = "_Rget, _Iget, _Tget, _th"
 """The arguments every generated rule function starts with."""
@@ -244,7 +245,8 @@ class RuleSource:
         found = self.fresh("_q")
         if all(s.var is None or s.var in self.variables for s in pattern.ids):
             self.emit(f"{found} = {self.lookup(pattern)}")
-            self.emit(f"if {found} is None or not _bver({found}) >= _th: {self.fail()}")
+            holds = _holds(f"_bver({found})")
+            self.emit(f"if {found} is None or not {holds}: {self.fail()}")
             loose = [self.variables[s.var] for s in pattern.ids if s.var is not None]
             loose = [v for v in loose if v not in self._text_locals()]
             if loose:
@@ -263,7 +265,7 @@ class RuleSource:
         predicate = constant(pattern.predicate)
         self.open_loop(f"for {found} in _dvals(_Tget({predicate}, _NOB)):")
         ids = self.fresh("_w")
-        self.emit(f"if not _bver({found}) >= _th: continue")
+        self.emit(f"if not {_holds(f'_bver({found})')}: continue")
         self.emit(f"{ids} = _bids({found})")
         self.emit(f"if _len({ids}) != {len(pattern.ids)}: continue")
         for index, slot in enumerate(pattern.ids):
@@ -283,7 +285,7 @@ class RuleSource:
         found, veracity = self.fresh("_q"), self.fresh("_w")
         self.emit(f"{found} = {self.lookup(pattern)}")
         self.emit(f"{veracity} = 0.0 if {found} is None else _bver({found})")
-        self.emit(f"if not 1.0 - {veracity} >= _th: {self.fail()}")
+        self.emit(f"if not {_holds(NEGATED.format(veracity=veracity))}: {self.fail()}")
         return True
 
     def _text_locals(self) -> set[str]:
@@ -460,6 +462,11 @@ class RuleSource:
             label,
             span,
         )
+
+
+def _holds(veracity: str) -> str:
+    """Whether `veracity` (text) is satisfied at the threshold ``_th``."""
+    return SATISFIED.format(veracity=veracity, threshold="_th")
 
 
 def _boolean(expr: Expr) -> bool:

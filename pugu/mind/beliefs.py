@@ -9,29 +9,16 @@ pairs sorted by name, with a dictionary view built once for lookups.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from itertools import chain
 from typing import Any
 
 from pugu.lang.syntax import Value
+from pugu.mind.semantics import same_value as same_value  # values compare so
 
 BeliefKey = tuple[str, tuple[str, ...]]
 """A belief's identity: its predicate and its entity ids."""
-
-
-def same_value(a: Value, b: Value) -> bool:
-    """Whether two values are the same: equal, of one type, zeros of one sign.
-
-    ``0.0 == -0.0`` in Python, but a rule may carry either into a belief or a
-    trace, so a state is only unchanged when its values are the same.
-    """
-    if type(a) is not type(b) or a != b:
-        return False
-    if isinstance(a, str) or isinstance(b, str) or a != 0.0:
-        return True
-    return math.copysign(1.0, a) == math.copysign(1.0, b)
 
 
 def _format_value(value: Value) -> str:

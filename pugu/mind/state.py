@@ -32,6 +32,8 @@ from pugu.mind.beliefs import (
     new_percept,
     same_value,
 )
+from pugu.mind.semantics import negated as negation
+from pugu.mind.semantics import satisfied
 
 Row = tuple[str, Mapping[str, Value]]
 """A percept as generated rules read it: its id and its attribute table."""
@@ -267,7 +269,7 @@ class State(NamedTuple):
     ) -> bool:
         """Whether `key` (or its negation) holds at `threshold` or above."""
         veracity = self.beliefs.veracity(key)
-        return (1.0 - veracity if negated else veracity) >= threshold
+        return satisfied(negation(veracity) if negated else veracity, threshold)
 
     def _repr_html_(self) -> str:
         from pugu.trace.html import state_html

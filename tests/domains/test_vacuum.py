@@ -23,13 +23,16 @@ from pugu.plots.vacuum import draw_vacuum, plan_segments
 VACUUM = DOMAINS_DIR / "vacuum"
 ENGINES = [
     "match.py",
-    "infer.py",
+    "inference.py",
     "processing.py",
+    "prediction.py",
     "utility.py",
-    "simulate.py",
+    "cycle.py",
+    "simulation.py",
     "motion.py",
     "task.py",
     "plans.py",
+    *(f"fast/{p.name}" for p in (Path(pugu.__file__).parent / "fast").glob("*.py")),
 ]
 
 

@@ -17,7 +17,7 @@ property every caller asserts is that the only exception is a `PugError`:
   and task planning under small limits, with every result turned into JSON
   (``allow_nan=False``);
 - `paths_target`: a problem planned and simulated twice, in the generated
-  simulation loop (`pugu.cycle.Loop`) and with the general path forced;
+  simulation loop (`pugu.fast.simulation.Runner`) and with the reference forced;
   any difference in plans, traces, trajectories or errors raises
   `Divergence`;
 - `cli_target`: the ``pugu`` command itself on a file (no internal error,
@@ -41,9 +41,10 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from unittest import mock
 
-from pugu import cycle, prediction
 from pugu.domains import DOMAINS_DIR
 from pugu.errors import PugError
+from pugu.fast.decline import Decline
+from pugu.fast.simulation import Runner
 from pugu.inference import infer
 from pugu.kb.check import check_documents
 from pugu.kb.load import LoadedFile, Problem, problem_of
@@ -363,21 +364,18 @@ class Divergence(AssertionError):
         self.slow = slow
 
 
-def _nothing(*_: object) -> None:
-    return None
+def _declined(*_: object) -> Runner:
+    raise Decline("the reference is forced")
 
 
 @contextlib.contextmanager
 def general_path() -> Iterator[None]:
-    """Every simulation on the general path: no generated loop, no row prediction.
+    """Every simulation by the reference cycle: the fast tier's loop declines.
 
     Restored on the way out, whatever is raised (the runner's timeout too);
     tests/test_cycle.py runs its comparisons with it as well.
     """
-    with (
-        mock.patch.object(cycle.Loop, "of", staticmethod(_nothing)),
-        mock.patch.object(prediction, "on_rows", _nothing),
-    ):
+    with mock.patch.object(Runner, "of", staticmethod(_declined)):
         yield
 
 

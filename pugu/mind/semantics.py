@@ -1,0 +1,125 @@
+"""The rules of the architecture, each defined once: a function and the text it emits.
+
+Every engine that applies one of these rules calls the function; every code
+generator of the fast tier (`pugu.fast`) writes the text beside it, a
+Python expression with named fields (``str.format``), so that generated
+code computes what the function computes, value for value
+(tests/fast/test_semantics.py compares each pair on a grid of values,
+``-0.0``, huge and tiny ones, ints, bools and symbols among them).
+Changing a rule is one edit here (docs/architecture.md, "Changing a rule of
+the architecture").
+
+The rules (paper 3.1, 4.3, 4.4):
+
+* `satisfied`: a belief holds when its veracity reaches the threshold;
+* `negated`: the veracity of ``(not X)`` is one minus that of X;
+* `mismatch`: a skill's ``$MISMATCH`` is one minus its target's veracity;
+* `clamped`: a veracity is clamped to [0, 1];
+* `replaces`: of two beliefs with one key, a strictly higher veracity wins
+  (on a tie the earlier rule's stays);
+* `capped`: a control's summed value is clamped to its cap range, low then
+  high;
+* `added`: values for one entity attribute add up (controls over
+  intentions, changes over processes, a change onto its attribute);
+* `still`: a change smaller than `STILL` in size is no change;
+* `same_value`: two values are the same when equal, of one type, and zeros
+  of one sign.
+"""
+
+from __future__ import annotations
+
+import math
+
+from pugu.lang.syntax import Value
+
+STILL = 1e-12
+"""Changes below this in absolute value count as no change."""
+
+
+def satisfied(veracity: float, threshold: float) -> bool:
+    """Whether a belief of `veracity` holds at `threshold`."""
+    return veracity >= threshold
+
+
+SATISFIED = "{veracity} >= {threshold}"
+
+
+def negated(veracity: float) -> float:
+    """The veracity of the negation of a belief of `veracity`."""
+    return 1.0 - veracity
+
+
+NEGATED = "1.0 - {veracity}"
+
+
+def mismatch(veracity: float) -> float:
+    """A skill's ``$MISMATCH`` for a target of `veracity`."""
+    return 1.0 - veracity
+
+
+MISMATCH = "1.0 - {veracity}"
+
+
+def clamped(veracity: float) -> float:
+    """A finite veracity clamped to [0, 1]."""
+    return min(1.0, max(0.0, veracity))
+
+
+CLAMPED = "0.0 if {veracity} <= 0.0 else 1.0 if {veracity} >= 1.0 else {veracity}"
+
+
+def replaces(new: float, old: float) -> bool:
+    """Whether a belief of veracity `new` replaces one of `old` with its key."""
+    return new > old
+
+
+REPLACES = "{new} > {old}"
+
+
+def capped(value: float, low: float, high: float) -> float:
+    """A control's summed `value` clamped to [`low`, `high`], low first."""
+    value = value if value > low else low
+    return value if value < high else high
+
+
+CAPPED_LOW = "{value} if {value} > {low} else {low}"
+CAPPED_HIGH = "{value} if {value} < {high} else {high}"
+"""`capped` in two steps (the second is the value written)."""
+
+
+def added(old: float, value: float) -> float:
+    """Two values for one entity attribute, summed."""
+    return old + value
+
+
+ADDED = "{old} + {value}"
+
+
+def still(change: float) -> bool:
+    """Whether a change is too small to count."""
+    return abs(change) < STILL
+
+
+STILL_TEXT = "_STILL > _abs({change})"
+"""`still`, with ``_STILL`` and ``_abs`` in the generated code's namespace."""
+
+
+def same_value(a: Value, b: Value) -> bool:
+    """Whether two values are the same: equal, of one type, zeros of one sign.
+
+    ``0.0 == -0.0`` in Python, but a rule may carry either into a belief or a
+    trace, so a state is only unchanged when its values are the same.
+    """
+    if type(a) is not type(b) or a != b:
+        return False
+    if isinstance(a, str) or isinstance(b, str) or a != 0.0:
+        return True
+    return math.copysign(1.0, a) == math.copysign(1.0, b)
+
+
+SAME_FLOAT = (
+    "{old} == {new} and ({new} != 0.0 or _copysign(1.0, {old}) == "
+    "_copysign(1.0, {new}))"
+)
+"""`same_value` of two floats (the generated loop's values always are),
+with ``_copysign`` in the namespace."""
