@@ -30,14 +30,9 @@ from pugu.inference import infer as _infer
 from pugu.kb.load import Problem, load_problem
 from pugu.lang.syntax import Value
 from pugu.mind.beliefs import Percept
-from pugu.mind.intentions import (
-    Intention,
-    Target,
-    parse_intention,
-    parse_target,
-    target_of,
-)
+from pugu.mind.intentions import Intention, Target, target_of
 from pugu.mind.state import Percepts, State
+from pugu.notation import parse_intention, parse_target
 from pugu.plans import PlanResult
 from pugu.processing import initial_percepts
 from pugu.simulation import Ending, Simulation, Step, summarize, trajectory

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pugu.kb.model import BeliefPattern, Condition, EntityPattern, Rule, Slot
 from pugu.lang.syntax import Value
 from pugu.mind.beliefs import Belief, BeliefKey, Percept
+from pugu.mind.beliefs import ground_ids as ground_ids  # re-exported for engines
 from pugu.mind.state import Beliefs, Percepts
 
 Env = dict[str, Value]
@@ -115,19 +116,6 @@ def _bind_slots(
             return None
         extended = _bind(slot, table.get(slot.attr), extended)
     return extended
-
-
-def ground_ids(
-    ids: tuple[Slot, ...], env: Mapping[str, Value]
-) -> tuple[str, ...] | None:
-    """The entity ids of a belief pattern under `env`, or None if one is unbound."""
-    names: list[str] = []
-    for slot in ids:
-        value = slot.const if slot.var is None else env.get(slot.var)
-        if value is None:
-            return None
-        names.append(str(value))
-    return tuple(names)
 
 
 def _match_belief(pattern: BeliefPattern, scene: Scene, env: Env) -> Iterator[Env]:

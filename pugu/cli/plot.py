@@ -37,7 +37,8 @@ from pugu.errors import PugError, PugScenarioError
 from pugu.kb.load import Problem
 from pugu.lang.reader import read_text
 from pugu.lang.sexpr import SAtom, SList
-from pugu.mind.intentions import Intention, parse_intention
+from pugu.mind.intentions import Intention
+from pugu.notation import parse_intention
 from pugu.plots.world import (
     Motion,
     Run,

@@ -33,13 +33,8 @@ from pugu.errors import PugError, PugScenarioError
 from pugu.kb.load import Problem, load_problem
 from pugu.lang.syntax import Value
 from pugu.mind.beliefs import BeliefKey
-from pugu.mind.intentions import (
-    Intention,
-    Target,
-    parse_intention,
-    parse_target,
-    target_of,
-)
+from pugu.mind.intentions import Intention, Target, target_of
+from pugu.notation import parse_intention, parse_target
 from pugu.processing import initial_percepts
 from pugu.settings import SETTINGS
 from pugu.simulation import Simulation, Step, summarize, trajectory

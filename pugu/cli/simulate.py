@@ -27,13 +27,8 @@ from pugu.cli.tracing import finish, run_trace, trace_option
 from pugu.errors import PugScenarioError
 from pugu.kb.knowledge_base import KnowledgeBase
 from pugu.kb.load import Problem
-from pugu.mind.intentions import (
-    Intention,
-    Target,
-    parse_intention,
-    parse_target,
-    target_of,
-)
+from pugu.mind.intentions import Intention, Target, target_of
+from pugu.notation import parse_intention, parse_target
 from pugu.processing import initial_percepts
 from pugu.simulation import Simulation, Step, problem_goals, summarize, trajectory
 

@@ -5,6 +5,8 @@ predicted by mental simulation. A `Belief` is an instance of a concept: a
 predicate over entity ids, derived attribute values and a veracity in [0, 1].
 Both are frozen and hashable; attributes are a tuple of ``(name, value)``
 pairs sorted by name, with a dictionary view built once for lookups.
+`ground_ids` grounds a belief pattern's ids under variable bindings (the
+matcher's, a skill's parameters, a goal's constants).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from dataclasses import dataclass, field
 from itertools import chain
 from typing import Any
 
+from pugu.kb.model import Slot
 from pugu.lang.syntax import Value
 
 BeliefKey = tuple[str, tuple[str, ...]]
@@ -195,6 +198,19 @@ def key_text(key: BeliefKey) -> str:
     if len(ids) == 1:
         return f"({predicate} ^id {ids[0]})"
     return f"({predicate} ^id ({' '.join(ids)}))"
+
+
+def ground_ids(
+    ids: tuple[Slot, ...], env: Mapping[str, Value]
+) -> tuple[str, ...] | None:
+    """The entity ids of a belief pattern under `env`, or None if one is unbound."""
+    names: list[str] = []
+    for slot in ids:
+        value = slot.const if slot.var is None else env.get(slot.var)
+        if value is None:
+            return None
+        names.append(str(value))
+    return tuple(names)
 
 
 # Records the engines build on every cycle skip the frozen dataclass's

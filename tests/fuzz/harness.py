@@ -51,8 +51,9 @@ from pugu.lang.build import Document, build_document
 from pugu.lang.reader import read
 from pugu.lang.sexpr import SList
 from pugu.lang.span import Source, Span
-from pugu.mind.intentions import Intention, parse_intention, target_of
+from pugu.mind.intentions import Intention, target_of
 from pugu.mind.state import Percepts, State
+from pugu.notation import parse_intention
 from pugu.processing import initial_percepts
 from pugu.simulation import Step, simulate, trajectory
 from pugu.task import plan_task
