@@ -14,6 +14,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from enum import StrEnum
 
+from pugu import display
 from pugu.kb.load import Problem
 from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target
@@ -138,14 +139,10 @@ class TaskPlan:
         return self.root.motion_plans()
 
     def _repr_html_(self) -> str:
-        from pugu.trace.html import task_plan_html
-
-        return task_plan_html(self)
+        return display.html("task_plan_html", self)
 
     def _repr_pretty_(self, printer: object, cycle: bool) -> None:
-        from pugu.trace.html import pretty, task_plan_text
-
-        pretty(printer, task_plan_text(self))
+        display.pretty(printer, "task_plan_text", self)
 
 
 class PlanStatus(StrEnum):
@@ -178,11 +175,7 @@ class PlanResult:
     limit: str | None = None  # which limit stopped the search, if one did
 
     def _repr_html_(self) -> str:
-        from pugu.trace.html import plan_result_html
-
-        return plan_result_html(self)
+        return display.html("plan_result_html", self)
 
     def _repr_pretty_(self, printer: object, cycle: bool) -> None:
-        from pugu.trace.html import plan_result_text, pretty
-
-        pretty(printer, plan_result_text(self))
+        display.pretty(printer, "plan_result_text", self)

@@ -22,6 +22,7 @@ from itertools import chain
 from operator import attrgetter
 from typing import NamedTuple
 
+from pugu import display
 from pugu.lang.syntax import Value
 from pugu.mind.beliefs import (
     Belief,
@@ -270,14 +271,10 @@ class State(NamedTuple):
         return (1.0 - veracity if negated else veracity) >= threshold
 
     def _repr_html_(self) -> str:
-        from pugu.trace.html import state_html
-
-        return state_html(self)
+        return display.html("state_html", self)
 
     def _repr_pretty_(self, printer: object, cycle: bool) -> None:
-        from pugu.trace.html import pretty, state_text
-
-        pretty(printer, state_text(self))
+        display.pretty(printer, "state_text", self)
 
 
 # ------------------------------------------------------- percepts that change

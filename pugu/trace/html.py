@@ -3,18 +3,17 @@
 Jupyter shows an object through its ``_repr_html_`` method and IPython's
 text display through ``_repr_pretty_``; `State`, `TaskPlan`, `PlanResult`
 and the API's `Trajectory` define both as one-line calls of the functions
-here. A task plan is the paper's Table 3 as nested tables (Initial, Goals,
-Down, Before, Mplan, After, Right, Final); a state is a table of beliefs
-with veracities and attributes, and one of percepts; a trajectory is a
-summary and one row per step. Every piece of text is HTML-escaped, since
-entity names and symbols come from knowledge files.
+here (the records below the faces through `pugu.display`, which looks them
+up by name, so that no value imports this module). A task plan is the
+paper's Table 3 as nested tables (Initial, Goals, Down, Before, Mplan,
+After, Right, Final); a state is a table of beliefs with veracities and
+attributes, and one of percepts; a trajectory is a summary and one row per
+step. Every piece of text is HTML-escaped, since entity names and symbols
+come from knowledge files.
 
 The records do not carry the satisfaction threshold, so the belief lists
 (which show satisfied beliefs, as the command line does) use the default
 one unless a threshold is passed.
-
-This module imports nothing above `pugu.plans` (the engines import it only
-inside the repr methods), so it adds no import cycle.
 """
 
 from __future__ import annotations
