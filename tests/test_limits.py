@@ -16,7 +16,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from pugu.cli import CpuLimitExpired, _signals, arm_cpu_limit, main
+from pugu.cli import main
+from pugu.cli.signals import CpuLimitExpired, arm_cpu_limit, stop_signals
 from pugu.domains import DOMAINS_DIR
 from pugu.errors import PugDefinitionError, PugResourceError, PugScenarioError
 from pugu.inference import infer
@@ -258,9 +259,9 @@ def test_a_file_setting_a_reading_limit_is_an_error(
 def test_the_cpu_safety_net_stops_a_long_computation(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    monkeypatch.setattr("pugu.cli.CPU_GRACE", 0.0)
+    monkeypatch.setattr("pugu.cli.signals.CPU_GRACE", 0.0)
     started = time.process_time()
-    with _signals(), pytest.raises(CpuLimitExpired, match="0.2 s"):
+    with stop_signals(), pytest.raises(CpuLimitExpired, match="0.2 s"):
         arm_cpu_limit(0.2)
         while time.process_time() - started < 30:
             pass

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import click
 
-from pugu.cli import EXIT_BAD_INPUT, EXIT_OK, EXIT_PROBLEMS, EXIT_RESOURCE
+from pugu.cli.exits import EXIT_BAD_INPUT, EXIT_OK, EXIT_PROBLEMS, EXIT_RESOURCE
 from pugu.cli.options import emit_json, json_option
 from pugu.domains import resolve
 from pugu.errors import PugError, PugResourceError, PugScenarioError

@@ -14,7 +14,7 @@ import click
 from rich.console import Console
 from rich.text import Text
 
-from pugu.cli import EXIT_OK, EXIT_PROBLEMS
+from pugu.cli.exits import EXIT_OK, EXIT_PROBLEMS
 from pugu.cli.options import emit_json, json_option
 from pugu.explain.about import about
 from pugu.explain.answers import Explanation, explain

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import click
 
-from pugu.cli import EXIT_OK, EXIT_PROBLEMS
+from pugu.cli.exits import EXIT_OK, EXIT_PROBLEMS
 from pugu.cli.options import emit_json, json_option
 from pugu.domains import resolve
 from pugu.errors import PugScenarioError

@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 import click
 
 from pugu import __version__
-from pugu.cli import arm_cpu_limit
+from pugu.cli.signals import arm_cpu_limit
 from pugu.domains import resolve
 from pugu.kb.load import Problem, load_problem
 from pugu.settings import parse_assignment
