@@ -102,7 +102,11 @@ def test_capped_and_its_two_steps_agree() -> None:
         if lo > hi:
             continue  # the checker refuses such a cap range
         expected = outcome(semantics.capped, value, lo, hi)
-        assert outcome(lambda v: high(low(v, lo), hi), value) == expected
+        assert outcome(_steps, low, high, value, lo, hi) == expected
+
+
+def _steps(low: Any, high: Any, value: Any, lo: Any, hi: Any) -> Any:
+    return high(low(value, lo), hi)
 
 
 def test_capped_is_the_clamp_the_paper_describes() -> None:
