@@ -5,7 +5,7 @@ dictionary per partial match and calls one evaluator per expression. The
 functions generated here do the same work as straight-line code: one nested
 loop per pattern over the state's indexes, ``?variables`` as Python locals,
 ``:binds``, ``:tests`` and the rule's own expressions inlined (written by
-`pugu.expr.codegen`), then the rule's body (a belief, a utility, changes or
+`pugu.fast.ruleexpr` through `pugu.expr.codegen`), then the rule's body (a belief, a utility, changes or
 controls, `pugu.fast.rulebody`). Matching order, evaluation order and float
 arithmetic are those of the reference path, so results are identical.
 
@@ -21,10 +21,11 @@ Every generated function takes, first, the state's indexes:
 id), ``_Iget((kind, ident))`` (one percept's attribute table),
 ``_Tget(predicate, _NOB)`` (a predicate's beliefs, ids to row, sorted by
 ids: `pugu.mind.state.Beliefs.tables`) and the satisfaction threshold
-``_th``. The generated code never reports errors
-itself: an evaluation that fails or gives a value the reference path would
-reject raises, and the caller replays the reference path, which raises the
-located `PugEvaluationError` it always has.
+``_th``. The generated code never reports errors itself: an evaluation
+that fails or gives a value the reference would reject raises (a fault or
+`pugu.fast.decline.Decline`), the fast tier declines, and the door runs
+the reference, which raises the located `PugEvaluationError` it always
+has.
 
 Entry point: `RuleSource` (used by `pugu.fast.rulebody`); what the generated
 code calls at run time is in `pugu.fast.ruleruntime`.
@@ -32,14 +33,14 @@ code calls at run time is in `pugu.fast.ruleruntime`.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
-from pugu.expr.builtins import BUILTINS, Emit
-from pugu.expr.codegen import SourceWriter, constant
+from pugu.expr.codegen import constant
 from pugu.expr.library import FunctionLibrary
 from pugu.fast.kinds import Generated, RuleText
+from pugu.fast.ruleexpr import Expressions
 from pugu.fast.ruleruntime import HELPERS
 from pugu.fast.ruletext import fuse, fuse_bound
 from pugu.kb.model import (
@@ -49,7 +50,7 @@ from pugu.kb.model import (
     Slot,
 )
 from pugu.lang.span import Span
-from pugu.lang.syntax import Call, Cond, Expr, If, Num, Sym, Value, Var
+from pugu.lang.syntax import Value
 from pugu.mind.semantics import NEGATED, SATISFIED
 
 INDEX_ARGS = "_Rget, _Iget, _Tget, _th"
@@ -64,22 +65,8 @@ def belief_lookup(predicate: str, ids: str) -> str:
     return f"_dget(_Tget({predicate}, _NOB), {ids})"
 
 
-def _literal(expr: Expr) -> bool:
-    """Whether `expr` is a number, or chooses among numbers (``if``, ``cond``)."""
-    match expr:
-        case Num():
-            return True
-        case If():
-            return _literal(expr.then) and _literal(expr.orelse)
-        case Cond():
-            values = [value for _, value in expr.clauses]
-            default = expr.default is None or _literal(expr.default)
-            return default and all(_literal(value) for value in values)
-    return False
-
-
 @dataclass(slots=True)
-class RuleSource:
+class RuleSource(Expressions):
     """Writes one generated rule function: matching, binds, tests, then a body.
 
     `variables` maps each bound ``?variable`` to its local; `texts` holds the
@@ -327,98 +314,6 @@ class RuleSource:
         assert ids is not None
         return belief_lookup(constant(pattern.predicate), ids)
 
-    # ---------------------------------------------------------- expressions
-
-    def bound(self, expr: Expr) -> bool:
-        """Whether every ``?variable`` in `expr` is bound here."""
-        return all(v.name in self.variables for v in _variables(expr))
-
-    def value(self, expr: Expr, *, number: bool = False) -> str:
-        """A local holding `expr`'s value, checked as an evaluator checks it.
-
-        With `number`, a symbol also asks for the reference path (which
-        reports it): the value is then always a finite float.
-        """
-        writer = self._writer()
-        text = self._inlined(expr, self.variables)
-        local = self.fresh("_w")
-        self.emit(f"{local} = {text}")
-        if _literal(expr):
-            return local  # a finite float whatever the inputs
-        check = "_num" if number else "_fin"
-        if writer.surely_float(expr):  # a float or an error: is it finite?
-            self.emit(f"if {local} - {local} != 0.0: {local} = {check}({local})")
-            return local
-        self.emit(
-            f"if _type({local}) is not _float or {local} - {local} != 0.0: "
-            f"{local} = {check}({local})"
-        )
-        return local
-
-    def _writer(self, variables: Mapping[str, str] | None = None) -> SourceWriter:
-        """A writer of the rule's expressions (over `variables`), into its namespace."""
-        return SourceWriter(
-            self.library.names,
-            self.params,
-            self.variables if variables is None else variables,
-            self.namespace,
-            floats=self.library.floats,
-        )
-
-    def _add_called(self, writer: SourceWriter) -> None:
-        """Put the user functions `writer`'s text calls into the namespace."""
-        for name in writer.called:
-            self.namespace[self.library.names[name]] = self.library.compiled[name]
-
-    def _inlined(self, expr: Expr, variables: Mapping[str, str]) -> str:
-        """The text of `expr` over `variables`, a user function it is a call of inlined.
-
-        The call's arguments (left to right) and the function's binds are
-        written as statements into locals, and its value is the text, so
-        the function's own code (`pugu.expr.library`) runs without a Python
-        call: the same operations in the same order. A variable or a
-        literal argument is used where the parameter is.
-        """
-        definition = None
-        if isinstance(expr, Call):
-            definition = self.library.definitions.get(expr.op)
-        if definition is None:
-            writer = self._writer(variables)
-            text = writer.value(expr)
-            self._add_called(writer)
-            return text
-        assert isinstance(expr, Call)
-        inner: dict[str, str] = {}
-        for param, arg in zip(definition.params, expr.args, strict=True):
-            text = self._inlined(arg, variables)
-            if not isinstance(arg, (Var, Num, Sym)):
-                local = self.fresh("_i")
-                self.emit(f"{local} = {text}")
-                text = local
-            inner[param.name] = text
-        for name, bind in definition.binds:
-            local = self.fresh("_i")
-            self.emit(f"{local} = {self._inlined(bind, inner)}")
-            inner[name] = local
-        return self._inlined(definition.value, inner)
-
-    def binds(self, binds: tuple[tuple[str, Expr], ...]) -> None:
-        """Evaluate ``:binds`` in order into new locals."""
-        for name, expr in binds:
-            local = self.value(expr)
-            self.bind_variable(name, local, text=False)
-
-    def tests(self, tests: tuple[Expr, ...]) -> None:
-        """Abandon the match unless every test is true."""
-        for expr in tests:
-            if _boolean(expr):
-                writer = self._writer()
-                text = writer.test(expr)
-                self._add_called(writer)
-                self.emit(f"if not {text}: {self.fail()}")
-            else:
-                self.emit(f"if not {self.value(expr)}: {self.fail()}")
-
     def rule_text(self) -> RuleText:
         """The body written so far, inside its one-pass loop, for `fuse`.
 
@@ -467,36 +362,3 @@ class RuleSource:
 def _holds(veracity: str) -> str:
     """Whether `veracity` (text) is satisfied at the threshold ``_th``."""
     return SATISFIED.format(veracity=veracity, threshold="_th")
-
-
-def _boolean(expr: Expr) -> bool:
-    """Whether `expr`'s value is always 1.0/0.0, so its test form is equivalent."""
-    if not isinstance(expr, Call):
-        return False
-    builtin = BUILTINS.get(expr.op)
-    if builtin is None:
-        return False
-    if builtin.emit is Emit.COMPARE or expr.op == "not":
-        return True
-    if expr.op in ("and", "or"):
-        return all(_boolean(arg) for arg in expr.args)
-    return False
-
-
-def _variables(expr: Expr) -> Iterator[Var]:
-    match expr:
-        case Var():
-            yield expr
-        case Call():
-            for arg in expr.args:
-                yield from _variables(arg)
-        case Cond():
-            for test, value in expr.clauses:
-                yield from _variables(test)
-                yield from _variables(value)
-            if expr.default is not None:
-                yield from _variables(expr.default)
-        case If():
-            yield from _variables(expr.test)
-            yield from _variables(expr.then)
-            yield from _variables(expr.orelse)
