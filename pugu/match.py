@@ -35,16 +35,6 @@ class Scene:
     beliefs: Beliefs
     threshold: float
 
-    def indexes(self) -> tuple[object, ...]:
-        """The arguments every generated rule starts with (`pugu.fast.rulegen`)."""
-        percepts = self.percepts
-        return (
-            percepts.rows.get,
-            percepts.tables.get,
-            self.beliefs.tables.get,
-            self.threshold,
-        )
-
 
 def match_rule(
     rule: Rule, scene: Scene, env: Mapping[str, Value] | None = None

@@ -8,6 +8,7 @@ from rich.table import Table
 
 from pugu.cli.options import emit_json, inputs, json_option, load, set_option
 from pugu.inference import infer
+from pugu.mind.semantics import satisfied
 from pugu.mind.state import State
 from pugu.processing import initial_percepts
 
@@ -47,7 +48,7 @@ def _print_beliefs(state: State, threshold: float) -> None:
         table.add_row(
             belief.text(),
             f"{belief.veracity:.4f}",
-            "yes" if belief.veracity >= threshold else "",
+            "yes" if satisfied(belief.veracity, threshold) else "",
             attrs,
         )
     Console(highlight=False).print(table)

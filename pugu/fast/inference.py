@@ -18,7 +18,7 @@ from types import MappingProxyType
 
 from pugu.fast.compiled import ConceptCode, compiled
 from pugu.fast.decline import Decline, declining
-from pugu.fast.kinds import FusedConcepts, Tables
+from pugu.fast.kinds import FusedConcepts, Rows, Tables
 from pugu.kb.knowledge_base import KnowledgeBase
 from pugu.kb.strata import Stratum
 from pugu.mind.beliefs import BeliefRow
@@ -84,8 +84,7 @@ def _all_simple(
     """A fresh closure when every concept is simple: one call of the fused rules."""
     tables: Tables = {c.name: {} for c in kb.simple}
     found = fused(
-        percepts.rows.get,
-        percepts.tables.get,
+        *_indexes(percepts),
         None,
         settings.satisfaction_threshold,
         tables,
@@ -111,7 +110,7 @@ class _Run:
         self.codes = codes
         self.tables: Tables = {}
         self.total = 0
-        self.indexes = (percepts.rows.get, percepts.tables.get)
+        self.indexes = _indexes(percepts)
 
     def reuse(
         self,
@@ -208,6 +207,11 @@ class _Run:
                     raise Decline("more beliefs than max-beliefs")
             if not (changed and stratum.recursive):
                 return
+
+
+def _indexes(percepts: Percepts) -> tuple[Rows, Rows]:
+    """The percept indexes a generated rule starts with (`pugu.fast.rulegen`)."""
+    return percepts.rows.get, percepts.tables.get
 
 
 def _snapshot(tables: BeliefTables) -> Beliefs:

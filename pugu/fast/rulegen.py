@@ -5,9 +5,10 @@ dictionary per partial match and calls one evaluator per expression. The
 functions generated here do the same work as straight-line code: one nested
 loop per pattern over the state's indexes, ``?variables`` as Python locals,
 ``:binds``, ``:tests`` and the rule's own expressions inlined (written by
-`pugu.fast.ruleexpr` through `pugu.expr.codegen`), then the rule's body (a belief, a utility, changes or
-controls, `pugu.fast.rulebody`). Matching order, evaluation order and float
-arithmetic are those of the reference path, so results are identical.
+`pugu.fast.ruleexpr` through `pugu.expr.codegen`), then the rule's body (a
+belief, a utility, changes or controls, `pugu.fast.rulebody`). Matching
+order, evaluation order and float arithmetic are those of the reference
+path, so results are identical.
 
 Safety follows `pugu.expr.compile`: the source is written from the checked
 records alone, every identifier in it is generated here or by the

@@ -23,6 +23,7 @@ from html import escape
 from typing import TYPE_CHECKING, Protocol, cast
 
 from pugu.mind.beliefs import Belief, Percept
+from pugu.mind.semantics import satisfied
 from pugu.mind.state import State
 from pugu.settings import Settings
 
@@ -80,7 +81,7 @@ def _table(caption: str, head: Sequence[str], rows: Iterable[Sequence[str]]) -> 
 
 
 def _satisfied(state: State, threshold: float) -> list[Belief]:
-    return [b for b in state.beliefs if b.veracity >= threshold]
+    return [b for b in state.beliefs if satisfied(b.veracity, threshold)]
 
 
 # States
@@ -95,7 +96,7 @@ def state_html(state: State, threshold: float = THRESHOLD) -> str:
             (
                 _code(b.text()),
                 f"{b.veracity:.4f}",
-                "yes" if b.veracity >= threshold else "",
+                "yes" if satisfied(b.veracity, threshold) else "",
                 escape(_attrs(b.attrs)),
             )
             for b in state.beliefs
@@ -124,7 +125,7 @@ def state_text(state: State, threshold: float = THRESHOLD) -> str:
     """A state as lines: a summary, the beliefs, then the percepts."""
     lines = [_state_caption(state, threshold), "beliefs:"]
     for belief in state.beliefs:
-        mark = "  satisfied" if belief.veracity >= threshold else ""
+        mark = "  satisfied" if satisfied(belief.veracity, threshold) else ""
         attrs = _attrs(belief.attrs)
         lines.append(
             f"  {belief.text()}  {belief.veracity:.4f}{mark}"

@@ -12,13 +12,14 @@ from __future__ import annotations
 from typing import Any
 
 from pugu.mind.beliefs import Belief
+from pugu.mind.semantics import satisfied
 from pugu.mind.state import State
 from pugu.plans import MotionPlan, PlanNode, PlanResult, TaskPlan
 
 
 def satisfied_beliefs(state: State, threshold: float) -> list[Belief]:
     """The beliefs of `state` at or above `threshold`, sorted by key."""
-    return [b for b in state.beliefs if b.veracity >= threshold]
+    return [b for b in state.beliefs if satisfied(b.veracity, threshold)]
 
 
 def _belief_text(belief: Belief, detail: bool) -> str:
