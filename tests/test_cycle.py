@@ -141,11 +141,8 @@ def test_a_cycle_the_loop_cannot_finish_is_replayed(
     assert len(loop_starts) > 10 and loop_starts[0] == 0  # again after each replay
 
 
-@pytest.mark.parametrize("error", [RuntimeError, NameError, AssertionError])
-def test_a_bug_in_the_fast_tier_propagates(
-    error: type[Exception], monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """Only `Decline` (and faults raised in generated code) reach the reference."""
+def _broken_skill_run(monkeypatch: pytest.MonkeyPatch, skill: Any) -> None:
+    """Simulate (move-to R1 O3) with the loop's skill rule replaced by `skill`."""
     loaded = load_problem(resolve("rover/obstacles"))
     start = infer(loaded.kb, initial_percepts(loaded), loaded.settings)
     intentions = [Intention("move-to", ("R1", "O3"))]
@@ -153,37 +150,32 @@ def test_a_bug_in_the_fast_tier_propagates(
     real_of = Runner.of
 
     def broken_of(*given_to_of: Any) -> Runner:
-        loop = real_of(*given_to_of)
-
-        def broken(*_: Any) -> Any:
-            raise error("a bug")
-
-        skills: Any = ((intentions[0], broken),)
-        return dataclasses.replace(loop, skills=skills)
+        skills: Any = ((intentions[0], skill),)
+        return dataclasses.replace(real_of(*given_to_of), skills=skills)
 
     monkeypatch.setattr(Runner, "of", staticmethod(broken_of))
+    list(trajectory(loaded, start.percepts, intentions, target))
+
+
+@pytest.mark.parametrize("error", [RuntimeError, NameError, AssertionError])
+def test_a_bug_in_the_fast_tier_propagates(
+    error: type[Exception], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Only `Decline` (and faults raised in generated code) reach the reference."""
+
+    def broken(*_: Any) -> Any:
+        raise error("a bug")
+
     with pytest.raises(error, match="a bug"):
-        list(trajectory(loaded, start.percepts, intentions, target))
+        _broken_skill_run(monkeypatch, broken)
 
 
 def test_a_fault_raised_outside_generated_code_is_a_bug(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     """A ZeroDivisionError from the fast tier's own Python is not a decline."""
-    loaded = load_problem(resolve("rover/obstacles"))
-    start = infer(loaded.kb, initial_percepts(loaded), loaded.settings)
-    intentions = [Intention("move-to", ("R1", "O3"))]
-    target = Target(("robot-at", ("R1", "O3")), False)
-    real_of = Runner.of
-
-    def broken_of(*given_to_of: Any) -> Runner:
-        loop = real_of(*given_to_of)
-        skills: Any = ((intentions[0], _divide),)
-        return dataclasses.replace(loop, skills=skills)
-
-    monkeypatch.setattr(Runner, "of", staticmethod(broken_of))
     with pytest.raises(ZeroDivisionError):
-        list(trajectory(loaded, start.percepts, intentions, target))
+        _broken_skill_run(monkeypatch, _divide)
 
 
 def _divide(*_: Any) -> Any:
