@@ -23,10 +23,10 @@ from pugu.plots.vacuum import draw_vacuum, plan_segments
 VACUUM = DOMAINS_DIR / "vacuum"
 ENGINES = [
     "match.py",
-    "infer.py",
+    "inference.py",
     "processing.py",
     "utility.py",
-    "simulate.py",
+    "simulation.py",
     "motion.py",
     "task.py",
     "plans.py",
