@@ -372,7 +372,7 @@ def general_path() -> Iterator[None]:
     """Every simulation on the general path: no generated loop, no row prediction.
 
     Restored on the way out, whatever is raised (the runner's timeout too);
-    tests/test_cycle.py runs its comparisons with it as well.
+    tests/fast/test_cycle.py runs its comparisons with it as well.
     """
     with (
         mock.patch.object(cycle.Loop, "of", staticmethod(_nothing)),

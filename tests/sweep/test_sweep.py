@@ -123,7 +123,7 @@ def test_a_scenario_path_is_relative_to_the_sweep_file(tmp_path: Path) -> None:
 
 
 def test_the_example_in_docs_sweeps_md_is_a_valid_sweep_file(tmp_path: Path) -> None:
-    docs = Path(__file__).resolve().parent.parent / "docs" / "sweeps.md"
+    docs = Path(__file__).resolve().parents[2] / "docs" / "sweeps.md"
     (example,) = re.findall(
         r"```toml\n(.*?)```", docs.read_text(encoding="utf-8"), re.S
     )

@@ -63,7 +63,7 @@ def run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
 
 
 def test_every_limit_has_a_documented_default_and_range() -> None:
-    docs = (Path(__file__).parent.parent / "docs" / "reliability.md").read_text()
+    docs = (Path(__file__).parents[2] / "docs" / "reliability.md").read_text()
     defaults = Settings()
     for name in (
         "step-limit",

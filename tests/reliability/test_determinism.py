@@ -33,7 +33,7 @@ print(json.dumps(results))
 
 
 def _commands(folder: Path) -> dict[str, list[str]]:
-    bad = Path(__file__).parent / "lang" / "data" / "bad" / "several-errors.pug"
+    bad = Path(__file__).parent.parent / "lang" / "data" / "bad" / "several-errors.pug"
     return {
         "plan": [
             "plan",

@@ -19,7 +19,7 @@ import pytest
 
 from pugu.cli import main
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 README = ROOT / "README.md"
 FENCE = re.compile(r"```[^\n]*\n(.*?)```", re.S)
 EXIT = re.compile(r"#.*?\bexit\s+(\d+)")

@@ -18,7 +18,7 @@ import pytest
 
 from pugu.cli import main
 
-TUTORIAL = Path(__file__).resolve().parent.parent / "docs" / "tutorial.md"
+TUTORIAL = Path(__file__).resolve().parents[2] / "docs" / "tutorial.md"
 BLOCK = re.compile(
     r"(?:<!-- file: (?P<file>[\w.-]+) -->\n)?```(?P<lang>[\w-]*)\n(?P<body>.*?)```",
     re.S,
@@ -80,7 +80,7 @@ def test_saved_copy_of_the_knowledge_is_the_shipped_file(
 ) -> None:
     monkeypatch.chdir(tmp_path)
     assert run_command("pugu fmt vacuum/vacuum > vacuum.pug", capsys)[0] == 0
-    shipped = Path(__file__).resolve().parent.parent / "pugu/domains/vacuum/vacuum.pug"
+    shipped = Path(__file__).resolve().parents[2] / "pugu/domains/vacuum/vacuum.pug"
     assert (tmp_path / "vacuum.pug").read_text(encoding="utf-8") == shipped.read_text(
         encoding="utf-8"
     )

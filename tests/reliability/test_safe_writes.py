@@ -3,7 +3,7 @@
 A write that fails part way (the test hook stops it after N bytes, as a
 full disk would) leaves the old file as it was and no temporary file; a
 process killed in the middle of a write leaves the old file too. Traces are
-tested in tests/test_interrupt.py: a finished trace ends with its
+tested in tests/reliability/test_interrupt.py: a finished trace ends with its
 ``run_finished`` event, a killed run leaves only ``FILE.part``.
 """
 
