@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 import pytest
-from rover import rover, start_state
+from helpers import rover, start_state
 
 from pugu.inference import infer
 from pugu.mind.beliefs import Percept

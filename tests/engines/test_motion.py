@@ -3,7 +3,7 @@ from __future__ import annotations
 from typing import Any
 
 import pytest
-from rover import intention, rover, start_state
+from helpers import intention, rover, start_state
 
 from pugu.motion import Simulations, candidates, plan_motion
 from pugu.simulation import simulate as engine_simulate

@@ -3,7 +3,7 @@ from __future__ import annotations
 import math
 
 import pytest
-from rover import intention, primary_target, rover, run, start_state
+from helpers import intention, primary_target, rover, run, start_state
 
 from pugu.inference import infer
 from pugu.mind.beliefs import Percept

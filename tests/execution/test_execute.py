@@ -6,9 +6,9 @@ from collections.abc import Mapping
 from pathlib import Path
 
 import pytest
+from helpers import straight_scenario
 
 import pugu
-from pugu.domains import resolve
 from pugu.execution.execute import execute
 from pugu.execution.monitoring import divergence
 from pugu.execution.worlds import run_in_world
@@ -51,21 +51,6 @@ def test_noisy_runs_succeed_without_collisions(name: str) -> None:
     for seed in range(3):
         result = run_in_world(problem, noise=DEFAULT, seed=seed)
         assert result.success and result.collisions == 0, seed
-
-
-def straight_scenario(folder: Path) -> Path:
-    """A target 8 units straight ahead and nothing in the way."""
-    rover = resolve("rover/rover")
-    path = folder / "straight.pug"
-    path.write_text(
-        f'(scenario straight :knowledge ("{rover}")\n'
-        "  :percepts ((robot ^id R1 ^radius 0.15)\n"
-        "             (object ^id O1 ^type target ^distance 8.0 ^angle 0.0\n"
-        "                     ^radius 0.4))\n"
-        "  :controls ((robot ^move-rate (-0.5 0.5) ^turn-rate (-15.0 15.0)))\n"
-        "  :goals ((robot-at ^id (R1 O1))))\n"
-    )
-    return path
 
 
 def test_an_obstacle_appearing_across_the_path_is_avoided_by_replanning(

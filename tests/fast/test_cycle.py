@@ -17,16 +17,11 @@ from typing import Any
 
 import pytest
 from fuzz.harness import general_path, planned
+from helpers import compiled, knowledge, reference_or_error, scenes
+from helpers import faulty_scenario as faulty
+from helpers import random_problem as problem
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from test_numeric_faults import problem as faulty
-from test_rule_codegen import (
-    compiled,
-    knowledge,
-    problem,
-    reference_or_error,
-    scenes,
-)
 
 from pugu import cycle, prediction
 from pugu.cli import main

@@ -10,8 +10,8 @@ import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
+from helpers import intention, primary_target, rover  # noqa: E402
 from PIL import Image  # noqa: E402
-from rover import intention, primary_target, rover  # noqa: E402
 
 from pugu.errors import PugError  # noqa: E402
 from pugu.kb.load import Problem  # noqa: E402

@@ -12,50 +12,9 @@ import json
 from pathlib import Path
 
 import pytest
+from helpers import faulty_scenario as problem
 
 from pugu.cli import main
-
-KNOWLEDGE = """
-(concepts
-  ((near ^id (?r ?o))
-   :elements ((robot ^id ?r) (object ^id ?o ^distance ?d))
-   :veracity {veracity}))
-(skills
-  ((go ?r ?o)
-   :elements ((robot ^id ?r) (object ^id ?o))
-   :control ((robot ^id ?r ^rate 1.0) {control})
-   :target (near ^id (?r ?o)))
-  ((go2 ?r ?o)
-   :elements ((robot ^id ?r) (object ^id ?o))
-   :control ((robot ^id ?r ^push 1e308))
-   :target (near ^id (?r ?o))))
-(motives
-  ((near ^id (?r ?o))
-   :conditions ((robot ^id ?r) (object ^id ?o ^distance ?d))
-   :function {function}
-   :type maintenance))
-(processes
-  ((move ?r ?o)
-   :elements ((robot ^id ?r ^rate ?m) (object ^id ?o ^distance ?d))
-   :changes ((object ^id ?o ^distance {change}))))
-(scenario numbers
-  :percepts ((robot ^id R1) (object ^id O1 ^distance {distance}))
-  :controls ((robot ^rate (-1.0 1.0)))
-  :goals ((near ^id (R1 O1))))
-"""
-DEFAULTS = {
-    "veracity": "(cond ((< ?d 1.0) 1.0) (t 0.0))",
-    "control": "",
-    "function": "0.0",
-    "change": "(* -0.25 ?m)",
-    "distance": "5.0",
-}
-
-
-def problem(folder: Path, **parts: str) -> Path:
-    path = folder / "numbers.pug"
-    path.write_text(KNOWLEDGE.format(**{**DEFAULTS, **parts}), encoding="utf-8")
-    return path
 
 
 def run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:

@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
-from rover import intention, rover
+from helpers import intention, rover
 
 from pugu.cli import main
 from pugu.plans import PlanStatus, TaskPlan

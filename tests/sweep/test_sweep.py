@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from helpers import stored, write
 from rich.console import Console
 
 from pugu.cli import main
@@ -32,12 +33,6 @@ from pugu.sweep.store import CellRow, open_store
 SCENARIOS = [f"rover/{n}" for n in ("navigation", "obstacles", "delivery", "selection")]
 
 
-def write(folder: Path, text: str, name: str = "s.toml") -> Path:
-    path = folder / name
-    path.write_text(text, encoding="utf-8")
-    return path
-
-
 def run(
     sweep: Sweep,
     db: Path,
@@ -46,11 +41,6 @@ def run(
 ) -> SweepOutcome:
     with open_store(db, create=True) as store, executor or ThreadPoolExecutor(2) as ex:
         return run_sweep(sweep, store, ex, window=4, **options)
-
-
-def stored(db: Path) -> dict[str, CellRow]:
-    with open_store(db, create=False) as store:
-        return {row.key: row for row in store.rows()}
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
-from test_sweep import stored, write
+from helpers import stored, write
 
 from pugu.cli import main
 from pugu.domains import resolve

@@ -13,8 +13,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from test_execute import straight_scenario
-from test_world import MOVE, TURN, number
+from helpers import MOVE, TURN, number, straight_scenario
 
 import pugu
 from pugu.cli import main

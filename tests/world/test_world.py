@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
+from helpers import MOVE, TURN, number
 
 import pugu
 from pugu.errors import PugError
@@ -12,19 +13,6 @@ from pugu.world.builtin import BuiltinWorld
 from pugu.world.environment import Environment
 from pugu.world.noise import DEFAULT, Noise, parse_noise
 from pugu.world.surprise import Surprise, parse_surprise
-
-MOVE = ("robot", "R1", "move-rate")
-TURN = ("robot", "R1", "turn-rate")
-
-
-def number(world: Environment, ident: str, attr: str) -> float:
-    """The float value of `attr` in the world's percept of `ident`."""
-    for percept in world.percepts().items:
-        if percept.ident == ident:
-            value = percept.attr(attr)
-            assert isinstance(value, float)
-            return value
-    raise AssertionError(ident)
 
 
 def test_the_builtin_world_is_an_environment() -> None:
