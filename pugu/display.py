@@ -9,7 +9,7 @@ the faces, and a value does not import its renderer: their methods call
 looked up in the face module `RENDERERS` only when a front end asks for a
 display. This module imports nothing of pugu, and it is the one place
 below the faces that names one (docs/architecture.md, "Layers";
-tests/test_layers.py checks that `RENDERERS` is a face and defines every
+tests/suite/test_layers.py checks that `RENDERERS` is a face and defines every
 function a record names).
 
 Entry points: `html`, `pretty`.

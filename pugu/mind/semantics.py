@@ -4,7 +4,7 @@ Every engine that applies one of these rules calls the function; every code
 generator of the fast tier (`pugu.fast`) writes the text beside it, a
 Python expression with named fields (``str.format``), so that generated
 code computes what the function computes, value for value
-(tests/fast/test_semantics.py compares each pair on a grid of values,
+(tests/mind/test_semantics.py compares each pair on a grid of values,
 ``-0.0``, huge and tiny ones, ints, bools and symbols among them).
 Changing a rule is one edit here (docs/architecture.md, "Changing a rule of
 the architecture").

@@ -374,7 +374,7 @@ def general_path() -> Iterator[None]:
     """Every simulation by the reference cycle: the fast tier's loop declines.
 
     Restored on the way out, whatever is raised (the runner's timeout too);
-    tests/test_cycle.py runs its comparisons with it as well.
+    tests/fast/test_cycle.py runs its comparisons with it as well.
     """
     with mock.patch.object(Runner, "of", staticmethod(_declined)):
         yield

@@ -19,7 +19,7 @@ import pytest
 
 from pugu import display
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "pugu"
 ARCHITECTURE = ROOT / "docs" / "architecture.md"
 SECTION = re.compile(r"^## Layers\n(.*?)^## ", re.S | re.M)
