@@ -4,16 +4,16 @@
 the concepts' rules and texts (`pugu.fast.rulebody`), the simple strata's
 concepts fused (`pugu.fast.fusion`), each skill's binder, and the
 simulation loop (`pugu.fast.loop`). Writing code takes milliseconds that
-loading knowledge need not pay for parts only some uses need, so nothing
-is written until a door asks. A part that cannot be written (a rule shape
+loading knowledge need not pay, so nothing is written until a door asks:
+the concepts when the first closure is asked for, a skill's binder and the
+loop when the first simulation needs them. A part that cannot be written (a rule shape
 the generators leave out, a source too large for the compiler) is None,
 and the door that needs it declines.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import TypeVar, cast
+from typing import cast
 
 from pugu.fast.fusion import concepts as fused_concepts
 from pugu.fast.kinds import (
@@ -29,35 +29,30 @@ from pugu.kb.knowledge_base import KnowledgeBase
 from pugu.kb.model import Concept, Skill
 from pugu.kb.strata import in_key_order
 
-T = TypeVar("T")
-
 ConceptCode = tuple[ConceptRule, RuleText] | None
 """A concept's generated rule and its text, or None where it has none."""
 
 
 class Compiled:
-    """The generated parts of one knowledge base, each made on first use."""
+    """The generated parts of one knowledge base.
 
-    __slots__ = ("_made", "kb")
+    The concepts' rules and their fusion (which every belief closure needs)
+    are made with it; the skills' binders and the loop when first asked for.
+    """
+
+    __slots__ = ("_loop", "_skills", "concepts", "fused", "kb")
 
     def __init__(self, kb: KnowledgeBase) -> None:
         self.kb = kb
-        self._made: dict[object, object] = {}
-
-    def _once(self, key: object, make: Callable[[], T]) -> T:
-        if key not in self._made:
-            self._made[key] = make()
-        return cast(T, self._made[key])
-
-    def concepts(self) -> tuple[ConceptCode, ...]:
-        """Each concept's rule and text, in knowledge-file order."""
-        return self._once("concepts", self._concepts)
-
-    def _concepts(self) -> tuple[ConceptCode, ...]:
-        names = [c.name for c in self.kb.concepts]
-        return tuple(
-            self._concept(c, names.count(c.name) == 1) for c in self.kb.concepts
+        names = [c.name for c in kb.concepts]
+        self.concepts: tuple[ConceptCode, ...] = tuple(
+            self._concept(c, names.count(c.name) == 1) for c in kb.concepts
         )
+        """Each concept's rule and text, in knowledge-file order."""
+        self.fused: FusedConcepts | None = self._fused()
+        """The simple strata's concepts as one function (`pugu.fast.fusion`)."""
+        self._skills: dict[int, SkillBinder | None] = {}
+        self._loop: list[SimulationLoop | None] = []
 
     def _concept(self, concept: Concept, single: bool) -> ConceptCode:
         kb = self.kb
@@ -70,40 +65,38 @@ class Compiled:
         code, text = made
         return cast(ConceptRule, code), text
 
-    def fused(self) -> FusedConcepts | None:
-        """The simple strata's concepts as one function (`pugu.fast.fusion`)."""
-        return self._once("fused", self._fused)
-
     def _fused(self) -> FusedConcepts | None:
-        codes, simple = self.concepts(), self.kb.simple
+        codes, simple = self.concepts, self.kb.simple
         texts = [_text(codes[c.rule.order]) for c in simple]
         span = simple[0].rule.span if simple else None
         return fused_concepts([c.name for c in simple], texts, span)
 
     def skill(self, skill: Skill) -> SkillBinder | None:
         """The skill's binder (`pugu.fast.rulebody.skill_code`), or None."""
-        return self._once(("skill", skill.rule.order), lambda: self._skill(skill))
-
-    def _skill(self, skill: Skill) -> SkillBinder | None:
-        kb = self.kb
-        made = skill_code(
-            skill.target,
-            skill.params,
-            skill.rule,
-            skill.form,
-            kb.library,
-            kb.parameters,
-        )
-        return None if made is None else cast(SkillBinder, made)
+        order = skill.rule.order
+        if order not in self._skills:
+            kb = self.kb
+            made = skill_code(
+                skill.target,
+                skill.params,
+                skill.rule,
+                skill.form,
+                kb.library,
+                kb.parameters,
+            )
+            self._skills[order] = None if made is None else cast(SkillBinder, made)
+        return self._skills[order]
 
     def loop(self) -> SimulationLoop | None:
         """The simulation loop of the whole knowledge base, or None."""
-        return self._once("loop", self._loop)
+        if not self._loop:
+            self._loop.append(self._made_loop())
+        return self._loop[0]
 
-    def _loop(self) -> SimulationLoop | None:
+    def _made_loop(self) -> SimulationLoop | None:
         kb = self.kb
         texts = Texts(
-            tuple(_text(code) for code in self.concepts()),
+            tuple(_text(code) for code in self.concepts),
             tuple(
                 motive_text(m.head, m.rule, m.form, kb.library, kb.parameters)
                 for m in kb.motives

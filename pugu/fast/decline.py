@@ -8,7 +8,7 @@ number belongs) raised inside generated code. The reference engines then
 do the same work and report such a fault as the located error they always
 give, so the fast tier never has to word one.
 
-`declining` draws the line between a fault and a bug. An exception counts
+`as_decline` draws the line between a fault and a bug. An exception counts
 as a fault of the user's knowledge, and becomes `Decline`, when it is a
 pugu error, or when it is an arithmetic, value, type or lookup error (or a
 recursion too deep) raised by a line of generated code, of an
@@ -20,8 +20,6 @@ code it calls) is a bug and propagates, so tests see it.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 from types import TracebackType
 
@@ -43,19 +41,22 @@ _EXPRESSIONS = str(Path(pugu.expr.__file__).parent)
 _RUNTIME = str(Path(__file__).with_name("ruleruntime.py"))
 
 
-@contextmanager
-def declining() -> Iterator[None]:
-    """Turn a fault of the user's knowledge raised inside into `Decline`."""
-    try:
-        yield
-    except Decline:
-        raise
-    except PugError as error:
-        raise Decline(str(error)) from error
-    except _FAULTS as error:
-        if not raised_by_rules(error.__traceback__):
+def as_decline(error: Exception) -> Decline:
+    """`error`, raised inside the fast tier, as a `Decline`; a bug is raised again.
+
+    A door's fast side catches what its work raises and raises this, so
+    that only `Decline` leaves the fast tier::
+
+        except Decline:
             raise
-        raise Decline(f"{type(error).__name__}: {error}") from error
+        except Exception as error:
+            raise as_decline(error) from error
+    """
+    if isinstance(error, PugError):
+        return Decline(str(error))
+    if isinstance(error, _FAULTS) and raised_by_rules(error.__traceback__):
+        return Decline(f"{type(error).__name__}: {error}")
+    raise error
 
 
 def raised_by_rules(traceback: TracebackType | None) -> bool:

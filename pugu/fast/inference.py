@@ -17,7 +17,7 @@ from __future__ import annotations
 from types import MappingProxyType
 
 from pugu.fast.compiled import ConceptCode, compiled
-from pugu.fast.decline import Decline, declining
+from pugu.fast.decline import Decline, as_decline
 from pugu.fast.kinds import FusedConcepts, Rows, Tables
 from pugu.kb.knowledge_base import KnowledgeBase
 from pugu.kb.strata import Stratum
@@ -48,8 +48,12 @@ def closure(
     Raises:
         Decline: where the reference must decide (and report any error).
     """
-    with declining():
+    try:
         return _closure(kb, percepts, settings, since, changes)
+    except Decline:
+        raise
+    except Exception as error:
+        raise as_decline(error) from error
 
 
 def _closure(
@@ -60,14 +64,14 @@ def _closure(
     changes: Changes | None,
 ) -> State:
     code = compiled(kb)
-    fused = code.fused()
+    fused = code.fused
     if fused is None:
         raise Decline("a simple concept has no generated code")
     if since is None and len(kb.simple) == len(kb.concepts):
         return _all_simple(kb, percepts, settings, fused)
     if since is not None and changes is None:
         changes = percept_changes(since.percepts, percepts)
-    run = _Run(percepts, settings, code.concepts())
+    run = _Run(percepts, settings, code.concepts)
     kept, simple, others = run.reuse(kb.strata, since, changes)
     if simple:  # first, together: they read no beliefs
         run.simple(kb, simple, fused)

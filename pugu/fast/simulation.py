@@ -18,7 +18,7 @@ from collections.abc import Iterator, Sequence, Set
 from dataclasses import dataclass
 
 from pugu.fast.compiled import compiled
-from pugu.fast.decline import Decline, declining
+from pugu.fast.decline import Decline, as_decline
 from pugu.fast.inference import closure
 from pugu.fast.kinds import LoopArgs, SimulationLoop, SkillRule
 from pugu.kb.load import Problem
@@ -94,8 +94,12 @@ class Runner:
             max_beliefs=settings.max_beliefs,
             infer=self._infer,
         )
-        with declining():
+        try:
             yield from self.loop(args)
+        except Decline:
+            raise
+        except Exception as error:
+            raise as_decline(error) from error
 
     def _infer(self, percepts: Percepts, since: State, changes: Changes) -> State:
         """The next state of knowledge the loop does not infer inline."""

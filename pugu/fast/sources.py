@@ -27,14 +27,14 @@ def sources(kb: KnowledgeBase) -> dict[str, str]:
     """
     code = compiled(kb)
     found: dict[str, str] = {}
-    for concept, made in zip(kb.concepts, code.concepts(), strict=True):
+    for concept, made in zip(kb.concepts, code.concepts, strict=True):
         if made is not None:
             _add(found, f"concept-{concept.rule.order:02d}-{concept.name}", made[0])
     for skill in kb.skills:
         binder = code.skill(skill)
         if binder is not None:
             _add(found, f"skill-{skill.rule.order:02d}-{skill.name}", binder)
-    fused = code.fused()
+    fused = code.fused
     if fused is not None:
         _add(found, "concepts", fused)
     loop = code.loop()

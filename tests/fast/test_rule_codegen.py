@@ -233,7 +233,7 @@ def test_the_generator_makes_rules_that_load() -> None:
     scene = Percepts.of([Percept.make("blob", "B1", {"x": 2.0})])
     state = fast.closure(kb, scene, Settings())
     assert [b.to_json()["veracity"] for b in state.beliefs] == [0.5]
-    assert generated(kb).concepts()[0] is not None
+    assert generated(kb).concepts[0] is not None
 
 
 PROPERTIES: dict[str, tuple[Callable[..., None], tuple[Any, ...]]] = {
@@ -390,7 +390,7 @@ def test_values_known_to_be_floats_are_checked_as_the_reference_checks_them(
     still gives what matching gives, or the same error."""
     document = build_document(read_text(SURELY_FLOAT))
     kb = compile_knowledge([document.module], {})
-    codes = generated(kb).concepts()
+    codes = generated(kb).concepts
     lines = [line for code in codes if code for line in code[1].lines]
     assert sum("- _w" in line and "!= 0.0" in line for line in lines) == 6
     assert not any("_type(" in line for line in lines)  # only finite checks
