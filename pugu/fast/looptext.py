@@ -71,7 +71,7 @@ SCORE = """\
 ENDS = """\
         _g_utilities = _tuple(_g_ev)
         _g_q = _dget(_Tget(_g_tpred, _NOB), _g_tids)
-        _g_ver = 0.0 if _g_q is None else _bver(_g_q)
+        _g_ver = @HELD@
         if @REACHED@ or _g_index + 1 >= _g_limit:
             _g_done.update(_g_ach)
             yield _tnew(_Step, (_g_index, _g_state, _g_utilities, (), (), ())), None
@@ -227,6 +227,7 @@ RULES = {
         "if _g_neg else _g_ver)",
         threshold="_th",
     ),
+    "HELD": semantics.HELD.format(row="_g_q"),
     "SUM": semantics.ADDED.format(old="_g_sget(_g_ea, 0.0)", value="_g_x"),
     "CAP_LOW": semantics.CAPPED_LOW.format(value="_g_x", low="_g_low"),
     "CAP_HIGH": semantics.CAPPED_HIGH.format(value="_g_x", high="_g_high"),

@@ -33,7 +33,14 @@ from pugu.fast.rulegen import INDEX_ARGS, RuleSource, belief_lookup
 from pugu.kb.model import BeliefPattern, Rule, Slot
 from pugu.lang import syntax as syn
 from pugu.lang.syntax import Value
-from pugu.mind.semantics import ADDED, CLAMPED, MISMATCH, NEGATED, REPLACES
+from pugu.mind.semantics import (
+    ADDED,
+    CLAMPED,
+    HELD,
+    MISMATCH,
+    NEGATED,
+    REPLACES,
+)
 
 RuleForm = syn.ConceptDef | syn.SkillDef | syn.MotiveDef | syn.ProcessDef
 
@@ -275,7 +282,7 @@ def skill_code(
         return None
     found, veracity = source.fresh("_q"), source.fresh("_w")
     source.emit(f"{found} = {belief_lookup(constant(target.predicate), ids)}")
-    source.emit(f"{veracity} = 0.0 if {found} is None else _bver({found})")
+    source.emit(f"{veracity} = {HELD.format(row=found)}")
     if target.negated:
         source.emit(f"{veracity} = {NEGATED.format(veracity=veracity)}")
     source.emit(f"_mismatch = {MISMATCH.format(veracity=veracity)}")

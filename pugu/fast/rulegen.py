@@ -52,7 +52,7 @@ from pugu.kb.model import (
 )
 from pugu.lang.span import Span
 from pugu.lang.syntax import Value
-from pugu.mind.semantics import NEGATED, SATISFIED
+from pugu.mind.semantics import HELD, NEGATED, SATISFIED
 
 INDEX_ARGS = "_Rget, _Iget, _Tget, _th"
 """The arguments every generated rule function starts with."""
@@ -272,7 +272,7 @@ class RuleSource(Expressions):
             return False  # an unbound id: the reference never matches it
         found, veracity = self.fresh("_q"), self.fresh("_w")
         self.emit(f"{found} = {self.lookup(pattern)}")
-        self.emit(f"{veracity} = 0.0 if {found} is None else _bver({found})")
+        self.emit(f"{veracity} = {HELD.format(row=found)}")
         self.emit(f"if not {_holds(NEGATED.format(veracity=veracity))}: {self.fail()}")
         return True
 

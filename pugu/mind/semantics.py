@@ -11,6 +11,7 @@ the architecture").
 
 The rules (paper 3.1, 4.3, 4.4):
 
+* `held`: the veracity of a belief row, 0 for a belief not inferred;
 * `satisfied`: a belief holds when its veracity reaches the threshold;
 * `negated`: the veracity of ``(not X)`` is one minus that of X;
 * `mismatch`: a skill's ``$MISMATCH`` is one minus its target's veracity;
@@ -29,11 +30,21 @@ The rules (paper 3.1, 4.3, 4.4):
 from __future__ import annotations
 
 import math
+from typing import cast
 
 from pugu.lang.syntax import Value
 
 STILL = 1e-12
 """Changes below this in absolute value count as no change."""
+
+
+def held(row: tuple[object, ...] | None) -> float:
+    """The veracity of a belief row (`pugu.mind.beliefs.BeliefRow`), or 0 if None."""
+    return 0.0 if row is None else cast(float, row[2])
+
+
+HELD = "0.0 if {row} is None else _bver({row})"
+"""`held`, with ``_bver`` (a row's veracity) in the namespace."""
 
 
 def satisfied(veracity: float, threshold: float) -> bool:

@@ -33,8 +33,8 @@ from pugu.mind.beliefs import (
     new_percept,
     same_value,
 )
+from pugu.mind.semantics import held, satisfied
 from pugu.mind.semantics import negated as negation
-from pugu.mind.semantics import satisfied
 
 Row = tuple[str, Mapping[str, Value]]
 """A percept as generated rules read it: its id and its attribute table."""
@@ -233,8 +233,7 @@ class Beliefs:
     def veracity(self, key: BeliefKey) -> float:
         """The veracity of `key`; an absent belief has veracity 0."""
         table = self.tables.get(key[0])
-        row = None if table is None else table.get(key[1])
-        return 0.0 if row is None else row[2]
+        return held(None if table is None else table.get(key[1]))
 
     def with_predicate(self, predicate: str) -> tuple[Belief, ...]:
         """The beliefs of `predicate`, sorted by key."""

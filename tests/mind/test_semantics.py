@@ -129,6 +129,14 @@ def test_same_value_tells_types_signs_and_symbols_apart() -> None:
     assert not same("red", "blue") and same(2, 2)
 
 
+def test_held_and_its_text_agree() -> None:
+    generated = emitted(semantics.HELD, row="row")
+    rows: list[Any] = [None, ("p", ("a",), 0.5), ("p", (), -0.0), ("p", (), 1.0)]
+    for row in rows:
+        assert outcome(generated, row) == outcome(semantics.held, row)
+    assert semantics.held(None) == 0.0
+
+
 def test_still_is_the_no_change_tolerance() -> None:
     assert semantics.still(9.99e-13) and semantics.still(-9.99e-13)
     assert not semantics.still(1e-12) and not semantics.still(math.inf)
