@@ -14,14 +14,16 @@ again from the state after it. The two give identical steps.
 from __future__ import annotations
 
 from collections.abc import Iterator, Set
+from functools import partial
 
 from pugu.fast.decline import Decline
 from pugu.fast.simulation import Runner
 from pugu.faults import check_controls
 from pugu.inference import infer
+from pugu.kb.load import Problem
 from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Target
-from pugu.mind.state import State
+from pugu.mind.state import Changes, Percepts, State
 from pugu.mind.steps import ActiveIntention, UtilityEvent
 from pugu.mind.steps import Step as Step  # engines use it here
 from pugu.prediction import Prediction, predict
@@ -52,9 +54,7 @@ def reference_cycle(
     step = _step(index, state, utilities, active, prediction, record)
     if prediction.percepts is None:
         return step, None
-    changes = prediction.changes
-    final = prediction.percepts
-    return step, infer(problem.kb, final, settings, since=state, changes=changes)
+    return step, infer(problem.kb, prediction.percepts, settings, since=state)
 
 
 def _ends(state: State, index: int, target: Target, settings: Settings) -> bool:
@@ -95,14 +95,14 @@ def cycles(
     `GIVE_UP` starts (a trajectory that keeps needing the reference then
     stays on it).
     """
-    runner = _runner(processing)
+    fast = runner(processing)
     current: State | None = state
     misses = 0
     while current is not None:
-        if runner is not None:
+        if fast is not None:
             start = index
             try:
-                for step, after in runner.run(
+                for step, after in fast.run(
                     current, index, target, goals, done, record
                 ):
                     yield step
@@ -110,7 +110,7 @@ def cycles(
                 return
             except Decline:
                 misses = misses + 1 if index == start else 0
-                runner = None if misses >= GIVE_UP else runner
+                fast = None if misses >= GIVE_UP else fast
         assert current is not None  # the loop ends after its last cycle
         step, current = reference_cycle(
             processing, current, index, target, goals, done, record
@@ -119,12 +119,22 @@ def cycles(
         index += 1
 
 
-def _runner(processing: Processing) -> Runner | None:
+def runner(processing: Processing) -> Runner | None:
     """The fast tier's loop for these intentions, or None where it declines."""
+    problem = processing.problem
     try:
-        return Runner.of(processing.problem, processing.skills, processing.caps)
+        return Runner.of(
+            problem, processing.skills, processing.caps, partial(_infer, problem)
+        )
     except Decline:
         return None
+
+
+def _infer(
+    problem: Problem, percepts: Percepts, since: State, changes: Changes
+) -> State:
+    """The next state's beliefs by the door of the belief closure."""
+    return infer(problem.kb, percepts, problem.settings, since=since, changes=changes)
 
 
 GIVE_UP = 3

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 from pugu.faults import check_changes
 from pugu.mind.semantics import still
-from pugu.mind.state import Changes, EntityAttr, Percepts, State
+from pugu.mind.state import EntityAttr, Percepts, State
 from pugu.processing import Processing, apply_changes
 
 
@@ -23,14 +23,12 @@ from pugu.processing import Processing, apply_changes
 class Prediction:
     """One cycle's state processing.
 
-    `percepts` is None when nothing changes (every delta `still`);
-    `changes` says what differs from the state's percepts (None: not known).
+    `percepts` is None when nothing changes (every delta `still`).
     """
 
     written: dict[EntityAttr, float]
     deltas: dict[EntityAttr, float]
     percepts: Percepts | None
-    changes: Changes | None
 
 
 def predict(
@@ -40,6 +38,6 @@ def predict(
     percepts, written = processing.write(state.percepts, sums)
     deltas = processing.changes(percepts, state)
     if all(map(still, deltas.values())):
-        return Prediction(written, deltas, None, None)
+        return Prediction(written, deltas, None)
     check_changes(processing.problem, percepts, state, deltas)
-    return Prediction(written, deltas, apply_changes(percepts, deltas), None)
+    return Prediction(written, deltas, apply_changes(percepts, deltas))

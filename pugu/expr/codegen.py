@@ -244,8 +244,9 @@ def define(
     try:
         code = compile(source, filename, "exec", dont_inherit=True)
     except (SyntaxError, RecursionError, MemoryError) as exc:
+        detail = str(exc).replace(filename, f"<pugu {label}>")  # no hash in messages
         raise PugResourceError(
-            f"in {label}: expression too large for the compiler ({exc})", span
+            f"in {label}: expression too large for the compiler ({detail})", span
         ) from None
     lines = source.splitlines(keepends=True)
     linecache.cache[filename] = (len(source), None, lines, filename)

@@ -6,15 +6,17 @@ concepts fused (`pugu.fast.fusion`), each skill's binder, and the
 simulation loop (`pugu.fast.loop`). Writing code takes milliseconds that
 loading knowledge need not pay, so nothing is written until a door asks:
 the concepts when the first closure is asked for, a skill's binder and the
-loop when the first simulation needs them. A part that cannot be written (a rule shape
-the generators leave out, a source too large for the compiler) is None,
-and the door that needs it declines.
+loop when the first simulation needs them. A part that cannot be written
+(a rule shape the generators leave out, a source too large for CPython's
+compiler) is None, and the door that needs it declines: the reference runs
+such knowledge, whose generated code alone would be too large.
 """
 
 from __future__ import annotations
 
 from typing import cast
 
+from pugu.errors import PugResourceError
 from pugu.fast.fusion import concepts as fused_concepts
 from pugu.fast.kinds import (
     ConceptRule,
@@ -57,9 +59,17 @@ class Compiled:
     def _concept(self, concept: Concept, single: bool) -> ConceptCode:
         kb = self.kb
         fresh = single and in_key_order(concept.head, concept.rule)
-        made = concept_code(
-            concept.head, concept.rule, concept.form, kb.library, kb.parameters, fresh
-        )
+        try:
+            made = concept_code(
+                concept.head,
+                concept.rule,
+                concept.form,
+                kb.library,
+                kb.parameters,
+                fresh,
+            )
+        except PugResourceError:  # too large for CPython's compiler
+            return None
         if made is None:
             return None
         code, text = made
@@ -75,7 +85,12 @@ class Compiled:
         """The skill's binder (`pugu.fast.rulebody.skill_code`), or None."""
         order = skill.rule.order
         if order not in self._skills:
-            kb = self.kb
+            self._skills[order] = self._binder(skill)
+        return self._skills[order]
+
+    def _binder(self, skill: Skill) -> SkillBinder | None:
+        kb = self.kb
+        try:
             made = skill_code(
                 skill.target,
                 skill.params,
@@ -84,8 +99,9 @@ class Compiled:
                 kb.library,
                 kb.parameters,
             )
-            self._skills[order] = None if made is None else cast(SkillBinder, made)
-        return self._skills[order]
+        except PugResourceError:  # too large for CPython's compiler
+            return None
+        return None if made is None else cast(SkillBinder, made)
 
     def loop(self) -> SimulationLoop | None:
         """The simulation loop of the whole knowledge base, or None."""

@@ -11,11 +11,14 @@ give, so the fast tier never has to word one.
 `as_decline` draws the line between a fault and a bug. An exception counts
 as a fault of the user's knowledge, and becomes `Decline`, when it is a
 pugu error, or when it is an arithmetic, value, type or lookup error (or a
-recursion too deep) raised by a line of generated code, of an
-expression's builtins (`pugu.expr`) or of what generated rules call at run
-time (`pugu.fast.ruleruntime`). Anything else (a name or attribute error,
-an assertion, an exception raised in the fast tier's other Python or in
-code it calls) is a bug and propagates, so tests see it.
+recursion too deep) raised while generated code runs (a frame of it is on
+the traceback) and not by pugu's own Python: the line that raised it is
+generated code, an expression's builtins (`pugu.expr`), what generated
+rules call at run time (`pugu.fast.ruleruntime`), or code outside pugu (a
+number type from the Python API, such as `fractions.Fraction`, does its
+arithmetic in Python). Anything else (a name or attribute error, an
+assertion, an exception raised by the rest of pugu's Python, the fast
+tier's included) is a bug and propagates, so tests see it.
 """
 
 from __future__ import annotations
@@ -38,6 +41,7 @@ GENERATED = "<pugu "
 """How the file names of generated code start (`pugu.expr.codegen.define`)."""
 
 _EXPRESSIONS = str(Path(pugu.expr.__file__).parent)
+_PACKAGE = Path(pugu.expr.__file__).parent.parent
 _RUNTIME = str(Path(__file__).with_name("ruleruntime.py"))
 
 
@@ -60,14 +64,24 @@ def as_decline(error: Exception) -> Decline:
 
 
 def raised_by_rules(traceback: TracebackType | None) -> bool:
-    """Whether the innermost frame is generated code, an expression or its runtime."""
-    if traceback is None:
-        return False
-    while traceback.tb_next is not None:
+    """Whether a fault was raised while generated code ran, by no code of pugu's own.
+
+    The traceback must pass through generated code, and its innermost
+    frame be generated code, an expression's builtins, the rules' runtime,
+    or outside the pugu package.
+    """
+    through = False
+    name = ""
+    while traceback is not None:
+        name = traceback.tb_frame.f_code.co_filename
+        through = through or name.startswith(GENERATED)
         traceback = traceback.tb_next
-    name = traceback.tb_frame.f_code.co_filename
-    return (
-        name.startswith(GENERATED)
-        or name == _RUNTIME
-        or str(Path(name).parent) == _EXPRESSIONS
-    )
+    return through and not _own(name)
+
+
+def _own(name: str) -> bool:
+    """Whether the file `name` is pugu's own Python that no rule's value runs."""
+    if name.startswith(GENERATED) or name == _RUNTIME:
+        return False
+    path = Path(name)
+    return path.is_relative_to(_PACKAGE) and str(path.parent) != _EXPRESSIONS

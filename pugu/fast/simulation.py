@@ -6,10 +6,11 @@ bound to its intention's entities. `Runner.run` yields ``(step, next
 state)`` for every cycle from a state, as `pugu.cycle.reference_cycle`
 would, value for value. Either declines (`pugu.fast.decline.Decline`)
 where the reference must decide: knowledge or a skill without generated
-code, an intention whose arguments do not fit its skill, and anything the
-loop declines or a fault in a rule. The loop changes nothing it is given
-until it yields a cycle, so the door (`pugu.cycle.cycles`) can run that
-cycle by the reference and start the loop again after it.
+code (or too large for the compiler), an intention whose arguments do not
+fit its skill, and anything the loop declines or a fault in a rule. The
+loop changes nothing it is given until it yields a cycle, so the door
+(`pugu.cycle.cycles`) can run that cycle by the reference and start the
+loop again after it.
 """
 
 from __future__ import annotations
@@ -19,13 +20,12 @@ from dataclasses import dataclass
 
 from pugu.fast.compiled import compiled
 from pugu.fast.decline import Decline, as_decline
-from pugu.fast.inference import closure
-from pugu.fast.kinds import LoopArgs, SimulationLoop, SkillRule
+from pugu.fast.kinds import Infer, LoopArgs, SimulationLoop, SkillRule
 from pugu.kb.load import Problem
 from pugu.kb.model import Skill
 from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target
-from pugu.mind.state import Changes, Percepts, State
+from pugu.mind.state import State
 from pugu.mind.steps import Step
 
 Caps = tuple[tuple[str, tuple[tuple[str, float, float], ...]], ...]
@@ -40,16 +40,25 @@ class Runner:
     loop: SimulationLoop
     skills: tuple[tuple[Intention, SkillRule], ...]  # bound to their args
     caps: Caps
+    infer: Infer
 
     @staticmethod
     def of(
-        problem: Problem, skills: Sequence[tuple[Intention, Skill]], caps: Caps
+        problem: Problem,
+        skills: Sequence[tuple[Intention, Skill]],
+        caps: Caps,
+        infer: Infer,
     ) -> Runner:
         """The loop with each intention's skill bound to its arguments.
 
+        `infer` gives the next state's beliefs where the loop does not infer
+        them inline (knowledge that is not all simple): the door of the
+        belief closure (`pugu.inference.infer`), as the reference cycle uses.
+
         Raises:
-            Decline: where the knowledge or a skill has no generated code, or
-                an intention's arguments do not fit its skill's parameters.
+            Decline: where the knowledge or a skill has no generated code (a
+                shape left out, or too large for the compiler), or an
+                intention's arguments do not fit its skill's parameters.
         """
         code = compiled(problem.kb)
         loop = code.loop()
@@ -61,7 +70,7 @@ class Runner:
             if binder is None or len(intention.args) != len(skill.params):
                 raise Decline(f"no generated code for {intention.text()}")
             bound.append((intention, binder(*intention.args)))
-        return Runner(problem, loop, tuple(bound), caps)
+        return Runner(problem, loop, tuple(bound), caps, infer)
 
     def run(
         self,
@@ -92,7 +101,7 @@ class Runner:
             threshold=settings.satisfaction_threshold,
             inference_threshold=settings.inference_threshold,
             max_beliefs=settings.max_beliefs,
-            infer=self._infer,
+            infer=self.infer,
         )
         try:
             yield from self.loop(args)
@@ -100,8 +109,3 @@ class Runner:
             raise
         except Exception as error:
             raise as_decline(error) from error
-
-    def _infer(self, percepts: Percepts, since: State, changes: Changes) -> State:
-        """The next state of knowledge the loop does not infer inline."""
-        problem = self.problem
-        return closure(problem.kb, percepts, problem.settings, since, changes)

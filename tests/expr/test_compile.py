@@ -10,12 +10,14 @@ import pytest
 from pugu.domains import DOMAINS_DIR
 from pugu.errors import PugDefinitionError, PugEvaluationError, PugResourceError
 from pugu.expr.builtins import BUILTINS
+from pugu.expr.codegen import define
 from pugu.expr.compile import compile_expr
 from pugu.expr.interpret import evaluate
 from pugu.expr.library import FunctionLibrary, build_library
 from pugu.lang.build import build_document
 from pugu.lang.build_terms import build_expr
 from pugu.lang.reader import read_file, read_text
+from pugu.lang.span import Source, Span
 from pugu.lang.syntax import (
     ConceptDef,
     Expr,
@@ -491,3 +493,16 @@ def test_every_rover_expression_compiles() -> None:
     assert len(exprs) > 30
     for expr in exprs:
         compile_expr(expr, lib, params, "rover")
+
+
+def test_a_source_too_large_is_reported_by_its_label_without_a_hash() -> None:
+    """Generated code is registered under ``<pugu LABEL HASH>``; messages keep
+    naming it ``<pugu LABEL>``, so they stay what they were."""
+    lines = [f"{'    ' * (depth + 1)}for _ in ():\n" for depth in range(25)]
+    source = "def _f():\n" + "".join(lines) + f"{'    ' * 26}pass\n"
+    text = "(big)"
+    span = Span(Source("<test>", text), 1, 1, 1, len(text) + 1)
+    with pytest.raises(PugResourceError) as raised:
+        define(source, {}, "concept big (whole)", span)
+    message = str(raised.value)
+    assert "statically nested blocks (<pugu concept big (whole)>, line" in message

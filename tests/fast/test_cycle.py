@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import pickle
 from collections.abc import Callable
+from fractions import Fraction
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -26,6 +27,8 @@ from hypothesis import strategies as st
 from pugu import cycle
 from pugu.cli import main
 from pugu.domains import resolve
+from pugu.errors import PugEvaluationError
+from pugu.fast import simulation as fast_simulation
 from pugu.fast.decline import Decline
 from pugu.fast.simulation import Runner
 from pugu.inference import infer
@@ -33,6 +36,7 @@ from pugu.kb.knowledge_base import compile_knowledge
 from pugu.kb.load import load_problem
 from pugu.lang.build import build_document
 from pugu.lang.reader import read_text
+from pugu.lang.syntax import ControlSpec
 from pugu.mind.beliefs import Percept
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import Percepts
@@ -94,7 +98,7 @@ def test_the_rover_takes_the_generated_loop() -> None:
     loaded = load_problem(resolve("rover/obstacles"))
     intentions = (Intention("move-to", ("R1", "O3")),)
     processing = Processing.of(loaded, intentions)
-    assert Runner.of(loaded, processing.skills, processing.caps) is not None
+    assert cycle.runner(processing) is not None
     assert all(stratum.simple for stratum in loaded.kb.strata)
 
 
@@ -165,16 +169,77 @@ def test_a_bug_in_the_fast_tier_propagates(
         _broken_skill_run(monkeypatch, broken)
 
 
-def test_a_fault_raised_outside_generated_code_is_a_bug(
+def test_a_fault_raised_by_pugus_own_python_is_a_bug(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    """A ZeroDivisionError from the fast tier's own Python is not a decline."""
+    """A ZeroDivisionError from pugu's own Python (here, code compiled as if
+    in pugu/fast/simulation.py), called from the generated loop, is no decline."""
+    scope: dict[str, Any] = {}
+    code = "def divide(*_):\n    return 1.0 / 0.0\n"
+    exec(compile(code, fast_simulation.__file__, "exec"), scope)
     with pytest.raises(ZeroDivisionError):
-        _broken_skill_run(monkeypatch, _divide)
+        _broken_skill_run(monkeypatch, scope["divide"])
 
 
-def _divide(*_: Any) -> Any:
-    return 1.0 / 0.0
+def test_a_fault_of_a_python_number_type_is_reported_where_it_arises() -> None:
+    """A Fraction from the Python API divides by zero in fractions.py, inside
+    a generated rule: the fast tier declines and the reference locates it."""
+    text = (
+        "(concepts ((far ^id ?t) :elements ((thing ^id ?t ^x ?x))"
+        " :veracity (/ 1.0 (- ?x ?x))))"
+    )
+    kb = compile_knowledge([build_document(read_text(text)).module], {})
+    odd: Any = Fraction(1)  # not a Value, but the Python API lets it through
+    scene = Percepts.of([Percept.make("thing", "T1", {"x": odd})])
+    with pytest.raises(PugEvaluationError, match="division by zero") as raised:
+        infer(kb, scene, Settings())
+    assert "concept far" in str(raised.value)
+
+
+def _nested(count: int) -> str:
+    """Element patterns enough to nest more blocks than CPython compiles."""
+    return " ".join(f"(thing ^id ?v{i})" for i in range(count))
+
+
+TOO_LARGE = """
+(concepts
+  ((far ^id ?t) :elements ((thing ^id ?t ^x ?x)) :veracity (min 1.0 ?x))
+  {concept})
+(skills
+  ((push ?t) :elements ((thing ^id ?t))
+   :control ((thing ^id ?t ^speed (* 0.5 $MISMATCH))) :target (far ^id ?t)))
+(processes
+  ((move ?t) :elements ((thing ^id ?t ^speed ?v)) :changes ((thing ^id ?t ^x ?v)))
+  {process})
+"""
+
+
+@pytest.mark.parametrize("part", ["concept", "process"])
+def test_knowledge_too_large_for_generated_code_runs_by_the_reference(
+    part: str, general_cycles: list[int]
+) -> None:
+    """A rule whose generated code would nest too deeply for CPython declines
+    the fast tier, for every command alike: the reference runs it."""
+    big = f"((big ^id ?v0) :elements ({_nested(24)}))"
+    moving = f"((spin ?v0) :elements ({_nested(24)}) :changes ((thing ^id ?v0 ^y 0.0)))"
+    text = TOO_LARGE.format(
+        concept=big if part == "concept" else "",
+        process=moving if part == "process" else "",
+    )
+    kb = compile_knowledge([build_document(read_text(text)).module], {})
+    made = problem(kb, Settings(step_limit=30))
+    controls = (ControlSpec("thing", "speed", -1.0, 1.0, None),)  # type: ignore[arg-type]
+    made = dataclasses.replace(made, controls=controls)
+    scene = Percepts.of(
+        [Percept.make("thing", "T1", {"x": 0.0, "y": 0.0, "speed": 0.0})]
+    )
+    intentions = [Intention("push", ("T1",))]
+    target = Target(("far", ("T1",)), False)
+    fast = steps_text(made, scene, intentions, target)
+    assert "far" in fast and "Error" not in fast
+    assert general_cycles  # the reference ran them
+    with general_path():
+        assert steps_text(made, scene, intentions, target) == fast
 
 
 def test_knowledge_that_is_not_all_simple_runs_in_the_loop(
@@ -381,8 +446,7 @@ def test_an_intention_with_the_wrong_number_of_arguments_fails_as_the_reference(
     state = infer(loaded.kb, initial_percepts(loaded), loaded.settings)
     wrong = [Intention("move-to", ("R1",))]
     processing = Processing.of(loaded, wrong)
-    with pytest.raises(Decline):
-        Runner.of(loaded, processing.skills, processing.caps)
+    assert cycle.runner(processing) is None  # the fast tier declines it
     with pytest.raises(Exception) as reference:
         compute_controls(loaded, state, wrong)
     target = Target(("robot-at", ("R1", "O1")), False)

@@ -42,7 +42,6 @@ from pugu.errors import PugError
 from pugu.fast import inference as fast
 from pugu.fast.compiled import compiled as generated
 from pugu.fast.decline import Decline
-from pugu.fast.simulation import Runner
 from pugu.kb.knowledge_base import compile_knowledge
 from pugu.kb.load import Problem, load_problem
 from pugu.lang.build import build_document
@@ -89,8 +88,10 @@ def one_cycle(
             cycle.reference_cycle, processing, state, 0, NEVER, goals, done, True
         )
         return repr(found) + repr(sorted(done))
+    runner = cycle.runner(processing)
+    if runner is None:
+        return None
     try:
-        runner = Runner.of(made, processing.skills, processing.caps)
         step = next(iter(runner.run(state, 0, NEVER, goals, done, True)))
     except Decline:
         return None
@@ -100,11 +101,18 @@ def one_cycle(
 def check_one_cycle_of_each_tier(
     made: Problem, state: State, intentions: list[Intention]
 ) -> None:
-    """The fast tier's cycle equals the reference one, or it declines; and the
-    door (`pugu.cycle.cycles`) gives the reference's step or error."""
+    """The fast tier's cycle equals the reference one (it may decline only
+    where the reference raises); and the door (`pugu.cycle.cycles`) gives the
+    reference's step or error."""
     expected = one_cycle(made, state, intentions, fast_tier=False)
     found = one_cycle(made, state, intentions, fast_tier=True)
-    assert found is None or found == expected
+    # The fast tier may decline only where the reference raises: the random
+    # knowledge's one control is declared, its entities exist and its values
+    # are floats and symbols, so nothing else asks for the reference.
+    if expected.startswith("(Step("):
+        assert found == expected
+    else:
+        assert found is None or found == expected
     processing = Processing.of(made, intentions)
     goals = frozenset(b.key for b in state.beliefs)
     door = reference_or_error(_first, cycle.cycles, processing, state, NEVER, goals)
