@@ -42,7 +42,7 @@ from pugu.errors import PugError
 from pugu.fast import inference as fast
 from pugu.fast.compiled import compiled as generated
 from pugu.fast.decline import Decline
-from pugu.kb.knowledge_base import compile_knowledge
+from pugu.kb.knowledge_base import KnowledgeBase, compile_knowledge
 from pugu.kb.load import Problem, load_problem
 from pugu.lang.build import build_document
 from pugu.lang.reader import read_text
@@ -183,15 +183,24 @@ def check_reuse_with_some_percepts_unchanged(
     assert text(fast.closure(kb, later, chosen, previous)) == text(fresh)
 
 
-def check_generated_motives_processes_and_skills_equal_matching(
-    source: str, scene: Percepts, satisfied: float, data: st.DataObject
-) -> None:
+def inferred(
+    source: str, scene: Percepts, satisfied: float, closure: Callable[..., State]
+) -> tuple[KnowledgeBase, Settings, State]:
+    """The random knowledge, its settings and the closure of `scene`; a case
+    whose closure fails is skipped."""
     kb = compiled(source)
     chosen = Settings(satisfaction_threshold=satisfied)
     try:
-        state = inference.closure(kb, scene, chosen)
+        state = closure(kb, scene, chosen)
     except PugError:
         assume(False)
+    return kb, chosen, state
+
+
+def check_generated_motives_processes_and_skills_equal_matching(
+    source: str, scene: Percepts, satisfied: float, data: st.DataObject
+) -> None:
+    kb, chosen, state = inferred(source, scene, satisfied, inference.closure)
     names = ["B1", "B2", "B1", "B2", "B3", "L1", "X"]
     args = data.draw(st.lists(st.tuples(*[st.sampled_from(names)] * 2), max_size=3))
     intentions = [Intention(s.name, a) for s in kb.skills for a in args]
@@ -201,15 +210,10 @@ def check_generated_motives_processes_and_skills_equal_matching(
 def check_default_paths_report_what_the_reference_reports(
     source: str, scene: Percepts, satisfied: float
 ) -> None:
-    kb = compiled(source)
-    chosen = Settings(satisfaction_threshold=satisfied)
-    try:
-        state = inference.infer(kb, scene, chosen)
-    except PugError:
-        assume(False)
+    kb, chosen, state = inferred(source, scene, satisfied, inference.infer)
     made = problem(kb, chosen)
     processing = Processing.of(made)
-    target = Target(("never", ()), False)
+    target = NEVER
     goals = frozenset(b.key for b in state.beliefs)
     outcomes = [
         repr(reference_or_error(_first, run, processing, state, target, goals))
