@@ -1,7 +1,8 @@
 """Run the benchmark suite: ``.venv/bin/python -m benchmarks [--quick] [--only NAME]``.
 
 Prints Markdown tables (the ones in docs/performance.md): simulation
-overhead, inference scaling, pugu against CLIPS, and planning. Every
+overhead, inference scaling, pugu against CLIPS, planning, and start-up
+(whole commands as processes). Every
 comparison is checked for equal results before it is timed, and its ratios
 are measured in the same run (see `benchmarks.timing`).
 """
@@ -15,9 +16,9 @@ import sys
 import time
 from collections.abc import Callable
 
-from benchmarks import clips_rules, inference, planning, simulation
+from benchmarks import clips_rules, inference, planning, simulation, startup
 
-SECTIONS = ("simulation", "inference", "clips", "planning")
+SECTIONS = ("simulation", "inference", "clips", "planning", "startup")
 
 
 def machine() -> str:
@@ -181,6 +182,16 @@ def show_planning(rounds: int, quick: bool) -> str:
     )
 
 
+def show_startup(rounds: int) -> str:
+    """The start-up table: whole commands' CPU time beside ``import click``."""
+    rows = [
+        [r.name, ms(r.seconds), ms(r.baseline), f"**{r.ratio:.2f}**"]
+        for r in startup.run(rounds)
+    ]
+    header = ["command", "CPU ms", "`import click` ms", "/ `import click`"]
+    return "### Start-up: whole commands\n\n" + table(header, rows)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the chosen sections and print their tables."""
     parser = argparse.ArgumentParser(prog="python -m benchmarks", description=__doc__)
@@ -195,6 +206,7 @@ def main(argv: list[str] | None = None) -> int:
         "inference": lambda: show_inference(rounds, sizes),
         "clips": lambda: show_clips(rounds, sizes),
         "planning": lambda: show_planning(rounds, args.quick),
+        "startup": lambda: show_startup(rounds),
     }
     print(f"Machine: {machine()}\n")
     print(

@@ -12,19 +12,35 @@ motions and tasks with it. The Python API (`pugu.api`)::
     result = pugu.plan(problem)
 
 The names `infer` and `simulate` here are the API functions; the engine
-modules of the same names are still imported as ``from pugu.inference import
-infer`` and ``from pugu.simulation import simulate``.
+modules are `pugu.inference` and `pugu.simulation` (``from pugu.inference
+import infer``), so no package attribute hides a submodule.
+
+The API's names come from `pugu.api` when first asked for (PEP 562), so
+that importing a part of pugu, such as the command line, does not import
+all of it.
 """
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 __version__ = "0.1.0"
 
-from pugu.api import Trajectory, infer, load_scenario, plan, simulate  # noqa: E402
-from pugu.kb.load import Problem  # noqa: E402
-from pugu.mind.intentions import Intention, Target  # noqa: E402
-from pugu.mind.state import State  # noqa: E402
-from pugu.plans import PlanResult, PlanStatus, TaskPlan  # noqa: E402
+if TYPE_CHECKING:
+    from pugu.api import (
+        Intention,
+        PlanResult,
+        PlanStatus,
+        Problem,
+        State,
+        Target,
+        TaskPlan,
+        Trajectory,
+        infer,
+        load_scenario,
+        plan,
+        simulate,
+    )
 
 __all__ = [
     "Intention",
@@ -41,3 +57,14 @@ __all__ = [
     "plan",
     "simulate",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """An exported name, from `pugu.api`, imported when first asked for."""
+    if name == "__version__" or name not in __all__:
+        raise AttributeError(f"module 'pugu' has no attribute {name!r}")
+    from pugu import api
+
+    value = getattr(api, name)
+    globals()[name] = value
+    return value

@@ -27,13 +27,19 @@ from pathlib import Path
 from pugu.domains import resolve
 from pugu.errors import PugScenarioError
 from pugu.inference import infer as _infer
-from pugu.kb.load import Problem, load_problem
+from pugu.kb.load import Problem as Problem  # exported by pugu
+from pugu.kb.load import load_problem
 from pugu.lang.syntax import Value
 from pugu.mind.beliefs import Percept
-from pugu.mind.intentions import Intention, Target, target_of
-from pugu.mind.state import Percepts, State
+from pugu.mind.intentions import Intention as Intention  # exported by pugu
+from pugu.mind.intentions import Target as Target  # exported by pugu
+from pugu.mind.intentions import target_of
+from pugu.mind.state import Percepts
+from pugu.mind.state import State as State  # exported by pugu
 from pugu.notation import parse_intention, parse_target
-from pugu.plans import PlanResult
+from pugu.plans import PlanResult as PlanResult  # exported by pugu
+from pugu.plans import PlanStatus as PlanStatus  # exported by pugu
+from pugu.plans import TaskPlan as TaskPlan  # exported by pugu
 from pugu.processing import initial_percepts
 from pugu.simulation import Ending, Simulation, Step, summarize, trajectory
 from pugu.task import plan_task

@@ -9,8 +9,9 @@ failed run (an internal error counts as a failed run); 2 bad input or usage;
 
 While a command runs, `main` turns SIGINT and SIGTERM into `PugInterrupted`
 and keeps a CPU-time safety net (`pugu.cli.signals`); the exit codes are in
-`pugu.cli.exits`. The command modules import those two, never this package,
-which imports them (through `pugu.cli.commands`) to register them.
+`pugu.cli.exits`. The command modules import those two, never this package;
+`pugu.cli.commands` imports each of them only when its command runs, so
+starting the command line loads no engine.
 docs/reliability.md has the whole policy.
 """
 
@@ -21,6 +22,8 @@ import traceback
 
 import click
 
+from pugu import __version__
+from pugu.cli.commands import LazyCommands
 from pugu.cli.exits import (
     EXIT_BAD_INPUT,
     EXIT_INTERRUPTED,
@@ -32,20 +35,13 @@ from pugu.cli.signals import CPU_GRACE, CpuLimitExpired, stop_signals
 from pugu.errors import PugError, PugInterrupted, PugResourceError
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.group(cls=LazyCommands, context_settings={"help_option_names": ["-h", "--help"]})
 @click.option("--debug", is_flag=True, help="Show Python tracebacks on errors.")
-@click.version_option(package_name="pugu")
+@click.version_option(version=__version__, prog_name="pugu")
 @click.pass_context
 def cli(ctx: click.Context, debug: bool) -> None:
     """pugu: the PUG/U cognitive architecture for embodied agents."""
     ctx.obj = {"debug": debug}
-
-
-def _register() -> None:
-    from pugu.cli import commands
-
-    for command in commands.COMMANDS:
-        cli.add_command(command)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -118,6 +114,3 @@ def _interrupted(stop: BaseException) -> int:
         return cause.exit_code
     click.echo("pugu: interrupted; the run was stopped", err=True)
     return EXIT_INTERRUPTED
-
-
-_register()
