@@ -57,24 +57,23 @@ def test_the_api_names_are_imported_on_first_use() -> None:
     assert "pugu.api" in modules and "pugu.task" in modules
 
 
-def test_the_version_needs_no_engine() -> None:
-    code = (
+def after_command(*args: str) -> list[str]:
+    """The modules loaded after ``pugu ARGS`` ran (exit 0) in a fresh interpreter."""
+    return loaded(
         "from pugu.cli import main\n"
         "with contextlib.redirect_stdout(io.StringIO()):\n"
-        "    assert main(['--version']) == 0"
+        f"    assert main({list(args)!r}) == 0"
     )
-    modules = loaded(code)
+
+
+def test_the_version_needs_no_engine() -> None:
+    modules = after_command("--version")
     assert _under(modules, ENGINES) == []
     assert _under(modules, HEAVY) == []
 
 
 def test_plan_loads_no_plots_sweeps_explanations_or_heavy_packages() -> None:
-    code = (
-        "from pugu.cli import main\n"
-        "with contextlib.redirect_stdout(io.StringIO()):\n"
-        "    assert main(['plan', 'rover/navigation']) == 0"
-    )
-    modules = loaded(code)
+    modules = after_command("plan", "rover/navigation")
     assert _under(modules, HEAVY) == []
     assert _under(modules, FACES) == []
     assert [m for m in modules if m.startswith("pugu.cli.")] == [
