@@ -37,14 +37,36 @@ def _validator() -> Draft202012Validator:
 
     The schema has no recursive references; resolving them once makes
     validation about twice as fast as letting the validator follow them.
+    (The shipped schema is checked against its meta-schema by the tests,
+    not on every run.)
     """
     from jsonschema import Draft202012Validator
 
     schema = trace_schema()
-    Draft202012Validator.check_schema(schema)
     inlined = _inline(schema, schema["$defs"])
     assert isinstance(inlined, dict)
     return Draft202012Validator(inlined)
+
+
+@cache
+def _kind_validators() -> dict[str, Draft202012Validator]:
+    """For each event kind, a validator of its own definition alone.
+
+    The whole schema tries every kind's ``if`` on every line; a line of a
+    known kind is valid exactly when it is valid against its kind's
+    definition, which is several times cheaper to check.
+    """
+    from jsonschema import Draft202012Validator
+
+    schema = trace_schema()
+    kinds: list[str] = schema["properties"]["event"]["enum"]
+    found = {}
+    for rule in schema["allOf"]:
+        kind = rule["if"]["properties"]["event"]["const"]
+        inlined = _inline(rule["then"], schema["$defs"])
+        assert isinstance(inlined, dict) and kind in kinds
+        found[kind] = Draft202012Validator(inlined)
+    return found
 
 
 def _inline(node: object, defs: dict[str, Any]) -> object:
@@ -59,9 +81,17 @@ def _inline(node: object, defs: dict[str, Any]) -> object:
 
 
 def check_event(data: object) -> str | None:
-    """What is wrong with one decoded trace line, or None when it is valid."""
+    """What is wrong with one decoded trace line, or None when it is valid.
+
+    A line of a known kind that its kind's definition accepts is valid; any
+    other line is checked against the whole schema, which words the error.
+    """
     from jsonschema.exceptions import best_match
 
+    kind = data.get("event") if isinstance(data, dict) else None
+    own = _kind_validators().get(kind) if isinstance(kind, str) else None
+    if own is not None and own.is_valid(data):
+        return None
     error = best_match(_validator().iter_errors(data))
     return None if error is None else _describe(error, data)
 
