@@ -59,6 +59,11 @@ __all__ = [
 ]
 
 
+def __dir__() -> list[str]:
+    """The module's names and the API's, loaded or not (for completion)."""
+    return sorted({*globals(), *__all__})
+
+
 def __getattr__(name: str) -> object:
     """An exported name, from `pugu.api`, imported when first asked for."""
     if name == "__version__" or name not in __all__:

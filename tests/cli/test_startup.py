@@ -53,6 +53,8 @@ def test_importing_pugu_imports_no_part_of_it() -> None:
 
 
 def test_the_api_names_are_imported_on_first_use() -> None:
+    listed = loaded("import pugu\nassert 'plan' in dir(pugu)")
+    assert [m for m in listed if m.startswith("pugu")] == ["pugu"]
     modules = loaded("import pugu\nassert callable(pugu.plan)")
     assert "pugu.api" in modules and "pugu.task" in modules
 
