@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from types import MappingProxyType
 
 from pugu.fast.decline import Decline
 from pugu.fast.ruleruntime import HELPERS
@@ -91,35 +92,37 @@ def controlled(
     )
 
 
-NAMES: dict[str, object] = {
-    **HELPERS,
-    "_Replay": Decline,
-    "_copysign": math.copysign,
-    "_MISSING": object(),
-    "_STILL": STILL,
-    "_sorted": sorted,
-    "_tuple": tuple,
-    "_dict": dict,
-    "_list": list,
-    "_set": set,
-    "_abs": abs,
-    "_tnew": tuple.__new__,
-    "_map": map,
-    "_zip": zip,
-    "_range": range,
-    "_g_ACH": MotiveKind.ACHIEVEMENT,
-    "_g_MAINT": MotiveKind.MAINTENANCE,
-    "_entities": entities,
-    "_controlled": controlled,
-    "_plan": plan,
-    "_iter": iter,
-    "_plain": plain,
-    "_Step": Step,
-    "_State": State,
-    "_Percepts": Percepts,
-    "_new_beliefs": new_beliefs,
-    "_UE": UtilityEvent,
-    "_AI": ActiveIntention,
-}
+NAMES: Mapping[str, object] = MappingProxyType(
+    {
+        **HELPERS,
+        "_Replay": Decline,
+        "_copysign": math.copysign,
+        "_MISSING": object(),
+        "_STILL": STILL,
+        "_sorted": sorted,
+        "_tuple": tuple,
+        "_dict": dict,
+        "_list": list,
+        "_set": set,
+        "_abs": abs,
+        "_tnew": tuple.__new__,
+        "_map": map,
+        "_zip": zip,
+        "_range": range,
+        "_g_ACH": MotiveKind.ACHIEVEMENT,
+        "_g_MAINT": MotiveKind.MAINTENANCE,
+        "_entities": entities,
+        "_controlled": controlled,
+        "_plan": plan,
+        "_iter": iter,
+        "_plain": plain,
+        "_Step": Step,
+        "_State": State,
+        "_Percepts": Percepts,
+        "_new_beliefs": new_beliefs,
+        "_UE": UtilityEvent,
+        "_AI": ActiveIntention,
+    }
+)
 """The loop's namespace: the rules' helpers, these, the records it makes and a
 few builtins."""
