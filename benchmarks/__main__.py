@@ -16,9 +16,16 @@ import sys
 import time
 from collections.abc import Callable
 
-from benchmarks import clips_rules, inference, planning, simulation, startup
+from benchmarks import (
+    clips_rules,
+    clutter,
+    inference,
+    planning,
+    simulation,
+    startup,
+)
 
-SECTIONS = ("simulation", "inference", "clips", "planning", "startup")
+SECTIONS = ("simulation", "inference", "clips", "planning", "startup", "scenes")
 
 
 def machine() -> str:
@@ -192,6 +199,33 @@ def show_startup(rounds: int) -> str:
     return "### Start-up: whole commands\n\n" + table(header, rows)
 
 
+def show_scenes(rounds: int, quick: bool) -> str:
+    """Wide scenes (far objects) and cluttered fields (peak memory)."""
+    sizes = clutter.PADDING[:3] if quick else clutter.PADDING
+    padded = [
+        [
+            f"{r.objects:,}",
+            ms(r.seconds),
+            str(r.states),
+            "-" if r.per_object_state is None else f"{r.per_object_state * 1e6:.2f}",
+        ]
+        for r in clutter.padded_rows(sizes, rounds)
+    ]
+    memory = [
+        [r.name, f"{r.peak_mib:.0f}", r.status, f"{r.negative:g}"]
+        for r in clutter.memory_rows((1,) if quick else (1, 2, 3, 4, 5))
+    ]
+    return (
+        "### Wide scenes: the obstacle scenario with far rocks\n\n"
+        + table(
+            ["far objects", "plan ms", "simulated states", "µs per object per state"],
+            padded,
+        )
+        + "\n\n### Cluttered fields: peak memory of load and plan\n\n"
+        + table(["scene", "peak MiB", "status", "negative utility"], memory)
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the chosen sections and print their tables."""
     parser = argparse.ArgumentParser(prog="python -m benchmarks", description=__doc__)
@@ -207,6 +241,7 @@ def main(argv: list[str] | None = None) -> int:
         "clips": lambda: show_clips(rounds, sizes),
         "planning": lambda: show_planning(rounds, args.quick),
         "startup": lambda: show_startup(rounds),
+        "scenes": lambda: show_scenes(rounds, args.quick),
     }
     print(f"Machine: {machine()}\n")
     print(

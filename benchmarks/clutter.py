@@ -1,0 +1,115 @@
+"""Wide and cluttered scenes (issue 17): cost per far object, memory in clutter.
+
+`padded_rows` plans the obstacle scenario padded with N far rocks
+(`benchmarks.fields.padded`) and reports planning time, simulated states
+and the cost each far object adds per simulated state,
+``(t(N) - t(0)) / (N * states)``. `memory_rows` loads and plans, each in a
+fresh process, the plain obstacle scenario and cluttered fields of 50
+obstacles (`benchmarks.fields.cluttered`, five seeds), and reports each
+process's peak resident memory (``VmHWM`` of ``/proc/self/status``, which,
+unlike ``ru_maxrss``, does not count the parent's pages the process had
+between fork and exec) and the best plan's negative utility.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass
+from functools import partial
+from pathlib import Path
+
+from benchmarks import fields
+from benchmarks.timing import median_seconds
+from pugu.kb.load import load_problem
+from pugu.task import plan_task
+
+PADDING = (0, 10, 100, 1_000, 10_000)
+
+
+@dataclass(frozen=True, slots=True)
+class Padded:
+    """Planning the obstacle scenario with `objects` far rocks."""
+
+    objects: int
+    seconds: float
+    states: int
+    per_object_state: float | None  # seconds each rock adds to a state
+
+
+def padded_rows(sizes: tuple[int, ...], rounds: int) -> list[Padded]:
+    """Each padded scene planned, `rounds` times (once from 1,000 objects)."""
+    rows: list[Padded] = []
+    plain: float | None = None
+    with tempfile.TemporaryDirectory() as folder:
+        for size in sizes:
+            text = fields.padded("obstacles", size, seed=1)
+            problem = load_problem(fields.write(text, Path(folder), f"pad{size}"))
+            result = plan_task(problem)
+            states = result.stats.simulated_states
+            times = 1 if size >= 1_000 else rounds
+            seconds = median_seconds(partial(plan_task, problem), times)
+            plain = seconds if size == 0 else plain
+            extra = None
+            if size and plain is not None:
+                extra = (seconds - plain) / (size * states)
+            rows.append(Padded(size, seconds, states, extra))
+    return rows
+
+
+@dataclass(frozen=True, slots=True)
+class Memory:
+    """One load-and-plan process: its scene, peak memory and best plan."""
+
+    name: str
+    peak_mib: float
+    status: str
+    negative: float  # the best plan's negative utility (0: no obstacle approached)
+
+
+_PLAN = """
+import json, sys
+from pugu.kb.load import load_problem
+from pugu.task import plan_task
+result = plan_task(load_problem(sys.argv[1]))
+best = result.plans[0] if result.plans else None
+negative = 0.0 if best is None else sum(
+    e.value for m in best.motion_plans for e in m.negative
+)
+peak = float("nan")
+with open("/proc/self/status") as status:
+    for line in status:
+        if line.startswith("VmHWM:"):
+            peak = int(line.split()[1]) / 1024
+found = {"status": result.status.value, "negative": negative, "peak": peak}
+print(json.dumps(found))
+"""
+
+
+def _peak(path: Path) -> Memory:
+    """Peak resident memory of a fresh process loading and planning `path`."""
+    done = subprocess.run(
+        [sys.executable, "-c", _PLAN, str(path)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    found = json.loads(done.stdout.splitlines()[-1])
+    return Memory(
+        path.stem, float(found["peak"]), found["status"], float(found["negative"])
+    )
+
+
+def memory_rows(seeds: tuple[int, ...] = (1, 2, 3, 4, 5)) -> list[Memory]:
+    """Peak memory planning the plain obstacle scenario and 50-obstacle fields."""
+    with tempfile.TemporaryDirectory() as folder:
+        plain = fields.write(
+            fields.padded("obstacles", 0, 1), Path(folder), "obstacles"
+        )
+        paths = [plain] + [
+            fields.write(fields.cluttered(50, seed), Path(folder), f"field-50-{seed}")
+            for seed in seeds
+        ]
+        return [_peak(path) for path in paths]
