@@ -31,7 +31,7 @@ from pugu.lang.syntax import Value
 from pugu.match import Env, Scene, ground_ids, match_rule
 from pugu.mind.beliefs import Belief, BeliefRow
 from pugu.mind.semantics import clamped, replaces
-from pugu.mind.state import Beliefs, BeliefTables, Changes, Percepts, State
+from pugu.mind.state import Beliefs, Changes, Percepts, State
 from pugu.settings import Settings
 
 
@@ -67,16 +67,12 @@ def closure(kb: KnowledgeBase, percepts: Percepts, settings: Settings) -> State:
     found: dict[str, dict[tuple[str, ...], BeliefRow]] = {}
     for stratum in kb.strata:
         while True:
-            scene = Scene(percepts, _snapshot(found), settings.satisfaction_threshold)
+            beliefs = Beliefs.snapshot(found)
+            scene = Scene(percepts, beliefs, settings.satisfaction_threshold)
             changed = _apply(stratum.concepts, scene, found, settings)
             if not (changed and stratum.recursive):
                 break
     return State(percepts, Beliefs.of_tables(found))
-
-
-def _snapshot(tables: BeliefTables) -> Beliefs:
-    """The beliefs in `tables` now (the tables go on changing)."""
-    return Beliefs.of_tables({name: dict(table) for name, table in tables.items()})
 
 
 def _apply(

@@ -104,12 +104,11 @@ def _all_simple(
 class _Run:
     """One inference: the beliefs found so far, one table per predicate."""
 
-    __slots__ = ("codes", "indexes", "percepts", "settings", "tables", "total")
+    __slots__ = ("codes", "indexes", "settings", "tables", "total")
 
     def __init__(
         self, percepts: Percepts, settings: Settings, codes: tuple[ConceptCode, ...]
     ) -> None:
-        self.percepts = percepts
         self.settings = settings
         self.codes = codes
         self.tables: Tables = {}
@@ -201,7 +200,7 @@ class _Run:
         settings, tables = self.settings, self.tables
         while True:
             # Rules see the beliefs as the pass started, as the reference does.
-            snapshot = _snapshot(tables) if stratum.predicates else _NONE
+            snapshot = Beliefs.snapshot(tables) if stratum.predicates else _NONE
             changed = False
             for concept in stratum.concepts:
                 table = tables.setdefault(concept.name, {})
@@ -216,8 +215,3 @@ class _Run:
 def _indexes(percepts: Percepts) -> tuple[Rows, Rows]:
     """The percept indexes a generated rule starts with (`pugu.fast.rulegen`)."""
     return percepts.rows.get, percepts.tables.get
-
-
-def _snapshot(tables: BeliefTables) -> Beliefs:
-    """The beliefs in `tables` now (the tables go on changing)."""
-    return Beliefs.of_tables({name: dict(table) for name, table in tables.items()})

@@ -193,6 +193,11 @@ class Beliefs:
         return Beliefs.of_tables(tables)
 
     @staticmethod
+    def snapshot(tables: BeliefTables) -> Beliefs:
+        """The beliefs in `tables` now (the caller goes on changing the tables)."""
+        return Beliefs.of_tables({name: dict(t) for name, t in tables.items()})
+
+    @staticmethod
     def of_tables(
         tables: Mapping[str, dict[tuple[str, ...], BeliefRow]],
         ordered: Set[str] = frozenset(),
