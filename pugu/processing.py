@@ -36,9 +36,7 @@ from pugu.mind.semantics import added, capped, mismatch
 from pugu.mind.state import EntityAttr as EntityAttr  # re-exported: engines use it
 from pugu.mind.state import Percepts, State
 from pugu.mind.steps import ActiveIntention as ActiveIntention  # engines use it here
-
-Found = tuple[float, tuple[tuple[EntityAttr, float], ...]]
-"""A skill's mismatch and control values on one cycle."""
+from pugu.mind.steps import Caps, Found
 
 
 def initial_percepts(problem: Problem) -> Percepts:
@@ -65,7 +63,7 @@ class Processing:
 
     problem: Problem
     skills: tuple[tuple[Intention, Skill], ...]  # the intentions whose skill exists
-    caps: tuple[tuple[str, tuple[tuple[str, float, float], ...]], ...]  # sorted
+    caps: Caps
 
     @staticmethod
     def of(problem: Problem, intentions: Sequence[Intention] = ()) -> Processing:

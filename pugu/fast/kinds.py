@@ -15,14 +15,11 @@ from typing import Any, Protocol
 
 from pugu.mind.beliefs import BeliefKey, BeliefRow
 from pugu.mind.intentions import Intention
-from pugu.mind.state import Changes, EntityAttr, Percepts, State
-from pugu.mind.steps import Step
+from pugu.mind.state import Changes, Percepts, State
+from pugu.mind.steps import Caps, Found, Step
 
 Rows = Callable[..., Any]
 """``_Rget(kind, ())``: a type's percept rows ``(ident, table)``, sorted by id."""
-
-Found = tuple[float, tuple[tuple[EntityAttr, float], ...]]
-"""A skill's mismatch and control values on one cycle."""
 
 Tables = dict[str, dict[tuple[str, ...], BeliefRow]]
 """Belief tables by predicate: ids to belief row."""
@@ -98,7 +95,7 @@ class LoopArgs:
     done: set[BeliefKey]  # updated as cycles are yielded
     record: bool
     skills: Sequence[tuple[Intention, SkillRule]]
-    caps: Sequence[tuple[str, Sequence[tuple[str, float, float]]]]
+    caps: Caps
     threshold: float
     inference_threshold: float
     max_beliefs: int

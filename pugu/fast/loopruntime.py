@@ -18,7 +18,7 @@ from pugu.fast.ruleruntime import HELPERS
 from pugu.lang.syntax import MotiveKind
 from pugu.mind.semantics import STILL
 from pugu.mind.state import Percepts, State, new_beliefs
-from pugu.mind.steps import ActiveIntention, Step, UtilityEvent
+from pugu.mind.steps import ActiveIntention, Caps, Step, UtilityEvent
 
 
 def entities(
@@ -27,9 +27,6 @@ def entities(
     """The ids of a type's rows and their ``(type, id)`` keys, in row order."""
     return tuple(i for i, _ in rows), tuple((kind, i) for i, _ in rows)
 
-
-Caps = Sequence[tuple[str, Sequence[tuple[str, float, float]]]]
-"""The control caps by type (`pugu.processing.Processing.caps`)."""
 
 Controlled = tuple[
     str,

@@ -26,10 +26,7 @@ from pugu.kb.model import Skill
 from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import State
-from pugu.mind.steps import Step
-
-Caps = tuple[tuple[str, tuple[tuple[str, float, float], ...]], ...]
-"""The control caps by entity type, sorted (`pugu.processing.Processing.caps`)."""
+from pugu.mind.steps import Caps, Step
 
 
 @dataclass(frozen=True, slots=True)

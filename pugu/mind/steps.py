@@ -17,6 +17,13 @@ from pugu.mind.intentions import Intention
 from pugu.mind.state import EntityAttr, State
 from pugu.trace.events import StateSimulated
 
+Found = tuple[float, tuple[tuple[EntityAttr, float], ...]]
+"""A skill's mismatch and control values on one cycle."""
+
+Caps = tuple[tuple[str, tuple[tuple[str, float, float], ...]], ...]
+"""The control caps by entity type, sorted: ``(type, ((attr, low, high), ...))``
+(`pugu.processing.Processing.caps`)."""
+
 
 class UtilityEvent(NamedTuple):
     """A motive's contribution at one step of a trajectory."""
