@@ -24,7 +24,7 @@ from pugu.files import write_atomic
 from pugu.kb.check import check_documents, error_code
 from pugu.kb.diagnostics import Diagnostic, Severity
 from pugu.kb.knowledge_base import compile_knowledge, declared_parameters
-from pugu.kb.load import files_documents, read_documents
+from pugu.kb.load import LoadedFile, files_documents, read_documents
 from pugu.lang.reader import ReaderLimits
 
 
@@ -33,12 +33,14 @@ class FileCheck:
     """What checking one command-line file found.
 
     `files` are the files read (knowledge files first); `exit_code` is the
-    code that reading alone calls for (0 when every file could be read).
+    code that reading alone calls for (0 when every file could be read);
+    `loaded` holds the files as read (none when reading failed).
     """
 
     files: tuple[str, ...]
     diagnostics: tuple[Diagnostic, ...]
     exit_code: int
+    loaded: tuple[LoadedFile, ...] = ()
 
 
 def check_file(name: str, limits: ReaderLimits | None = None) -> FileCheck:
@@ -60,15 +62,16 @@ def check_file(name: str, limits: ReaderLimits | None = None) -> FileCheck:
             None,
         )
         return FileCheck((name,), (diagnostic,), EXIT_RESOURCE)
-    return FileCheck(tuple(str(f.path) for f in loaded), tuple(found), EXIT_OK)
+    files = tuple(str(f.path) for f in loaded)
+    return FileCheck(files, tuple(found), EXIT_OK, loaded)
 
 
-def emit_sources(name: str, folder: Path) -> list[Path]:
-    """Write the generated sources of `name`'s knowledge into ``folder/STEM/``.
+def emit_sources(loaded: Sequence[LoadedFile], folder: Path) -> list[Path]:
+    """Write the generated sources of checked files' knowledge to ``folder/STEM/``.
 
-    The file is checked already; each source is written atomically.
+    `loaded` are the files as read, the checked file last; each source is
+    written atomically.
     """
-    loaded = read_documents(resolve(name))
     modules = [f.document.module for f in loaded]
     kb = compile_knowledge(modules, declared_parameters(modules))
     target = folder / Path(loaded[-1].path).stem
@@ -169,8 +172,8 @@ def check_command(
     errors = sum(d.severity is Severity.ERROR for d in diagnostics)
     warnings = len(diagnostics) - errors
     if emit_dir is not None and not errors:
-        for name in files:
-            emit_sources(name, emit_dir)
+        for report in reports:
+            emit_sources(report.loaded, emit_dir)
     if as_json:
         emit_json(
             {
