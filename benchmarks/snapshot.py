@@ -14,7 +14,12 @@ older tree as well. Export both trees and run from outside the checkout::
 provides ``benchmarks``. Run from the checkout, ``-m`` would put it first
 on ``sys.path`` and import its own ``pugu`` whatever ``PYTHONPATH`` says;
 the tree imported is printed on standard error. Run the two alternately on
-a shared machine and compare medians.
+a shared machine and compare medians. A tree from before the rename of
+issue 16 (``pugu/infer.py``, ``pugu/simulate.py``) needs two shim modules
+in its ``pugu/``: ``inference.py`` re-exporting `pugu.infer` with
+``closure(kb, percepts, settings)`` as ``infer(..., reference=True)``, and
+``simulation.py`` re-exporting `pugu.simulate` (docs/performance.md, "Two
+tiers").
 """
 
 from __future__ import annotations
