@@ -212,7 +212,14 @@ def show_scenes(rounds: int, quick: bool) -> str:
         for r in clutter.padded_rows(sizes, rounds)
     ]
     memory = [
-        [r.name, f"{r.peak_mib:.0f}", r.status, f"{r.negative:g}"]
+        [
+            r.name,
+            "unbounded" if r.kept == clutter.KEPT[-1] else str(r.kept),
+            f"{r.peak_mib:.0f}",
+            f"{r.plan_ms:.0f}",
+            r.status,
+            f"{r.negative:g}",
+        ]
         for r in clutter.memory_rows((1,) if quick else (1, 2, 3, 4, 5))
     ]
     return (
@@ -222,7 +229,17 @@ def show_scenes(rounds: int, quick: bool) -> str:
             padded,
         )
         + "\n\n### Cluttered fields: peak memory of load and plan\n\n"
-        + table(["scene", "peak MiB", "status", "negative utility"], memory)
+        + table(
+            [
+                "scene",
+                "kept trajectories",
+                "peak MiB",
+                "plan ms",
+                "status",
+                "negative utility",
+            ],
+            memory,
+        )
     )
 
 

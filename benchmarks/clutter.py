@@ -5,10 +5,12 @@
 and the cost each far object adds per simulated state,
 ``(t(N) - t(0)) / (N * states)``. `memory_rows` loads and plans, each in a
 fresh process, the plain obstacle scenario and cluttered fields of 50
-obstacles (`benchmarks.fields.cluttered`, five seeds), and reports each
-process's peak resident memory (``VmHWM`` of ``/proc/self/status``, which,
-unlike ``ru_maxrss``, does not count the parent's pages the process had
-between fork and exec) and the best plan's negative utility.
+obstacles (`benchmarks.fields.cluttered`, five seeds), each with the
+trajectories kept for sharing bounded by ``kept-trajectories`` at 0, the
+default 4 and (in effect) unbounded, and reports each process's peak
+resident memory (``VmHWM`` of ``/proc/self/status``, which, unlike
+``ru_maxrss``, does not count the parent's pages the process had between
+fork and exec), its planning time and the best plan's negative utility.
 """
 
 from __future__ import annotations
@@ -59,21 +61,35 @@ def padded_rows(sizes: tuple[int, ...], rounds: int) -> list[Padded]:
     return rows
 
 
+KEPT = (0, 4, 1_000_000)
+"""``kept-trajectories`` compared: none, the default, and (in effect) unbounded."""
+
+
 @dataclass(frozen=True, slots=True)
 class Memory:
-    """One load-and-plan process: its scene, peak memory and best plan."""
+    """One load-and-plan process: its scene, bound, peak memory, time and plan."""
 
     name: str
+    kept: int  # the kept-trajectories setting
     peak_mib: float
+    plan_ms: float  # CPU time of planning (median of three plans in the process)
     status: str
     negative: float  # the best plan's negative utility (0: no obstacle approached)
 
 
 _PLAN = """
-import json, sys
+import json, statistics, sys, time
+from dataclasses import replace
 from pugu.kb.load import load_problem
 from pugu.task import plan_task
-result = plan_task(load_problem(sys.argv[1]))
+problem = load_problem(sys.argv[1])
+settings = replace(problem.settings, kept_trajectories=int(sys.argv[2]))
+problem = replace(problem, settings=settings)
+seconds = []
+for _ in range(3):
+    started = time.process_time()
+    result = plan_task(problem)
+    seconds.append(time.process_time() - started)
 best = result.plans[0] if result.plans else None
 negative = 0.0 if best is None else sum(
     e.value for m in best.motion_plans for e in m.negative
@@ -83,27 +99,37 @@ with open("/proc/self/status") as status:
     for line in status:
         if line.startswith("VmHWM:"):
             peak = int(line.split()[1]) / 1024
-found = {"status": result.status.value, "negative": negative, "peak": peak}
+found = {"status": result.status.value, "negative": negative, "peak": peak,
+         "ms": statistics.median(seconds) * 1000}
 print(json.dumps(found))
 """
 
 
-def _peak(path: Path) -> Memory:
+def _peak(path: Path, kept: int) -> Memory:
     """Peak resident memory of a fresh process loading and planning `path`."""
     done = subprocess.run(
-        [sys.executable, "-c", _PLAN, str(path)],
+        [sys.executable, "-c", _PLAN, str(path), str(kept)],
         capture_output=True,
         text=True,
         check=True,
     )
     found = json.loads(done.stdout.splitlines()[-1])
     return Memory(
-        path.stem, float(found["peak"]), found["status"], float(found["negative"])
+        path.stem,
+        kept,
+        float(found["peak"]),
+        float(found["ms"]),
+        found["status"],
+        float(found["negative"]),
     )
 
 
 def memory_rows(seeds: tuple[int, ...] = (1, 2, 3, 4, 5)) -> list[Memory]:
-    """Peak memory planning the plain obstacle scenario and 50-obstacle fields."""
+    """Peak memory and time planning the obstacle scenario and 50-obstacle fields.
+
+    Each scene is planned with each bound of `KEPT` on the trajectories
+    kept for sharing.
+    """
     with tempfile.TemporaryDirectory() as folder:
         plain = fields.write(
             fields.padded("obstacles", 0, 1), Path(folder), "obstacles"
@@ -112,4 +138,4 @@ def memory_rows(seeds: tuple[int, ...] = (1, 2, 3, 4, 5)) -> list[Memory]:
             fields.write(fields.cluttered(50, seed), Path(folder), f"field-50-{seed}")
             for seed in seeds
         ]
-        return [_peak(path) for path in paths]
+        return [_peak(path, kept) for path in paths for kept in KEPT]

@@ -68,7 +68,7 @@ class Simulations:
                 self.runs,
                 self._shared(key),
             )
-            self.trajectories[key] = found.trajectory
+            self._keep(key, found.trajectory)
             found = replace(found, trajectory=())
             self.memo[key] = found
             self.runs += 1
@@ -78,6 +78,21 @@ class Simulations:
     def forget(self) -> None:
         """Drop the steps kept for sharing (the summaries stay memoised)."""
         self.trajectories.clear()
+
+    def _keep(self, key: SimKey, steps: tuple[Step, ...]) -> None:
+        """Keep `steps` for sharing, dropping the least recently used beyond the bound.
+
+        ``kept-trajectories`` bounds how many runs' steps are kept at once
+        (each holds every state of its run); 0 keeps none, so nothing is
+        shared.
+        """
+        bound = self.problem.settings.kept_trajectories
+        if bound == 0:
+            return
+        kept = self.trajectories
+        kept[key] = steps
+        while len(kept) > bound:
+            del kept[next(iter(kept))]
 
     def _shared(self, key: SimKey) -> Shared | None:
         """The most steps a run of `key` shares with a run kept for sharing.
@@ -90,7 +105,9 @@ class Simulations:
         for index in range(1, len(intentions)):
             others = (*intentions[:index], *intentions[index + 1 :])
             fewer: SimKey = (start, others, target, achieved)
-            steps = self.trajectories.get(fewer)
+            steps = self.trajectories.pop(fewer, None)
+            if steps is not None:
+                self.trajectories[fewer] = steps  # the most recently used now
             if steps:
                 base = self.memo[fewer]
                 shared = shared_with(self.problem, base, steps, intentions[index])

@@ -39,6 +39,7 @@ class Settings:
     node_limit: int = 10_000
     cpu_limit: float = 120.0
     max_beliefs: int = 1_000_000
+    kept_trajectories: int = 4
     max_entities: int = 200_000
     max_file_bytes: int = 10_000_000
     max_depth: int = 200
@@ -118,6 +119,14 @@ SETTINGS: dict[str, SettingSpec] = {
     ),
     "max-beliefs": SettingSpec(
         "max_beliefs", int, 1, 1e12, "most beliefs in one state (1000000)"
+    ),
+    "kept-trajectories": SettingSpec(
+        "kept_trajectories",
+        int,
+        0,
+        1e6,
+        "most simulated runs whose every state one motion-planning call keeps "
+        "to share steps between candidates; 0 keeps none (4)",
     ),
     "max-entities": SettingSpec(
         "max_entities",

@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import pytest
@@ -67,3 +68,37 @@ def test_motion_plan_fails_when_the_target_is_never_reached() -> None:
         problem, state, intention("move-to R1 O1"), frozenset(), Simulations(problem)
     )
     assert result.plan is None and not result.simulation.satisfied
+
+
+def _plans_with_kept(problem: Any, kept: int, monkeypatch: pytest.MonkeyPatch) -> Any:
+    """The plans and counts with `kept` trajectories at most, and the most kept."""
+    settings = dataclasses.replace(problem.settings, kept_trajectories=kept)
+    problem = dataclasses.replace(problem, settings=settings)
+    most: list[int] = [0]
+    real = Simulations._keep
+
+    def spy(self: Simulations, key: Any, steps: Any) -> None:
+        real(self, key, steps)
+        most[0] = max(most[0], len(self.trajectories))
+
+    monkeypatch.setattr(Simulations, "_keep", spy)
+    result = plan_task(problem)
+    monkeypatch.undo()
+    plans = [
+        [(m.intentions, m.steps, m.utility, m.final) for m in p.motion_plans]
+        for p in result.plans
+    ]
+    stats = dataclasses.replace(result.stats, seconds=0.0)
+    return (result.status, plans, stats), most[0]
+
+
+def test_kept_trajectories_are_bounded_and_change_no_plan(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    problem = rover("obstacles")  # the repair simulates five sets
+    unbounded, most = _plans_with_kept(problem, 1_000_000, monkeypatch)
+    assert most == 5  # every run kept: the bounds below drop some
+    for kept in (0, 1, 2):
+        plans, held = _plans_with_kept(problem, kept, monkeypatch)
+        assert held == kept
+        assert plans == unbounded

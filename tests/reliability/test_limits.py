@@ -74,6 +74,7 @@ def test_every_limit_has_a_documented_default_and_range() -> None:
         "max-entities",
         "max-file-bytes",
         "max-depth",
+        "kept-trajectories",
     ):
         spec = SETTINGS[name]
         assert spec.low <= getattr(defaults, spec.attribute) <= spec.high
@@ -143,6 +144,19 @@ def test_node_limit_ends_planning_with_limit_reached(
     assert code == 3
     assert data["status"] == "limit_reached" and data["limit"] == "node-limit"
     assert data["stats"]["nodes"] == 2
+
+
+def test_kept_trajectories_bounds_memory_without_changing_the_plan(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    outputs = []
+    for kept in ("0", "1", "4", "1000000"):
+        code, out, _ = run(
+            capsys, "plan", "rover/obstacles", "--set", f"kept-trajectories={kept}"
+        )
+        assert code == 0
+        outputs.append(out)
+    assert len(set(outputs)) == 1 and "avoid-on-" in outputs[0]
 
 
 def test_cpu_limit_ends_planning_with_limit_reached(
