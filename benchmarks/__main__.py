@@ -66,17 +66,33 @@ def ms(seconds: float) -> str:
 
 
 def show_simulation(rounds: int) -> str:
-    """The simulation-overhead table."""
-    rows = [
+    """The simulation-overhead tables: against by_hand.py, and the fair baselines."""
+    results = simulation.run(rounds)
+    old = [
         [
             r.name,
             str(r.steps),
             ms(r.timing.seconds[0]),
-            ms(r.timing.seconds[1]),
-            f"{r.timing.seconds[1] / r.steps * 1e6:.1f}",
-            f"**{r.timing.ratios[1]:.2f}**",
+            ms(r.timing.seconds[3]),
+            f"{r.timing.seconds[3] / r.steps * 1e6:.1f}",
+            f"**{r.timing.ratios[3]:.2f}**",
         ]
-        for r in simulation.run(rounds)
+        for r in results
+    ]
+    fair = [
+        [
+            r.name,
+            str(r.steps),
+            ms(r.timing.seconds[1]),
+            f"{r.timing.ratios[1]:.2f}",
+            ms(r.timing.seconds[2]),
+            f"{r.timing.ratios[2]:.2f}",
+            ms(r.timing.seconds[3]),
+            f"**{r.timing.ratio(3, 1):.2f}**",
+            ms(r.timing.seconds[4]),
+            f"**{r.timing.ratio(4, 2):.2f}**",
+        ]
+        for r in results
     ]
     header = [
         "trajectory",
@@ -86,7 +102,25 @@ def show_simulation(rounds: int) -> str:
         "pugu µs/state",
         "pugu / hand",
     ]
-    return "### Simulation overhead\n\n" + table(header, rows)
+    fair_header = [
+        "trajectory",
+        "states",
+        "tuned ms",
+        "tuned / by hand",
+        "summary ms",
+        "summary / by hand",
+        "pugu trajectory ms",
+        "trajectory / tuned",
+        "pugu simulate ms",
+        "simulate / summary",
+    ]
+    return (
+        "### Simulation overhead (against by_hand.py, the reference of the tuning)"
+        + "\n\n"
+        + table(header, old)
+        + "\n\n### Simulation against the fair baselines\n\n"
+        + table(fair_header, fair)
+    )
 
 
 def show_inference(rounds: int, sizes: tuple[int, ...]) -> str:

@@ -23,6 +23,12 @@ class Timing:
     names: tuple[str, ...]
     seconds: tuple[float, ...]
     ratios: tuple[float, ...]  # contender i over contender 0, per round, median
+    samples: tuple[tuple[float, ...], ...] = ()  # each contender's seconds per round
+
+    def ratio(self, over: int, under: int) -> float:
+        """The median of the per-round ratios of contender `over` to `under`."""
+        pairs = zip(self.samples[over], self.samples[under], strict=True)
+        return statistics.median(a / b for a, b in pairs)
 
 
 def _once(function: Callable[[], object], inner: int) -> float:
@@ -59,6 +65,7 @@ def compare(
         names=tuple(name for name, _ in contenders),
         seconds=tuple(statistics.median(row) for row in samples),
         ratios=ratios,
+        samples=tuple(tuple(row) for row in samples),
     )
 
 
