@@ -129,7 +129,7 @@ def show_inference(rounds: int, sizes: tuple[int, ...]) -> str:
     for r in inference.run(sizes, rounds):
         t = r.timing
         reference = (
-            f"{ms(t.seconds[2])} ({t.ratios[2]:.1f}x)" if len(t.seconds) > 2 else "-"
+            f"{ms(t.seconds[3])} ({t.ratios[3]:.1f}x)" if len(t.seconds) > 3 else "-"
         )
         rows.append(
             [
@@ -140,6 +140,8 @@ def show_inference(rounds: int, sizes: tuple[int, ...]) -> str:
                 f"{t.seconds[1] / r.beliefs * 1e6:.2f}",
                 f"{t.seconds[1] / r.objects * 1e6:.2f}",
                 f"**{t.ratios[1]:.2f}**",
+                ms(t.seconds[2]),
+                f"**{t.ratio(1, 2):.2f}**",
                 reference,
             ]
         )
@@ -151,6 +153,8 @@ def show_inference(rounds: int, sizes: tuple[int, ...]) -> str:
         "pugu µs/belief",
         "pugu µs/object",
         "pugu / hand",
+        "tuples ms",
+        "pugu / tuples",
         "reference matcher ms (/ hand)",
     ]
     return "### Inference scaling\n\n" + table(header, rows)
@@ -212,14 +216,16 @@ def show_planning(rounds: int, quick: bool) -> str:
         "simulated states",
         "µs/state",
     ]
-    counts = (2, 4) if quick else (2, 3, 4, 5, 6)
+    counts = (2, 4) if quick else planning.SENSORS
+    selection = planning.selection(counts, max(3, rounds - 2))
+    time_k, state_k = planning.growth(counts, selection)
     return (
         "### Planning: the paper's scenarios\n\n"
         + table(header, [line(r) for r in planning.scenarios(rounds)])
         + "\n\n### Planning: plan selection with more sensors\n\n"
-        + table(
-            header, [line(r) for r in planning.selection(counts, max(3, rounds - 2))]
-        )
+        + table(header, [line(r) for r in selection])
+        + f"\n\nGrowth law, {counts[0]} to {counts[-1]} sensors (least-squares"
+        + f" fit on log-log): plan time ~ N^{time_k:.2f}, µs/state ~ N^{state_k:.2f}"
     )
 
 

@@ -4,7 +4,9 @@ What `pugu.simulation.simulate` returns, computed as `benchmarks.by_hand_tuned`
 computes it (the same floating-point operations in the same order) but with
 no record per step: the number of states, why the run ended, the summed
 utility, the negative events, the goals achieved, and the final state (its
-entities and its beliefs).
+entities and its beliefs). The beliefs of the states before the last one
+are used and dropped; robot-facing, which nothing in a run reads, is
+derived for the final state only.
 """
 
 from __future__ import annotations
@@ -55,7 +57,7 @@ def simulate(
     negative: list[NegativeEvent] = []
     index = 0
     while True:
-        f = beliefs(world)
+        f = beliefs(world, facings=False)
         for motive, key, value in motives.score(f):
             utility += value
             if value < 0.0:
@@ -76,4 +78,7 @@ def simulate(
             break
         index += 1
     achieved_now = frozenset(motives.achieved)
-    return Summary(index + 1, ending, utility, tuple(negative), achieved_now, world, f)
+    final = beliefs(world)  # the final state's beliefs in full
+    return Summary(
+        index + 1, ending, utility, tuple(negative), achieved_now, world, final
+    )

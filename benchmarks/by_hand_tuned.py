@@ -127,9 +127,20 @@ def control_keys(world: World) -> tuple[EntityAttr, ...]:
     return tuple(keys)
 
 
-def _shift(bodies: Sequence[Body], m: float, turn: float) -> bool:
-    """Each body's changes of distance and angle (move- and turn-relative)."""
-    moved = False
+def predict(world: World) -> bool:
+    """Apply the processes to `world` and commit the written controls.
+
+    False, with `world` unchanged, when every change is below 1e-12 (the run
+    ends: a `World` serves one run). One robot, as in
+    `benchmarks.by_hand.apply_processes`: move- and turn-relative change
+    each object's (and free sensor's) distance and angle, grip the held.
+    """
+    (robot,) = world.robots
+    sensors = world.sensors
+    free = [s for s in sensors if s.held < 0.5] if sensors else sensors
+    bodies = world.objects + free if free else world.objects
+    m, t = robot.move, robot.turn
+    turn, moved = -t, False
     for body in bodies:
         d, a = body.distance, body.angle
         r = radians(a)
@@ -140,32 +151,8 @@ def _shift(bodies: Sequence[Body], m: float, turn: float) -> bool:
         body.da = da = 0.0 + (w + 360.0 * floor((180.0 - w) / 360.0)) + turn
         if not moved and not (abs(dd) < STILL and abs(da) < STILL):
             moved = True
-    return moved
-
-
-def predict(world: World) -> bool:
-    """Apply the processes to `world` and commit the written controls.
-
-    False, with `world` unchanged, when every change is below 1e-12 (the run
-    ends: a `World` serves one run). One robot, as in
-    `benchmarks.by_hand.apply_processes`.
-    """
-    (robot,) = world.robots
-    sensors = world.sensors
-    free = [s for s in sensors if s.held < 0.5] if sensors else sensors
-    bodies = world.objects + free if free else world.objects
-    m, t = robot.move, robot.turn
-    moved = _shift(bodies, m, -t)
-    gripped: list[Body] = []
-    for s in sensors:
-        g, h = s.grip, s.held
-        if g < 0.0 or s.distance <= robot.reach:
-            low, high = -h, 1.0 - h
-            v = g if g < high else high
-            s.dh = dh = 0.0 + (v if v > low else low)
-            gripped.append(s)
-            moved = moved or not abs(dh) < STILL
-    if not moved:
+    gripped = _grips(sensors, robot.reach) if sensors else sensors
+    if not (moved or any(not abs(s.dh) < STILL for s in gripped)):
         return False
     for body in bodies:
         body.distance = body.distance + body.dd
@@ -176,6 +163,19 @@ def predict(world: World) -> bool:
     for s in sensors:
         s.grip_rate, s.grip = s.grip, 0.0
     return True
+
+
+def _grips(sensors: list[Body], reach: float) -> list[Body]:
+    """The sensors that grip changes (their change in ``dh``)."""
+    gripped: list[Body] = []
+    for s in sensors:
+        g, h = s.grip, s.held
+        if g < 0.0 or s.distance <= reach:
+            low, high = -h, 1.0 - h
+            v = g if g < high else high
+            s.dh = 0.0 + (v if v > low else low)
+            gripped.append(s)
+    return gripped
 
 
 Step = tuple[Frame, tuple[float | None, ...], tuple[float, ...], tuple[Event, ...]]

@@ -27,6 +27,11 @@ Table = dict[Pair, tuple[float, ...]]
 """One predicate's beliefs: ``(veracity, value)`` by ids (``(veracity,)`` for
 robot-grasping, which has no attribute)."""
 
+Pairs = tuple[list[list[Pair]], list[list[Pair]], list[list[Pair]]]
+"""Id pairs: robot and object (per robot, per object), robot and sensor,
+sensor and target."""
+
+
 LOOK_AHEAD = 3.0
 AVOID_MARGIN = 0.1
 AVOID_GAIN = 90.0
@@ -87,9 +92,7 @@ class World:
     sensors: list[Body]
     targets: list[Body]
     obstacles: list[Body]
-    robot_pairs: list[list[Pair]]  # per robot, per object
-    grasp_pairs: list[list[Pair]]  # per robot, per sensor
-    sensor_pairs: list[list[Pair]]  # per sensor, per target
+    pairs: Pairs = ([], [], [])  # made by `of`
 
     @staticmethod
     def of(percepts: Percepts) -> World:
@@ -102,16 +105,10 @@ class World:
         objects = [Body(i, v) for i, v in things("object")]
         sensors = [Body(i, v) for i, v in things("sensor")]
         targets = [b for b in objects if b.kind == "target"]
-        return World(
-            robots,
-            objects,
-            sensors,
-            targets,
-            [b for b in objects if b.kind == "obstacle"],
-            [[(r.ident, b.ident) for b in objects] for r in robots],
-            [[(r.ident, s.ident) for s in sensors] for r in robots],
-            [[(s.ident, t.ident) for t in targets] for s in sensors],
-        )
+        obstacles = [b for b in objects if b.kind == "obstacle"]
+        world = World(robots, objects, sensors, targets, obstacles)
+        world.pairs = _pairs(world)
+        return world
 
     def values(self) -> dict[tuple[str, str], dict[str, object]]:
         """Every entity's attributes, as a pugu percept set holds them."""
@@ -159,9 +156,9 @@ ATTRIBUTES = ("distance", "angle", "angle", None, "distance", "angle")
 
 
 def _object_tables(
-    robot: Robot, objects: list[Body], pairs: list[Pair], f: Frame
+    robot: Robot, objects: list[Body], pairs: list[Pair], f: Frame, facings: bool
 ) -> None:
-    """robot-at, robot-oblique, robot-facing and approaching for one robot."""
+    """robot-at, robot-oblique, robot-facing (if `facings`) and approaching."""
     at, oblique, facing, approaching = f[AT], f[OBLIQUE], f[FACING], f[APPROACHING]
     rr = robot.radius
     for body, pair in zip(objects, pairs, strict=False):
@@ -179,9 +176,10 @@ def _object_tables(
         if v > 0.0:
             oblique[pair] = (v if v < 1.0 else 1.0, a)
         size = abs(a)
-        v = 1.0 - size / 180.0
-        if v > 0.0:
-            facing[pair] = (v if v < 1.0 else 1.0, a)
+        if facings:
+            v = 1.0 - size / 180.0
+            if v > 0.0:
+                facing[pair] = (v if v < 1.0 else 1.0, a)
         if size < 90.0 and d < LOOK_AHEAD and body.kind == "obstacle":
             c = rr + radius + AVOID_MARGIN
             half = 90.0 if d <= c else degrees(asin(c / d))
@@ -216,34 +214,35 @@ def _sensor_tables(
                 sensor_at[pair] = (v if v < 1.0 else 1.0, x)
 
 
-def frame(
-    world: World,
-    robot_pairs: list[list[Pair]],
-    grasp_pairs: list[list[Pair]],
-    sensor_pairs: list[list[Pair]],
-) -> Frame:
-    """Every belief the rover's concepts derive in `world`, with these id pairs."""
+def beliefs(world: World, facings: bool = True, pairs: Pairs | None = None) -> Frame:
+    """Every belief the rover's concepts derive in `world`.
+
+    The id pairs are the world's, made once per run, unless `pairs` are
+    given. Without `facings`, robot-facing (which no skill, motive or target
+    of the rover reads) is left out, as a simulation that keeps no beliefs
+    needs.
+    """
+    robot_pairs, grasp_pairs, sensor_pairs = world.pairs if pairs is None else pairs
     f: Frame = ({}, {}, {}, {}, {}, {})
     objects = world.objects
-    for robot, pairs in zip(world.robots, robot_pairs, strict=False):
-        _object_tables(robot, objects, pairs, f)
+    for robot, row in zip(world.robots, robot_pairs, strict=False):
+        _object_tables(robot, objects, row, f, facings)
     if world.sensors:
         _sensor_tables(world, grasp_pairs, sensor_pairs, f)
     return f
 
 
-def beliefs(world: World) -> Frame:
-    """The beliefs of a simulated state: the world's id pairs, made once."""
-    return frame(world, world.robot_pairs, world.grasp_pairs, world.sensor_pairs)
-
-
 def closure(world: World) -> Frame:
     """A one-off belief closure (inference): one id pair per pair of entities."""
-    return frame(
-        world,
-        [[(r.ident, b.ident) for b in world.objects] for r in world.robots],
-        [[(r.ident, s.ident) for s in world.sensors] for r in world.robots],
-        [[(s.ident, t.ident) for t in world.targets] for s in world.sensors],
+    return beliefs(world, pairs=_pairs(world))
+
+
+def _pairs(world: World) -> Pairs:
+    robots, sensors = world.robots, world.sensors
+    return (
+        [[(r.ident, b.ident) for b in world.objects] for r in robots],
+        [[(r.ident, s.ident) for s in sensors] for r in robots],
+        [[(s.ident, t.ident) for t in world.targets] for s in sensors],
     )
 
 

@@ -2,7 +2,10 @@
 
 On each scene (`benchmarks.scenes`) pugu's `infer` (generated rules) is
 timed against the hand-written closure of the same six concepts
-(`benchmarks.by_hand.beliefs`), and against pugu's reference matcher
+(`benchmarks.by_hand.beliefs`, a key tuple and an attribute dictionary per
+belief: the old baseline), against the tuned one
+(`benchmarks.by_hand_world.closure`, one ``(veracity, value)`` tuple per
+belief in its predicate's table), and against pugu's reference matcher
 (`pugu.inference.closure`, the reference path) up to 1,000 objects;
 all of them are first checked to give the same beliefs, value for value.
 """
@@ -13,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from functools import partial
 
-from benchmarks import by_hand
+from benchmarks import by_hand, by_hand_world
 from benchmarks.scenes import rover_problem, scene
 from benchmarks.timing import Timing, compare
 from pugu.inference import closure, infer
@@ -55,6 +58,8 @@ def check(problem: Problem, percepts: Percepts, with_reference: bool) -> int:
     hand = by_hand.beliefs(by_hand.World.of(percepts))
     assert mine == hand, "pugu and the hand-written closure differ"
     assert list(mine) == sorted(hand), "pugu's beliefs are not sorted by key"
+    tuned = by_hand_world.closure(by_hand_world.World.of(percepts))
+    assert by_hand_world.as_beliefs(tuned) == mine, "pugu and the tuned closure differ"
     if with_reference:
         assert as_table(reference(problem, percepts)) == mine
     return len(mine)
@@ -67,11 +72,13 @@ def run(sizes: tuple[int, ...] = SIZES, rounds: int = 7) -> list[Row]:
     for size in sizes:
         percepts = scene(size)
         world = by_hand.World.of(percepts)
+        tuned = by_hand_world.World.of(percepts)
         slow = size <= REFERENCE_UP_TO
         count = check(problem, percepts, slow)
         contenders: list[tuple[str, Callable[[], object]]] = [
             ("by hand", partial(by_hand.beliefs, world)),
             ("pugu", partial(ours, problem, percepts)),
+            ("tuples", partial(by_hand_world.closure, tuned)),
         ]
         if slow:
             contenders.append(("reference", partial(reference, problem, percepts)))

@@ -2,15 +2,19 @@
 
 Each shipped rover scenario is loaded (read, checked, compiled) and planned;
 the median of several runs is reported for planning alone and for loading
-and planning together. Plan selection is then scaled from 2 to 6 sensors,
+and planning together. Plan selection is then scaled from 2 to 8 sensors,
 each to be delivered to its own target site (three motion plans per
 delivery, so the motion-plan limit is raised to three per sensor), reporting
-time, task-planner nodes, simulations and simulated states.
+time, task-planner nodes, simulations and simulated states, and the growth
+law: the exponent k of a least-squares fit of ``log y = k log N + c`` for
+the planning time and for the time per simulated state (`exponent`).
 """
 
 from __future__ import annotations
 
+import math
 import tempfile
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
@@ -82,8 +86,12 @@ def selection_text(sensors: int) -> str:
 """
 
 
-def selection(counts: tuple[int, ...] = (2, 3, 4, 5, 6), rounds: int = 5) -> list[Row]:
-    """Plan selection with 2 to 6 sensors."""
+SENSORS = (2, 3, 4, 5, 6, 7, 8)
+"""The sensor counts of the plan-selection table."""
+
+
+def selection(counts: tuple[int, ...] = SENSORS, rounds: int = 5) -> list[Row]:
+    """Plan selection with 2 to 8 sensors (at the default max-solutions)."""
     rows: list[Row] = []
     with tempfile.TemporaryDirectory() as folder:
         for sensors in counts:
@@ -99,3 +107,18 @@ def selection(counts: tuple[int, ...] = (2, 3, 4, 5, 6), rounds: int = 5) -> lis
                 )
             )
     return rows
+
+
+def exponent(xs: Sequence[float], ys: Sequence[float]) -> float:
+    """The slope of the least-squares line through ``(log x, log y)``."""
+    lx, ly = [math.log(x) for x in xs], [math.log(y) for y in ys]
+    mx, my = sum(lx) / len(lx), sum(ly) / len(ly)
+    num = sum((a - mx) * (b - my) for a, b in zip(lx, ly, strict=True))
+    return num / sum((a - mx) ** 2 for a in lx)
+
+
+def growth(counts: Sequence[int], rows: Sequence[Row]) -> tuple[float, float]:
+    """The fitted exponents of planning time and of time per state against N."""
+    seconds = [r.seconds for r in rows]
+    per_state = [r.seconds / r.result.stats.simulated_states for r in rows]
+    return exponent(counts, seconds), exponent(counts, per_state)

@@ -193,7 +193,10 @@ def tuned_records(run: by_hand_tuned.Trajectory) -> list[by_hand.Record]:
     ]
 
 
-def _same(name: str, mine: list[by_hand.Record], hand: list[by_hand.Record]) -> int:
+def same_records(
+    name: str, mine: list[by_hand.Record], hand: list[by_hand.Record]
+) -> int:
+    """Assert that two runs' records are equal, step by step; the steps."""
     assert len(mine) == len(hand), (name, len(mine), len(hand))
     for index, (a, b) in enumerate(zip(mine, hand, strict=True)):
         assert a == b, (name, index, a, b)
@@ -202,12 +205,12 @@ def _same(name: str, mine: list[by_hand.Record], hand: list[by_hand.Record]) -> 
 
 def check(case: Case) -> int:
     """Assert that pugu and by_hand give the same trajectory; the number of steps."""
-    return _same(case.name, as_records(ours(case)), theirs(case))
+    return same_records(case.name, as_records(ours(case)), theirs(case))
 
 
 def check_tuned(case: Case) -> int:
     """Assert that pugu and the tuned baseline give the same trajectory."""
-    return _same(case.name, as_records(ours(case)), tuned_records(tuned(case)))
+    return same_records(case.name, as_records(ours(case)), tuned_records(tuned(case)))
 
 
 Outcome = tuple[object, ...]
