@@ -112,11 +112,14 @@ def plan_cases(names: Sequence[str] = SHIPPED) -> list[Case]:
 
 
 def ours(case: Case) -> list[Step]:
-    """Pugu's trajectory, every step."""
+    """Pugu's trajectory, every step.
+
+    `achieved` is passed only when there is some, so that
+    `benchmarks.snapshot` can time older trees with this function.
+    """
+    given = (case.achieved,) if case.achieved else ()
     return list(
-        trajectory(
-            case.problem, case.start, case.intentions, case.target, case.achieved
-        )
+        trajectory(case.problem, case.start, case.intentions, case.target, *given)
     )
 
 
