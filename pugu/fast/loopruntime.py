@@ -37,19 +37,15 @@ Controlled = tuple[
 with its caps, its key and ``(type, attribute)``."""
 
 
-def plain(tables: Mapping[tuple[str, str], Mapping[str, object]]) -> bool:
-    """Whether every percept value is a float or a symbol.
+def plain(percepts: Percepts) -> bool:
+    """Whether every percept value is a float or a symbol (`Percepts.plain`).
 
-    The Python API lets ints and bools through; the loop leaves states with
-    them to the general path. Its writes and changes add only floats, so in
-    a run every value stays a float or a symbol, which lets it add to an
-    old value without testing its type (a symbol raises).
+    The loop's writes and changes add only floats, so in a run every value
+    stays a float or a symbol, which lets it add to an old value without
+    testing its type (a symbol raises). A percept set is checked once,
+    however many runs start from it.
     """
-    return all(
-        type(value) is float or type(value) is str
-        for table in tables.values()
-        for value in table.values()
-    )
+    return percepts.plain
 
 
 def plan(keys: Sequence[tuple[str, str, str]]) -> tuple[Planned, ...]:

@@ -51,7 +51,7 @@ def _loop(_g_args):
     _g_idents = _dict()
     _g_tpred, _g_tids = _g_tkey
     _g_controlled = _controlled(_g_caps, _g_state.percepts.rows)
-    if not _plain(_g_state.percepts.tables):
+    if not _plain(_g_state.percepts):
         raise _Replay
 {emitters}    while True:
         _g_P = _g_state.percepts

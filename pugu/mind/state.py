@@ -58,7 +58,15 @@ class Percepts:
     equal when their percepts are.
     """
 
-    __slots__ = ("_by_ident", "_by_kind", "_hash", "_items", "_rows", "_tables")
+    __slots__ = (
+        "_by_ident",
+        "_by_kind",
+        "_hash",
+        "_items",
+        "_plain",
+        "_rows",
+        "_tables",
+    )
 
     def __init__(
         self, rows: Rows, tables: Mapping[tuple[str, str], Mapping[str, Value]]
@@ -69,6 +77,7 @@ class Percepts:
         self._by_ident: dict[tuple[str, str], Percept] | None = None
         self._items: tuple[Percept, ...] | None = None
         self._hash: int | None = None
+        self._plain: bool | None = None
 
     @staticmethod
     def of(percepts: Iterable[Percept]) -> Percepts:
@@ -124,6 +133,22 @@ class Percepts:
         found = self._items
         if found is None:
             found = self._items = tuple(chain.from_iterable(self.by_kind.values()))
+        return found
+
+    @property
+    def plain(self) -> bool:
+        """Whether every value is a float or a symbol (found once per set).
+
+        The Python API lets ints and bools through; the fast tier's
+        simulation loop leaves percept sets with them to the reference.
+        """
+        found = self._plain
+        if found is None:
+            found = self._plain = all(
+                type(value) is float or type(value) is str
+                for table in self._tables.values()
+                for value in table.values()
+            )
         return found
 
     def __eq__(self, other: object) -> bool:
