@@ -17,6 +17,7 @@ from __future__ import annotations
 from typing import cast
 
 from pugu.errors import PugResourceError
+from pugu.fast.columnrules import concept_columns, motive_columns, process_columns
 from pugu.fast.fusion import concepts as fused_concepts
 from pugu.fast.kinds import (
     ConceptRule,
@@ -24,9 +25,11 @@ from pugu.fast.kinds import (
     RuleText,
     SimulationLoop,
     SkillBinder,
+    Texts,
 )
-from pugu.fast.loop import Texts, simulation_loop
+from pugu.fast.loop import simulation_loop
 from pugu.fast.rulebody import concept_code, motive_text, process_text, skill_code
+from pugu.fast.wide import Wide, over
 from pugu.kb.knowledge_base import KnowledgeBase
 from pugu.kb.model import Concept, Skill
 from pugu.kb.strata import in_key_order
@@ -42,7 +45,7 @@ class Compiled:
     are made with it; the skills' binders and the loop when first asked for.
     """
 
-    __slots__ = ("_loop", "_skills", "concepts", "fused", "kb")
+    __slots__ = ("_loops", "_skills", "concepts", "fused", "kb")
 
     def __init__(self, kb: KnowledgeBase) -> None:
         self.kb = kb
@@ -54,7 +57,7 @@ class Compiled:
         self.fused: FusedConcepts | None = self._fused()
         """The simple strata's concepts as one function (`pugu.fast.fusion`)."""
         self._skills: dict[int, SkillBinder | None] = {}
-        self._loop: list[SimulationLoop | None] = []
+        self._loops: dict[frozenset[str], SimulationLoop | None] = {}
 
     def _concept(self, concept: Concept, single: bool) -> ConceptCode:
         kb = self.kb
@@ -103,15 +106,25 @@ class Compiled:
             return None
         return None if made is None else cast(SkillBinder, made)
 
-    def loop(self) -> SimulationLoop | None:
-        """The simulation loop of the whole knowledge base, or None."""
-        if not self._loop:
-            self._loop.append(self._made_loop())
-        return self._loop[0]
+    def loop(self, wide: frozenset[str] = frozenset()) -> SimulationLoop | None:
+        """The simulation loop of the whole knowledge base, or None.
 
-    def _made_loop(self) -> SimulationLoop | None:
+        With `wide`, the loop that runs the rules over those types on their
+        columns (`pugu.fast.wide`), or None where some rule has no column text.
+        """
+        if wide not in self._loops:
+            self._loops[wide] = self._made_loop(wide)
+        return self._loops[wide]
+
+    def _made_loop(self, wide: frozenset[str]) -> SimulationLoop | None:
         kb = self.kb
-        texts = Texts(
+        texts = self._texts()
+        columns = _wide(kb, wide) if wide else None
+        return simulation_loop(kb.strata, kb.motives, kb.processes, texts, columns)
+
+    def _texts(self) -> Texts:
+        kb = self.kb
+        return Texts(
             tuple(_text(code) for code in self.concepts),
             tuple(
                 motive_text(m.head, m.rule, m.form, kb.library, kb.parameters)
@@ -122,7 +135,49 @@ class Compiled:
                 for p in kb.processes
             ),
         )
-        return simulation_loop(kb.strata, kb.motives, kb.processes, texts)
+
+
+def _wide(kb: KnowledgeBase, kinds: frozenset[str]) -> Wide:
+    """The column texts of every rule over `kinds` (the others' are None)."""
+    from pugu.fast.columnmath import NAMES, math_functions  # numpy: wide scenes only
+
+    names = [c.name for c in kb.concepts]
+    concepts: list[RuleText | None] = []
+    predicates: dict[str, str] = {}
+    for concept in kb.concepts:
+        kind = over(concept.rule, kinds)
+        fresh = names.count(concept.name) == 1 and in_key_order(
+            concept.head, concept.rule
+        )
+        made = None
+        if kind is not None and fresh:
+            made = concept_columns(
+                concept.head,
+                concept.rule,
+                concept.form,
+                kb.library,
+                kb.parameters,
+                kinds,
+            )
+            predicates[concept.name] = kind
+        concepts.append(made)
+    motives = [
+        motive_columns(m.head, m.rule, m.form, kb.library, kb.parameters, kinds)
+        if over(m.rule, kinds) is not None
+        else None
+        for m in kb.motives
+    ]
+    processes = [
+        process_columns(p.rule, p.form, kb.library, kb.parameters, kinds)
+        if over(p.rule, kinds) is not None
+        else None
+        for p in kb.processes
+    ]
+    functions = kb.memo.get("math functions")
+    if not isinstance(functions, dict):
+        functions = kb.memo["math functions"] = math_functions()  # checked once
+    namespace = {**NAMES, **functions}
+    return Wide(kinds, Texts(concepts, motives, processes), namespace, predicates)
 
 
 def _text(code: ConceptCode) -> RuleText | None:

@@ -100,6 +100,15 @@ class LoopArgs:
     inference_threshold: float
     max_beliefs: int
     infer: Infer
+    lookups: Lookups = None
+
+
+Lookups = Mapping[str, frozenset[tuple[str, ...]] | None] | None
+"""The beliefs a run's skills and target may look up, by predicate (None: any).
+
+A loop over wide types gives the skills, for a predicate with beliefs from
+columns, a table of these keys alone (`pugu.fast.columns.BeliefColumns.subset`).
+"""
 
 
 class SimulationLoop(Protocol):
@@ -128,3 +137,12 @@ class RuleText:
 
 Generated = Callable[..., Any]
 """A function just made from generated source, before it is given its kind."""
+
+
+@dataclass(frozen=True, slots=True)
+class Texts:
+    """The rules' generated texts, by their order in the knowledge file."""
+
+    concepts: Sequence[RuleText | None]
+    motives: Sequence[RuleText | None]
+    processes: Sequence[RuleText | None]

@@ -31,15 +31,17 @@ first asked for).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 
 from pugu.errors import PugResourceError
 from pugu.expr.codegen import constant, define
 from pugu.fast import fusion
 from pugu.fast import looptext as text
-from pugu.fast.kinds import RuleText, SimulationLoop
+from pugu.fast.columnrules import changes_local, columns_local
+from pugu.fast.kinds import RuleText, SimulationLoop, Texts
 from pugu.fast.loopruntime import NAMES
+from pugu.fast.looptext import WIDE_SUBSETS
 from pugu.fast.ruletext import Part, layout, section
+from pugu.fast.wide import Wide
 from pugu.kb.model import Motive, Process
 from pugu.kb.strata import Stratum
 from pugu.lang.syntax import MotiveKind
@@ -50,16 +52,24 @@ def simulation_loop(
     motives: Sequence[Motive],
     processes: Sequence[Process],
     texts: Texts,
+    wide: Wide | None = None,
 ) -> SimulationLoop | None:
     """The loop of these rules; None where a rule has no generated text (or none).
 
     When every stratum is simple its concepts are inlined (`_inference`);
-    otherwise the loop infers by calling ``infer``.
+    otherwise the loop infers by calling ``infer``. With `wide`, the rules
+    over its types run on their columns (`pugu.fast.columns`); a rule over
+    one without a column text, or knowledge that is not all simple, has no
+    such loop.
     """
     rules = [m.rule for m in motives] + [p.rule for p in processes]
     rules += [c.rule for s in strata for c in s.concepts]
     if not rules:
         return None  # nothing changes: the reference path is as fast
+    if wide is not None:
+        if not all(s.simple for s in strata):
+            return None
+        texts = wide.chosen(texts, strata, motives, processes)
     motive_parts = fusion.motive_parts([texts.motives[m.rule.order] for m in motives])
     process_parts = fusion.process_parts(
         [texts.processes[p.rule.order] for p in processes]
@@ -67,18 +77,19 @@ def simulation_loop(
     if motive_parts is None or process_parts is None:
         return None
     namespace: dict[str, object] = dict(NAMES)
-    start = text.START.format(
-        locals=text.locals_text(), emitters=_emitters(len(motives))
-    )
-    lines = [start, text.SCORE]
+    if wide is not None:
+        namespace.update(wide.names)
+        namespace["_g_WIDE"] = wide.kinds
+    lines = [_start(len(motives), wide), text.SCORE]
     lines += _section(motive_parts, namespace)
     lines += _scoring(motives)
     lines += [text.ENDS, text.WRITE.replace("{rows}", text.ROWS)]
+    lines += _changes(wide)
     lines += _section(process_parts, namespace)
-    lines += [text.STEP, text.APPLY.replace("{rows}", text.ROWS)]
+    lines += [text.STEP, _apply(wide)]
     simple = all(s.simple for s in strata)
     inference = (
-        _inference(strata, texts.concepts, namespace)
+        _inference(strata, texts.concepts, namespace, wide)
         if simple
         else [text.INFER_GENERAL]
     )
@@ -88,27 +99,68 @@ def simulation_loop(
     source = text.with_rules(
         "".join(line if line.endswith("\n") else f"{line}\n" for line in lines)
     )
+    label = "simulation loop" if wide is None else "simulation loop over columns"
     try:
-        defined = define(source, namespace, "simulation loop", rules[0].span)
+        defined = define(source, namespace, label, rules[0].span)
     except PugResourceError:
         return None
     loop: SimulationLoop = defined["_loop"]
     return loop
 
 
-@dataclass(frozen=True, slots=True)
-class Texts:
-    """The rules' generated texts, by their order in the knowledge file."""
+def _start(motives: int, wide: Wide | None) -> str:
+    """The start of a run: locals, the wide types' columns, the cycle's indexes."""
+    columns = ""
+    if wide is not None:
+        columns = text.WIDE_START + "".join(
+            f"    {columns_local(k)} = _columns_of(_g_state.percepts, {constant(k)})\n"
+            for k in sorted(wide.kinds)
+        )
+    return text.START.format(
+        locals=text.locals_text(),
+        emitters=_emitters(motives),
+        columns=columns,
+        indexes=text.INDEXES if wide is None else text.WIDE_INDEXES,
+    )
 
-    concepts: Sequence[RuleText | None]
-    motives: Sequence[RuleText | None]
-    processes: Sequence[RuleText | None]
+
+def _changes(wide: Wide | None) -> list[str]:
+    """Each wide type's totals of changes, empty at the start of a cycle's changes."""
+    if wide is None:
+        return []
+    return [
+        f"        {changes_local(k)} = _Changes(_len({columns_local(k)}.ids))"
+        for k in sorted(wide.kinds)
+    ]
+
+
+def _apply(wide: Wide | None) -> str:
+    """The changes applied: the scalar rows, then (if any) the wide types' columns."""
+    apply = text.APPLY.replace("{rows}", text.ROWS)
+    if wide is None:
+        return (
+            apply.replace("{still}", text.STILL_END)
+            .replace("{applied}", "")
+            .replace("{percepts}", text.PERCEPTS)
+        )
+    kinds = sorted(wide.kinds)
+    moving = " or ".join(f"{changes_local(k)}.moving(_STILL)" for k in kinds)
+    applied = "".join(
+        text.WIDE_APPLIED.replace("{hex}", k.encode().hex()) for k in kinds
+    )
+    columns = "".join(f"{columns_local(k)}, " for k in kinds)
+    return (
+        apply.replace("{still}", text.WIDE_STILL.replace("{moving}", moving))
+        .replace("{applied}", applied)
+        .replace("{percepts}", text.WIDE_PERCEPTS.replace("{columns}", columns))
+    )
 
 
 def _inference(
     strata: Sequence[Stratum],
     texts: Sequence[RuleText | None],
     namespace: dict[str, object],
+    wide: Wide | None = None,
 ) -> list[str] | None:
     """The next state's beliefs by the simple strata's concepts, inlined.
 
@@ -139,16 +191,20 @@ def _inference(
         *prologue,  # sets _n, the new beliefs of this cycle, to 0
         "        _maxb = _g_maxb",  # less the beliefs kept, as strata are kept
     ]
+    columnar = {} if wide is None else wide.predicates
     for index, (stratum, parts) in enumerate(zip(strata, grouped, strict=True)):
-        lines += _stratum(index, stratum, parts, table, namespace)
+        lines += _stratum(index, stratum, parts, table, namespace, columnar)
     lines += ["        if _n > _maxb:", "            raise _Replay"]
     ordered = frozenset().union(*(s.ordered for s in strata))
     lines.append("        _g_bt = {}")
     for name in names:
-        lines += _indexed(name, table[name], name in ordered)
+        lines += _indexed(name, table[name], name in ordered or name in columnar)
+    beliefs = "_new_beliefs" if wide is None else "_column_beliefs"
+    if wide is not None:
+        lines.append(WIDE_SUBSETS)
     return [
         *lines,
-        "        _g_beliefs = _new_beliefs(_g_bt)",
+        f"        _g_beliefs = {beliefs}(_g_bt)",
         "        _g_following = _tnew(_State, (_g_percepts, _g_beliefs))",
         "        _g_first = False",
     ]
@@ -160,6 +216,7 @@ def _stratum(
     parts: Sequence[Part],
     table: Mapping[str, str],
     namespace: dict[str, object],
+    columnar: Mapping[str, str],
 ) -> list[str]:
     """Run one stratum's concepts into fresh tables, or keep the tables it had.
 
@@ -172,13 +229,25 @@ def _stratum(
     _, body, names = layout(parts, " " * 12)
     namespace.update(names)
     first = "" if inputs else "_g_first or "
+    predicates = sorted(stratum.names)
     return [
         f"        if {first}not _g_changed.isdisjoint(_g_S{index}):",
-        *(f"            {local} = {{}}" for local in tables),
+        *(
+            f"            {local} = {_empty(name, columnar)}"
+            for name, local in zip(predicates, tables, strict=True)
+        ),
         *body,
         "        else:",
         "            _maxb -= " + " + ".join(f"_len({t})" for t in tables),
     ]
+
+
+def _empty(name: str, columnar: Mapping[str, str]) -> str:
+    """A predicate's empty table: a dictionary, or beliefs from a type's columns."""
+    kind = columnar.get(name)
+    if kind is None:
+        return "{}"
+    return f"_BeliefColumns({constant(name)}, {columns_local(kind)})"
 
 
 def _inputs(stratum: Stratum) -> frozenset[object]:

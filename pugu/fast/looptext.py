@@ -53,14 +53,42 @@ def _loop(_g_args):
     _g_controlled = _controlled(_g_caps, _g_state.percepts.rows)
     if not _plain(_g_state.percepts):
         raise _Replay
-{emitters}    while True:
+{columns}{emitters}    while True:
         _g_P = _g_state.percepts
         _g_B = _g_state.beliefs
+        _Tget = _g_B.tables.get
+{indexes}"""
+
+INDEXES = """\
         _g_R = _g_P.rows
         _g_I = _g_P.tables
         _Rget = _g_R.get
         _Iget = _g_I.get
-        _Tget = _g_B.tables.get
+        _Sget = _Tget
+"""
+"""The scalar loop's indexes: the state's own (``_Sget``: the skills' beliefs)."""
+
+WIDE_START = """\
+    _raising()
+    _g_SR, _g_ST = _split(_g_state.percepts, _g_WIDE)
+    _g_lookups = _g_args.lookups
+    _g_SB = _subsets(_g_state.beliefs.tables, _g_lookups)
+"""
+"""A loop over wide types keeps the other types' rows and tables itself."""
+
+WIDE_INDEXES = """\
+        _g_R = _g_SR
+        _g_I = _g_ST
+        _Rget = _g_P.rows.get
+        _Iget = _g_P.tables.get
+        _Sget = _g_SB.get
+"""
+"""Its indexes: the other types' for its own work, the state's (which make a
+wide type's rows when first read) for the rules, and for the skills and the
+target the beliefs they may look up (`pugu.fast.columns.subsets`)."""
+
+WIDE_SUBSETS = """\
+        _g_SB = _subsets(_g_bt, _g_lookups)
 """
 
 SCORE = """\
@@ -70,7 +98,7 @@ SCORE = """\
 
 ENDS = """\
         _g_utilities = _tuple(_g_ev)
-        _g_q = _dget(_Tget(_g_tpred, _NOB), _g_tids)
+        _g_q = _dget(_Sget(_g_tpred, _NOB), _g_tids)
         _g_ver = @HELD@
         if @REACHED@ or _g_index + 1 >= _g_limit:
             _g_done.update(_g_ach)
@@ -80,7 +108,7 @@ ENDS = """\
         _g_sget = _g_sums.get
         _g_active = []
         for _g_intention, _g_code in _g_skills:
-            _g_found = _g_code(_Rget, _Iget, _Tget, _th)
+            _g_found = _g_code(_Rget, _Iget, _Sget, _th)
             if _g_found is not None:
                 _g_mm, _g_values = _g_found
                 for _g_ea, _g_x in _g_values:
@@ -141,10 +169,7 @@ APPLY = """\
             if not @STILL@:
                 break
         else:
-            _g_done.update(_g_ach)
-            yield _g_made_step, None
-            return
-        _g_copied = _set()
+{still}        _g_copied = _set()
         _g_xs = _iter(_D.values())
         for _g_kind, _g_entity, _g_changes in _g_plan:
             _g_found = _Iget(_g_entity)
@@ -164,8 +189,37 @@ APPLY = """\
                     _g_copied.add(_g_kind)
                 _g_table[_g_attr] = _g_total
                 _g_pair_add(_g_pair)
-{rows}        _g_attrs = _set(_g_pairs)
+{rows}{applied}        _g_attrs = _set(_g_pairs)
+{percepts}"""
+
+STILL_END = """\
+            _g_done.update(_g_ach)
+            yield _g_made_step, None
+            return
+"""
+"""The end of a run in which nothing changes any more."""
+
+WIDE_STILL = """\
+            if not ({moving}):
+                _g_done.update(_g_ach)
+                yield _g_made_step, None
+                return
+"""
+"""That end, in a loop over wide types: unless some column still changes."""
+
+WIDE_APPLIED = """\
+        _C{hex}, _g_cp = _CD{hex}.applied(_C{hex})
+        _g_pairs += _g_cp
+"""
+"""A wide type's columns after its changes; the pairs changed join the others."""
+
+PERCEPTS = """\
         _g_percepts = _Percepts(_g_rows, _g_tables)
+"""
+
+WIDE_PERCEPTS = """\
+        _g_percepts = _column_percepts(_g_rows, _g_tables, ({columns}))
+        _g_SR, _g_ST = _g_rows, _g_tables
 """
 
 INFER_GENERAL = """\

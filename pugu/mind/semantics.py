@@ -77,6 +77,10 @@ def clamped(veracity: float) -> float:
 
 
 CLAMPED = "0.0 if {veracity} <= 0.0 else 1.0 if {veracity} >= 1.0 else {veracity}"
+CLAMPED_COLUMN = (
+    "_where({veracity} <= 0.0, 0.0, _where({veracity} >= 1.0, 1.0, {veracity}))"
+)
+"""`clamped` of a column of veracities (``_where`` is ``numpy.where``)."""
 
 
 def replaces(new: float, old: float) -> bool:

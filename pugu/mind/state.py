@@ -61,6 +61,7 @@ class Percepts:
     __slots__ = (
         "_by_ident",
         "_by_kind",
+        "_columns",
         "_hash",
         "_items",
         "_plain",
@@ -69,7 +70,12 @@ class Percepts:
     )
 
     def __init__(
-        self, rows: Rows, tables: Mapping[tuple[str, str], Mapping[str, Value]]
+        self,
+        rows: Rows,
+        tables: Mapping[tuple[str, str], Mapping[str, Value]],
+        *,
+        plain: bool | None = None,
+        columns: Mapping[str, object] | None = None,
     ):
         self._rows = rows
         self._tables = tables
@@ -77,7 +83,8 @@ class Percepts:
         self._by_ident: dict[tuple[str, str], Percept] | None = None
         self._items: tuple[Percept, ...] | None = None
         self._hash: int | None = None
-        self._plain: bool | None = None
+        self._plain = plain
+        self._columns = columns
 
     @staticmethod
     def of(percepts: Iterable[Percept]) -> Percepts:
@@ -134,6 +141,15 @@ class Percepts:
         if found is None:
             found = self._items = tuple(chain.from_iterable(self.by_kind.values()))
         return found
+
+    @property
+    def columns(self) -> Mapping[str, object]:
+        """What the fast tier made this set's wide types from (`pugu.fast.columns`).
+
+        Its rows and tables of those types are `pugu.mind.deferred` mappings
+        over them, made when first read; for any other set, nothing.
+        """
+        return self._columns or {}
 
     @property
     def plain(self) -> bool:

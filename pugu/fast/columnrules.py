@@ -1,0 +1,394 @@
+"""Rules over a wide type, written to run on its columns (`pugu.fast.columns`).
+
+A rule whose last pattern ranges over a wide type (with its ``^id`` a new
+variable) matches its other patterns as `pugu.fast.rulegen` writes them,
+one Python loop each, and then every entity of the wide type at once: the
+pattern's constant slots and the rule's ``:tests`` over its columns become
+a mask of the entities that match (``_cm``), its variables columns, and its
+binds, values and tests numpy text (`pugu.fast.columnexpr`). The bodies do
+what `pugu.fast.rulebody`'s do with each match, in the same order:
+
+* a concept (only a predicate's sole rule, `fresh`) adds one run of
+  beliefs to its `pugu.fast.columns.BeliefColumns` (``_F``);
+* a motive emits ``(ids, value)`` for each matching entity whose value is
+  not zero, in row order;
+* a process adds its changes to the type's `pugu.fast.columns.Changes`
+  (``_CD`` and the type's name in hexadecimal).
+
+Each writer returns None for a rule it does not take (another shape, an
+expression `pugu.fast.columnexpr` does not write): the loop then runs no
+columns for that type.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from pugu.expr.codegen import constant
+from pugu.expr.library import FunctionLibrary
+from pugu.fast.columnexpr import ArrayWriter, NotColumnar
+from pugu.fast.kinds import RuleText
+from pugu.fast.rulebody import RuleForm
+from pugu.fast.rulegen import RuleSource
+from pugu.kb.model import BeliefPattern, EntityPattern, Rule, Slot
+from pugu.lang import syntax as syn
+from pugu.lang.syntax import Call, Expr, Num, Sym, Value, Var
+from pugu.mind.semantics import CLAMPED_COLUMN
+
+
+def columns_local(kind: str) -> str:
+    """The loop's local holding a wide type's `Columns` in the current state."""
+    return f"_C{kind.encode().hex()}"
+
+
+def changes_local(kind: str) -> str:
+    """The loop's local holding a wide type's `Changes` in the current cycle."""
+    return f"_CD{kind.encode().hex()}"
+
+
+@dataclass(slots=True)
+class ColumnSource(RuleSource):
+    """`RuleSource` whose pattern over a `wide` type matches its entities at once."""
+
+    wide: frozenset[str] = frozenset()
+    arrays: set[str] = field(default_factory=set)  # variables holding columns
+    kind: str | None = None  # the wide type, once matched
+    ident: str | None = None  # the variable of its ids
+    mask: str = "True"  # which of its entities still match
+    size: str = ""  # the local holding how many entities it has
+    index: tuple[str, str] | None = None  # (mask, local of its live entities' rows)
+
+    def _entity(self, pattern: EntityPattern) -> bool:
+        if self.kind is not None:
+            raise NotColumnar("a pattern after the wide one")
+        if pattern.kind not in self.wide:
+            return RuleSource._entity(self, pattern)
+        slot = pattern.ident
+        if slot.var is None or slot.var in self.variables:
+            raise NotColumnar("a wide pattern with a bound id")
+        self.kind, self.ident = pattern.kind, slot.var
+        columns = self.fresh("_c")
+        self.emit(f"{columns} = {columns_local(pattern.kind)}")
+        self.size = self.fresh("_cn")
+        self.emit(f"{self.size} = _len({columns}.ids)")
+        self.variables[slot.var] = f"{columns}.ids"
+        self.texts.add(slot.var)
+        for item in pattern.slots:
+            self._column_slot(item, columns)
+        return True
+
+    def _column_slot(self, slot: Slot, columns: str) -> None:
+        """Narrow the mask by a constant or bound slot, or bind a column."""
+        attr = constant(slot.attr)
+        if slot.var is None:
+            self._narrow(f"{columns}.equal({attr}, {constant(slot.const)})")
+            return
+        if slot.var in self.variables:
+            if slot.var in self.texts:
+                raise NotColumnar("an id compared with a column")
+            local = self.fresh("_v")
+            self.emit(f"{local} = {columns}.column({attr})")
+            self.emit(f"if {local} is None: {self.fail()}")
+            self._narrow(f"({local} == {self.variables[slot.var]})")
+            return
+        local = self.fresh("_v")
+        self.emit(f"{local} = {columns}.column({attr})")
+        self.emit(f"if {local} is None: {self.fail()}")
+        self.variables[slot.var] = local
+        self.arrays.add(slot.var)
+
+    def _narrow(self, test: str) -> None:
+        mask = self.fresh("_cm")
+        self.emit(f"{mask} = {self.mask} & {test}")
+        self.mask = mask
+
+    def _live(self) -> str:
+        """A local with the rows of the entities that still match (None: all)."""
+        if self.mask == "True":
+            return "None"
+        if self.index is None or self.index[0] != self.mask:
+            local = self.fresh("_ci")
+            self.emit(f"{local} = _live({self.mask}, {self.size})")
+            self.index = (self.mask, local)
+        return self.index[1]
+
+    def _belief(self, pattern: BeliefPattern) -> bool:
+        if self.kind is not None:
+            raise NotColumnar("a belief pattern after the wide one")
+        return RuleSource._belief(self, pattern)
+
+    def bind_variable(self, name: str, local: str, *, text: bool) -> None:
+        """`RuleSource.bind_variable`: the variable holds no column now."""
+        RuleSource.bind_variable(self, name, local, text=text)
+        self.arrays.discard(name)
+
+    def value(self, expr: Expr, *, number: bool = False) -> str:
+        """`RuleSource.value`, or a column of values where `expr` reads a column."""
+        if not self._reads_columns(expr, self.arrays):
+            return RuleSource.value(self, expr, number=number)
+        index = self._live()
+        text = self._array_text(expr, self.variables, frozenset(self.arrays), index)
+        local = self.fresh("_w")
+        if index == "None":  # a value for every entity already
+            self.emit(f"{local} = {text}")
+        else:
+            self.emit(f"{local} = _spread({text}, {index}, {self.size})")
+        return local
+
+    def binds(self, binds: tuple[tuple[str, Expr], ...]) -> None:
+        """`RuleSource.binds`; a bind over columns is a column."""
+        for name, expr in binds:
+            columnar = self._reads_columns(expr, self.arrays)
+            local = self.value(expr)
+            self.bind_variable(name, local, text=False)
+            if columnar:
+                self.arrays.add(name)
+
+    def tests(self, tests: tuple[Expr, ...]) -> None:
+        """`RuleSource.tests`; a test over columns narrows the mask."""
+        for expr in tests:
+            if not self._reads_columns(expr, self.arrays):
+                RuleSource.tests(self, (expr,))
+                continue
+            writer = self._array_writer(self.variables, frozenset(self.arrays))
+            index = self._live()
+            found = writer.test(self._plain(expr), index)
+            if index == "None":
+                self._narrow(found)
+            else:
+                self._narrow(f"_spread({found}, {index}, {self.size}, False)")
+
+    def _reads_columns(self, expr: Expr, arrays: set[str] | frozenset[str]) -> bool:
+        names = {v.name for v in _all_vars(expr)}
+        if self.ident is not None and self.ident in names:
+            raise NotColumnar("a wide entity's id in an expression")
+        return bool(names & arrays)
+
+    def _array_writer(
+        self, variables: Mapping[str, str], arrays: frozenset[str]
+    ) -> ArrayWriter:
+        return ArrayWriter(self._writer(dict(variables)), variables, arrays)
+
+    def _plain(self, expr: Expr) -> Expr:
+        """`expr` if it calls no user function (tests are written whole)."""
+        if any(c.op in self.library.definitions for c in _calls(expr)):
+            raise NotColumnar("a user function in a test over columns")
+        return expr
+
+    def _array_text(
+        self,
+        expr: Expr,
+        variables: Mapping[str, str],
+        arrays: frozenset[str],
+        index: str,
+    ) -> str:
+        """Numpy text of `expr` for the entities of `index`, a user function inlined.
+
+        As `_inlined` does, a call's arguments and the function's binds go
+        into locals first (spread to every entity, so that they are read
+        as columns are).
+        """
+        definition = None
+        if isinstance(expr, Call):
+            definition = self.library.definitions.get(expr.op)
+        if definition is None:
+            if any(c.op in self.library.definitions for c in _calls(expr)):
+                raise NotColumnar("a user function inside an expression")
+            writer = self._array_writer(variables, arrays)
+            text = writer.value(expr, index)
+            self._add_called(writer.scalar)
+            return text
+        assert isinstance(expr, Call)
+        inner: dict[str, str] = {}
+        columns: set[str] = set()
+        for param, arg in zip(definition.params, expr.args, strict=True):
+            if isinstance(arg, Var) and arg.name in arrays:
+                inner[param.name] = variables[arg.name]  # a column as it is
+                columns.add(param.name)
+                continue
+            if isinstance(arg, (Var, Num, Sym)) and not _reads(arg, arrays):
+                inner[param.name] = self._array_text(arg, variables, arrays, index)
+                continue
+            inner[param.name] = self._spread(
+                self._array_text(arg, variables, arrays, index), index, arg, arrays
+            )
+            if _reads(arg, arrays):
+                columns.add(param.name)
+        for name, bind in definition.binds:
+            found = frozenset(columns)
+            text = self._array_text(bind, inner, found, index)
+            inner[name] = self._spread(text, index, bind, found)
+            if _reads(bind, found):
+                columns.add(name)
+        return self._array_text(definition.value, inner, frozenset(columns), index)
+
+    def _spread(self, text: str, index: str, expr: Expr, arrays: frozenset[str]) -> str:
+        """A local holding `text`: spread to every entity if it reads a column."""
+        local = self.fresh("_i")
+        if _reads(expr, arrays) and index != "None":
+            self.emit(f"{local} = _spread({text}, {index}, {self.size})")
+        else:
+            self.emit(f"{local} = {text}")
+        return local
+
+    def split_ids(self, slots: tuple[Slot, ...]) -> str:
+        """The ids before the wide entity's, as tuple text; it must come last, once."""
+        *before, last = slots
+        if last.var != self.ident or any(s.var == self.ident for s in before):
+            raise NotColumnar("head ids without the wide entity last")
+        ids = self.ids(tuple(before))
+        if ids is None:
+            raise NotColumnar("an unbound head id")
+        return ids
+
+
+def _all_vars(expr: Expr) -> list[Var]:
+    match expr:
+        case Var():
+            return [expr]
+        case Call():
+            return [v for arg in expr.args for v in _all_vars(arg)]
+        case syn.Cond():
+            parts = [p for clause in expr.clauses for p in clause]
+            if expr.default is not None:
+                parts.append(expr.default)
+            return [v for p in parts for v in _all_vars(p)]
+        case syn.If():
+            return [
+                v for p in (expr.test, expr.then, expr.orelse) for v in _all_vars(p)
+            ]
+    return []
+
+
+def _calls(expr: Expr) -> list[Call]:
+    match expr:
+        case Call():
+            return [expr, *(c for arg in expr.args for c in _calls(arg))]
+        case syn.Cond():
+            parts = [p for clause in expr.clauses for p in clause]
+            if expr.default is not None:
+                parts.append(expr.default)
+            return [c for p in parts for c in _calls(p)]
+        case syn.If():
+            return [c for p in (expr.test, expr.then, expr.orelse) for c in _calls(p)]
+    return []
+
+
+def _reads(expr: Expr, arrays: frozenset[str]) -> bool:
+    return any(v.name in arrays for v in _all_vars(expr))
+
+
+def _matched(
+    rule: Rule,
+    form: RuleForm,
+    library: FunctionLibrary,
+    params: Mapping[str, Value],
+    wide: frozenset[str],
+    budget: bool = False,
+) -> ColumnSource:
+    """A column writer that has matched `rule` and run its binds and tests."""
+    source = ColumnSource(library, params, "None", budget=budget, wide=wide)
+    if not source.patterns((*rule.elements, *rule.conditions)) or source.kind is None:
+        raise NotColumnar("no wide pattern")
+    for name, expr in form.binds:
+        if not source.bound(expr):
+            raise NotColumnar("an unbound variable")
+        source.binds(((name, expr),))
+    if not all(source.bound(t) for t in form.tests):
+        raise NotColumnar("an unbound variable")
+    source.tests(form.tests)
+    return source
+
+
+def concept_columns(
+    head: BeliefPattern,
+    rule: Rule,
+    form: syn.ConceptDef,
+    library: FunctionLibrary,
+    params: Mapping[str, Value],
+    wide: frozenset[str],
+) -> RuleText | None:
+    """The body of a predicate's sole rule over columns: ``_F.add(run)``, ``_n``."""
+    try:
+        source = _matched(rule, form, library, params, wide, budget=True)
+        source.prologue = ("_mismatch = 0.0", "_ch = False", "_n = 0")
+        before = source.split_ids(head.ids)
+        veracity = "1.0"
+        if form.veracity is not None:
+            veracity = source.value(form.veracity, number=True)
+        clamped = source.fresh("_w")
+        source.emit(f"{clamped} = {CLAMPED_COLUMN.format(veracity=veracity)}")
+        attrs = _head_columns(head.slots, source)
+        source.emit(
+            f"_n += _F.add({before}, {source.mask} & ({clamped} > _vt), "
+            f"{clamped}, {attrs})"
+        )
+        source.emit("if _n > _maxb: _replay()")
+    except NotColumnar:
+        return None
+    return source.rule_text()
+
+
+def _head_columns(slots: tuple[Slot, ...], source: ColumnSource) -> str:
+    """The head's attributes (sorted by name) as ``(('a', values), ...)`` text."""
+    values: dict[str, str] = {}
+    for slot in slots:
+        if slot.var is None:
+            values[slot.attr] = constant(slot.const)
+        elif slot.var in source.variables:
+            if slot.var == source.ident:
+                raise NotColumnar("an id as a head attribute")
+            values[slot.attr] = source.variables[slot.var]
+    items = "".join(f"({constant(n)}, {values[n]}), " for n in sorted(values))
+    return f"({items})"
+
+
+def motive_columns(
+    head: BeliefPattern,
+    rule: Rule,
+    form: syn.MotiveDef,
+    library: FunctionLibrary,
+    params: Mapping[str, Value],
+    wide: frozenset[str],
+) -> RuleText | None:
+    """The body of a motive over columns: ``_emit((ids, value))`` where non-zero."""
+    try:
+        source = _matched(rule, form, library, params, wide)
+        before = source.split_ids(head.ids)
+        value = source.value(form.function, number=True)
+        ids = source.variables[source.ident or ""]
+        source.emit(f"for _ci, _cx in _emits({ids}, {source.mask}, {value}):")
+        source.emit(f"    _emit(((*{before}, _ci), _cx))")
+    except NotColumnar:
+        return None
+    return source.rule_text()
+
+
+def process_columns(
+    rule: Rule,
+    form: syn.ProcessDef,
+    library: FunctionLibrary,
+    params: Mapping[str, Value],
+    wide: frozenset[str],
+) -> RuleText | None:
+    """The body of a process over columns: its changes added to the type's totals."""
+    try:
+        source = _matched(rule, form, library, params, wide)
+        kind = source.kind or ""
+        made: list[tuple[str, str]] = []
+        for update in form.changes:
+            term = update.ident
+            if update.kind != kind or not isinstance(term, Var):
+                raise NotColumnar("a change to another entity")
+            if term.name != source.ident:
+                raise NotColumnar("a change to another entity")
+            for attr, expr in update.values:
+                made.append((attr, source.value(expr, number=True)))
+        for attr, local in sorted(made, key=lambda item: item[0]):
+            source.emit(
+                f"{changes_local(kind)}.add({constant(attr)}, {source.mask}, {local})"
+            )
+    except NotColumnar:
+        return None
+    return source.rule_text()
