@@ -246,6 +246,8 @@ def show_scenes(rounds: int, quick: bool) -> str:
         [
             f"{r.objects:,}",
             ms(r.seconds),
+            f"**{r.ratio:.1f}**",
+            "-" if r.scalar is None else ms(r.scalar),
             str(r.states),
             "-" if r.per_object_state is None else f"{r.per_object_state * 1e6:.2f}",
         ]
@@ -265,7 +267,14 @@ def show_scenes(rounds: int, quick: bool) -> str:
     return (
         "### Wide scenes: the obstacle scenario with far rocks\n\n"
         + table(
-            ["far objects", "plan ms", "simulated states", "µs per object per state"],
+            [
+                "far objects",
+                "plan ms",
+                "/ plain",
+                "scalar loop ms",
+                "simulated states",
+                "µs per object per state",
+            ],
             padded,
         )
         + "\n\n### Cluttered fields: peak memory of load and plan\n\n"

@@ -25,7 +25,8 @@ from pathlib import Path
 
 from benchmarks import fields
 from benchmarks.timing import median_seconds
-from pugu.kb.load import load_problem
+from pugu.fast import simulation as fast_simulation
+from pugu.kb.load import Problem, load_problem
 from pugu.task import plan_task
 
 PADDING = (0, 10, 100, 1_000, 10_000)
@@ -39,26 +40,45 @@ class Padded:
     seconds: float
     states: int
     per_object_state: float | None  # seconds each rock adds to a state
+    ratio: float  # to the plain scenario
+    scalar: float | None  # seconds on the scalar loop (no columns), up to 1,000
 
 
 def padded_rows(sizes: tuple[int, ...], rounds: int) -> list[Padded]:
-    """Each padded scene planned, `rounds` times (once from 1,000 objects)."""
+    """Each padded scene planned, `rounds` times (three at 10,000 objects).
+
+    Planning uses columns for the rocks (`pugu.fast.columns`) from
+    `pugu.fast.simulation.WIDE` objects on; up to 1,000 rocks the scene is
+    also planned with that threshold out of reach (the scalar loop alone).
+    """
     rows: list[Padded] = []
-    plain: float | None = None
+    plain = 0.0
     with tempfile.TemporaryDirectory() as folder:
         for size in sizes:
             text = fields.padded("obstacles", size, seed=1)
             problem = load_problem(fields.write(text, Path(folder), f"pad{size}"))
             result = plan_task(problem)
             states = result.stats.simulated_states
-            times = 1 if size >= 1_000 else rounds
+            times = 3 if size >= 10_000 else rounds
             seconds = median_seconds(partial(plan_task, problem), times)
             plain = seconds if size == 0 else plain
-            extra = None
-            if size and plain is not None:
-                extra = (seconds - plain) / (size * states)
-            rows.append(Padded(size, seconds, states, extra))
+            extra = (seconds - plain) / (size * states) if size else None
+            scalar = None
+            if 0 < size <= 1_000:
+                scalar = _scalar_seconds(problem, times)
+            rows.append(Padded(size, seconds, states, extra, seconds / plain, scalar))
     return rows
+
+
+def _scalar_seconds(problem: Problem, rounds: int) -> float:
+    """Planning time with the columns' threshold out of reach."""
+    wide = fast_simulation.WIDE
+    fast_simulation.WIDE = 10**12
+    try:
+        plan_task(problem)
+        return median_seconds(partial(plan_task, problem), rounds)
+    finally:
+        fast_simulation.WIDE = wide
 
 
 KEPT = (0, 4, 1_000_000)
@@ -80,7 +100,8 @@ class Memory:
 _PLAN = """
 import json, statistics, sys, time
 from dataclasses import replace
-from pugu.kb.load import load_problem
+from pugu.fast import simulation as fast_simulation
+from pugu.kb.load import Problem, load_problem
 from pugu.task import plan_task
 problem = load_problem(sys.argv[1])
 settings = replace(problem.settings, kept_trajectories=int(sys.argv[2]))

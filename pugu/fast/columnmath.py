@@ -37,7 +37,7 @@ def emits(
         hits = np.flatnonzero(chosen & (values != 0.0))
         listed = values.tolist()
         return ((ids[i], listed[i]) for i in hits.tolist())
-    value = values.item() if isinstance(values, np.ndarray) else values
+    value = values.item() if isinstance(values, (np.ndarray, np.generic)) else values
     if value == 0.0:
         return iter(())
     hits = np.flatnonzero(np.broadcast_to(chosen, len(ids)))

@@ -317,6 +317,8 @@ def _item(values: Array | Value, row: int) -> Value:
     """One entity's value (a Python float), or a scalar as it is."""
     if isinstance(values, np.ndarray):
         return (values[row] if values.ndim else values).item()  # type: ignore[no-any-return]
+    if isinstance(values, np.generic):  # a numpy scalar, as a Python one
+        return values.item()  # type: ignore[no-any-return]
     return values
 
 
@@ -326,5 +328,7 @@ def _chosen(values: Array | Value, chosen: Array, count: int) -> Iterator[Any]:
         if values.ndim:
             listed: list[Any] = values[chosen].tolist()
             return iter(listed)
+        values = values.item()
+    elif isinstance(values, np.generic):  # a numpy scalar, as a Python one
         values = values.item()
     return repeat(values, count)

@@ -13,6 +13,7 @@ against the scalar one, value by value, on random expressions.
 from __future__ import annotations
 
 import dataclasses
+import os
 import random
 from pathlib import Path
 from typing import Any
@@ -275,6 +276,8 @@ def _compiled(text: str, names: dict[str, object], params: list[str]) -> Any:
     return scope["_f"]
 
 
+EXPRESSIONS = _expressions()
+
 column_floats = st.lists(
     st.sampled_from([0.0, -0.0, 1.0, -1.0, 0.25, 3.0, 1e308, -1e308, 1e-320, 0.9]),
     min_size=3,
@@ -283,7 +286,7 @@ column_floats = st.lists(
 
 
 @settings(max_examples=250, deadline=None)
-@given(_expressions(), column_floats, column_floats, st.sampled_from([0.5, -2.0]))
+@given(EXPRESSIONS, column_floats, column_floats, st.sampled_from([0.5, -2.0]))
 def test_a_column_expression_gives_each_entity_the_scalar_value(
     expr: Expr, xs: list[float], ys: list[float], c: float
 ) -> None:
@@ -403,10 +406,9 @@ def column_problems(draw: st.DrawFn) -> tuple[Problem, Percepts, str]:
     """Random rules over a wide type of links, and a scene of many links."""
     names = {"a": "?w", "b": "?v", "c": "?x"}
     parts = {
-        key: _text(draw(_expressions()), names)
-        for key in ("bind", "veracity", "utility", "change")
+        key: _text(draw(EXPRESSIONS), names)
+        for key in ("bind", "veracity", "utility", "change", "test")
     }
-    parts["test"] = _text(draw(_expressions()), names)
     text = COLUMN_KNOWLEDGE.format(**parts)
     kb = compiled(text)
     made = [Percept.make("blob", "B1", {"x": draw(wide_values), "y": 0.0})]
@@ -423,7 +425,7 @@ def column_problems(draw: st.DrawFn) -> tuple[Problem, Percepts, str]:
 
 
 @settings(
-    max_examples=120,
+    max_examples=120 * int(os.environ.get("PUGU_FUZZ_SCALE", "1")),  # as the fuzz tests
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
 )
