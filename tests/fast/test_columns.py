@@ -435,9 +435,11 @@ def test_random_rules_over_columns_simulate_alike(
 ) -> None:
     problem, scene, _ = made
     intentions = [Intention("push", ("B1", "L1"))]
+    before = np.geterr()
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(fast_simulation, "WIDE", 2)
         on_columns = _states(problem, scene, intentions)
+    assert np.geterr() == before  # numpy raises inside the loop's own context only
     assert _states(problem, scene, intentions) == on_columns
     with general_path():
         assert _states(problem, scene, intentions) == on_columns
