@@ -11,7 +11,6 @@ right subplan). `PlanResult` says how the search ended with a `PlanStatus`.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass
 from enum import StrEnum
 
 from pugu import display
@@ -19,11 +18,12 @@ from pugu.kb.load import Problem
 from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import State
+from pugu.records import record
 from pugu.simulation import Simulation, Step, trajectory
 from pugu.utility import UtilityEvent
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class MotionPlan:
     """A set of intentions for one target, with its simulated outcome."""
 
@@ -86,7 +86,7 @@ class Role(StrEnum):
     RIGHT = "right"
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class PlanNode:
     """One element of a task plan's AND tree (paper Table 3).
 
@@ -119,7 +119,7 @@ class PlanNode:
         return (*down, *own, *right)
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class TaskPlan:
     """A complete task plan with its score."""
 
@@ -154,7 +154,7 @@ class PlanStatus(StrEnum):
     LIMIT_REACHED = "limit_reached"
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class SearchStats:
     """What a planning run cost; `seconds` is the only measured time."""
 
@@ -165,7 +165,7 @@ class SearchStats:
     seconds: float
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class PlanResult:
     """The ranked plans a task-planning run found, and why it stopped."""
 

@@ -16,16 +16,17 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import field, replace
 from types import MappingProxyType
 
 from pugu.errors import PugScenarioError
 from pugu.lang.reader import ReaderLimits
 from pugu.lang.span import Span
 from pugu.lang.syntax import Value
+from pugu.records import record
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class Settings:
     """Every tunable number of the architecture, frozen."""
 
@@ -55,7 +56,7 @@ class Settings:
         return ReaderLimits(max_bytes=self.max_file_bytes, max_depth=self.max_depth)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class SettingSpec:
     """One setting: its attribute, its type, and what it means."""
 

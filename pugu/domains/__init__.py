@@ -7,12 +7,14 @@ path that exists on disk always wins over a shipped name.
 
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 
 from pugu.errors import PugScenarioError
 
-DOMAINS_DIR = Path(str(resources.files("pugu.domains")))
+DOMAINS_DIR = Path(__file__).parent
+"""This package's directory (what ``importlib.resources.files`` gives for it,
+without importing ``importlib.resources``, its zip and temporary-file support
+that an installed package's directory never needs)."""
 
 
 def shipped_files() -> list[Path]:

@@ -14,9 +14,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any
+
+from pugu.records import record
 
 
 class Emit(StrEnum):
@@ -29,7 +30,7 @@ class Emit(StrEnum):
     LOGIC = "logic"  # and / or / not with short-circuit
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Builtin:
     """An operator or function: name, arity range, emission, implementation."""
 

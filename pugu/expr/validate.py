@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
 
 from pugu.errors import PugDefinitionError, PugResourceError
 from pugu.expr.builtins import BUILTINS, SPECIAL_FORMS, Builtin
 from pugu.lang.syntax import MISMATCH, Call, Cond, Expr, If, Num, Special, Value, Var
+from pugu.records import record
 
 MAX_NESTING = 100
 """Deepest nesting of calls, ``cond`` and ``if`` in one expression.
@@ -30,7 +30,7 @@ RESERVED = frozenset(BUILTINS) | frozenset(SPECIAL_FORMS) | {"t"}
 """Names a user function may not take: builtins, special forms and ``t``."""
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Scope:
     """What an expression may name.
 

@@ -10,10 +10,8 @@ levels, past Python's own stack) and suggest near misses.
 
 from __future__ import annotations
 
-import difflib
 import itertools
 from collections.abc import Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass
 
 from pugu.kb.diagnostics import Diagnostic, Severity
 from pugu.lang.build import Document
@@ -35,12 +33,13 @@ from pugu.lang.syntax import (
     Update,
     Var,
 )
+from pugu.records import record
 
 RuleDef = ConceptDef | SkillDef | MotiveDef | ProcessDef
 """The four rule forms that match patterns (paper 3.1)."""
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Index:
     """The names a set of documents defines and mentions, in load order."""
 
@@ -240,5 +239,7 @@ def suggest(name: str, candidates: Iterable[str]) -> str:
     pool = set(itertools.islice(candidates, 4 * MAX_SUGGESTION_CANDIDATES + 1))
     if len(pool) > MAX_SUGGESTION_CANDIDATES:
         return ""
+    import difflib  # only a file with an unknown name asks (start-up, issue 17)
+
     close = difflib.get_close_matches(name, sorted(pool), n=1)
     return f" (did you mean {close[0]}?)" if close else ""

@@ -20,8 +20,6 @@ expression nests deeper than the compiler's limit.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from pugu.expr.builtins import BUILTINS, Builtin, Emit
 from pugu.expr.validate import MAX_NESTING
 from pugu.kb.check_index import (
@@ -50,12 +48,13 @@ from pugu.lang.syntax import (
     Update,
     Var,
 )
+from pugu.records import record
 
 _SYMBOLS_ALLOWED = frozenset({"=", "/="})
 """Builtins besides the logic forms that may compare symbol constants."""
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class _Place:
     """Where an expression stands: the rule, the field, what binds there."""
 

@@ -8,11 +8,11 @@ span it is about.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from enum import StrEnum
 
 from pugu.errors import PugError
 from pugu.lang.span import Span
+from pugu.records import record
 
 
 class Severity(StrEnum):
@@ -22,7 +22,7 @@ class Severity(StrEnum):
     WARNING = "warning"
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Diagnostic:
     """One finding of the checker."""
 

@@ -12,7 +12,7 @@ the knowledge base's `memo`.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import field
 from types import MappingProxyType
 from typing import TypeVar
 
@@ -33,11 +33,12 @@ from pugu.kb.model import (
 from pugu.kb.strata import Stratum, stratify
 from pugu.lang import syntax as syn
 from pugu.lang.syntax import Value
+from pugu.records import record
 
 T = TypeVar("T")
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class KnowledgeBase:
     """Concepts, skills, motives and processes in file order, plus indexes."""
 
@@ -169,7 +170,7 @@ def slot(attr: str, term: syn.Term) -> Slot:
             return Slot(attr, const=name)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class _Unit:
     """What compiling one rule needs: the functions, parameters, concept names."""
 

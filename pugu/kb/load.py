@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import hashlib
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 from pugu.errors import PugDefinitionError, PugResourceError, PugScenarioError
@@ -31,10 +30,11 @@ from pugu.kb.model import BeliefPattern
 from pugu.lang.build import Document, build_document
 from pugu.lang.reader import ReaderLimits, read_file
 from pugu.lang.syntax import ControlSpec, Percept, ScenarioDef, Value
+from pugu.records import record
 from pugu.settings import SETTINGS, Settings, apply_settings
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class LoadedFile:
     """One file that was read: its path, content hash and built document."""
 
@@ -43,7 +43,7 @@ class LoadedFile:
     document: Document
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Problem:
     """A scenario ready for the engines: knowledge, percepts, goals, settings."""
 

@@ -11,15 +11,16 @@ first asked, and the reference engines never read it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from pugu.expr.compile import Evaluator
 from pugu.lang import syntax as syn
 from pugu.lang.span import Span
 from pugu.lang.syntax import MotiveKind, Value
+from pugu.records import record
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Slot:
     """One pattern position: an attribute bound to a variable or fixed to a constant.
 
@@ -31,7 +32,7 @@ class Slot:
     const: Value | None = None
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class EntityPattern:
     """Matches a percept of type `kind` whose ``^id`` fits `ident`."""
 
@@ -41,7 +42,7 @@ class EntityPattern:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class BeliefPattern:
     """Matches a belief of `predicate` whose ids fit `ids`; may be negated."""
 
@@ -56,7 +57,7 @@ class BeliefPattern:
 Condition = EntityPattern | BeliefPattern
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Rule:
     """The matching part shared by concepts, skills, motives and processes."""
 
@@ -69,7 +70,7 @@ class Rule:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Update:
     """New values for one entity's attributes (a control or a change)."""
 
@@ -78,7 +79,7 @@ class Update:
     values: tuple[tuple[str, Evaluator], ...]
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Concept:
     """A conceptual rule: infers `head` beliefs with a graded veracity."""
 
@@ -89,7 +90,7 @@ class Concept:
     form: syn.ConceptDef = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Skill:
     """A skill: control equations driven by the mismatch of its target."""
 
@@ -101,7 +102,7 @@ class Skill:
     form: syn.SkillDef = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Motive:
     """A motive: the utility of its head belief when its conditions match."""
 
@@ -113,7 +114,7 @@ class Motive:
     form: syn.MotiveDef = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Process:
     """A process: summed changes to entity attributes on every cycle."""
 

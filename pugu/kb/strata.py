@@ -16,13 +16,13 @@ none of its inputs changed.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 
 from pugu.kb.check_graph import components
 from pugu.kb.model import BeliefPattern, Concept, EntityPattern, Rule
+from pugu.records import record
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Stratum:
     """Concepts inferred together; `recursive` when they depend on each other.
 

@@ -12,7 +12,6 @@ rejected with the field's span and the list of fields the form accepts.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 from pugu.lang.build_scenario import build_scenario, build_setting
@@ -41,6 +40,7 @@ from pugu.lang.syntax import (
     Section,
     SkillDef,
 )
+from pugu.records import record
 
 FieldBuilder = Callable[[SExpr], Any]
 
@@ -85,7 +85,7 @@ _RULE_FIELDS: dict[str, FieldBuilder] = {
 }
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class _FormSpec:
     """What a rule form accepts: its fields, which are required, its noun."""
 
@@ -202,7 +202,7 @@ _SECTIONS: dict[Section, Callable[[SExpr], Any]] = {
 }
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Document:
     """What one file holds: its knowledge sections and at most one scenario."""
 

@@ -18,9 +18,10 @@ from pathlib import Path
 from pugu.errors import PugResourceError, PugScenarioError, PugSyntaxError
 from pugu.lang.sexpr import AtomKind, Comment, SAtom, SExpr, SFile, SList
 from pugu.lang.span import Source, Span
+from pugu.records import record
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class ReaderLimits:
     """Bounds checked before any deep work on a text."""
 

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 
 from pugu.lang.span import Span
+from pugu.records import record
 
 
 class AtomKind(StrEnum):
@@ -28,7 +29,7 @@ class AtomKind(StrEnum):
     STRING = "string"  # "path/to/file.pug"
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Comment:
     """One ``;`` comment, its text without the leading semicolons and space."""
 
@@ -74,7 +75,7 @@ class SList:
 SExpr = SAtom | SList
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class SFile:
     """A whole file: its top-level forms and the comments after the last one."""
 

@@ -9,11 +9,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from pugu.records import record
+
 EXCERPT_WIDTH = 100
 """The most characters of a source line an excerpt shows."""
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Source:
     """A named text: the file name used in messages and the full text."""
 

@@ -14,10 +14,11 @@ relation), and ``^attribute`` terms.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from enum import StrEnum
 
 from pugu.lang.span import Span
+from pugu.records import record
 
 Value = float | str
 """A value in a percept, a belief or an expression: a number or a symbol."""
@@ -26,7 +27,7 @@ MISMATCH = "MISMATCH"
 """The name of the special ``$MISMATCH`` (one minus the target's veracity)."""
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Num:
     """A number literal."""
 
@@ -34,7 +35,7 @@ class Num:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Sym:
     """A symbol constant, such as ``target`` in ``^type target``."""
 
@@ -42,7 +43,7 @@ class Sym:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Var:
     """A ``?variable``; `name` is without the question mark."""
 
@@ -50,7 +51,7 @@ class Var:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Special:
     """``$MISMATCH`` or a named parameter such as ``$avoid-gain``."""
 
@@ -58,7 +59,7 @@ class Special:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Call:
     """An operator or function applied to arguments: ``(+ ?a 1)``."""
 
@@ -67,7 +68,7 @@ class Call:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Cond:
     """``(cond (test value) ... (t value))``; `default` is the ``t`` clause."""
 
@@ -76,7 +77,7 @@ class Cond:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class If:
     """``(if test then else)``."""
 
@@ -91,7 +92,7 @@ Term = Num | Sym | Var
 """What may stand in a pattern slot: a constant or a variable."""
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Pattern:
     """A percept or belief pattern: ``(object ^id ?o ^angle ?a)``.
 
@@ -109,7 +110,7 @@ class Pattern:
     relation: bool = False
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Update:
     """One entity's new values: a ``:control`` or ``:changes`` clause."""
 
@@ -122,7 +123,7 @@ class Update:
 Binds = tuple[tuple[str, Expr], ...]
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class ConceptDef:
     """A conceptual rule (paper 3.1): a graded relation over percepts."""
 
@@ -140,7 +141,7 @@ class ConceptDef:
         return self.head.name
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class SkillDef:
     """A skill (paper 3.1): control equations driven by a target's mismatch."""
 
@@ -162,7 +163,7 @@ class MotiveKind(StrEnum):
     MAINTENANCE = "maintenance"
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class MotiveDef:
     """A motive (paper 3.1): the utility of a belief, as a function of a match."""
 
@@ -180,7 +181,7 @@ class MotiveDef:
         return self.head.name
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class ProcessDef:
     """A process (paper 3.1): summed changes to entity attributes each cycle."""
 
@@ -194,7 +195,7 @@ class ProcessDef:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class FunctionDef:
     """A function written in the language itself, such as the rover's ``*dd``."""
 
@@ -205,7 +206,7 @@ class FunctionDef:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class ParameterDef:
     """A named numeric parameter with its default, used as ``$name``."""
 
@@ -228,7 +229,7 @@ class Section(StrEnum):
     PROCESSES = "processes"
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Percept:
     """A percept in a problem file: a typed entity with attribute values."""
 
@@ -238,7 +239,7 @@ class Percept:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class ControlSpec:
     """A control attribute of an entity type and its cap range ``(low high)``."""
 
@@ -249,7 +250,7 @@ class ControlSpec:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Setting:
     """A named setting or parameter override in a problem file."""
 
@@ -258,7 +259,7 @@ class Setting:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class ScenarioDef:
     """A problem file: knowledge used, percepts, controls, goals and settings."""
 
@@ -271,7 +272,7 @@ class ScenarioDef:
     span: Span = field(compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class Module:
     """What one knowledge file defines, by section, in file order."""
 

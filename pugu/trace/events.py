@@ -13,9 +13,11 @@ every field).
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, fields
 from enum import StrEnum
 from typing import Any, ClassVar
+
+from pugu.records import record
 
 
 class TraceLevel(StrEnum):
@@ -31,7 +33,7 @@ class TraceLevel(StrEnum):
         return list(TraceLevel).index(self)
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class Event:
     """Base of every trace event."""
 
@@ -43,7 +45,7 @@ class Event:
         return {"event": self.kind, **asdict(self)}
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class RunStarted(Event):
     """First event of a run: what ran, on which inputs, with which settings."""
 
@@ -56,7 +58,7 @@ class RunStarted(Event):
     settings: dict[str, Any]
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class RunFinished(Event):
     """Last event of a run: its status and statistics."""
 
@@ -65,7 +67,7 @@ class RunFinished(Event):
     stats: dict[str, Any]
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class StateSimulated(Event):
     """One simulated cycle: beliefs, active intentions, controls, effects, utility."""
 
@@ -80,7 +82,7 @@ class StateSimulated(Event):
     utilities: tuple[dict[str, Any], ...]
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class SimulationFinished(Event):
     """A mental simulation ended."""
 
@@ -96,7 +98,7 @@ class SimulationFinished(Event):
     negative_utility: tuple[dict[str, Any], ...]
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class MotionCandidate(Event):
     """A motion-plan candidate scored against the set it would repair.
 
@@ -130,7 +132,7 @@ class MotionCandidate(Event):
     chosen: bool
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class MotionPlanned(Event):
     """The motion planner's result for one primary intention."""
 
@@ -144,7 +146,7 @@ class MotionPlanned(Event):
     negative_sources: tuple[dict[str, Any], ...]
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class TaskNode(Event):
     """A task-planner node: a (sub)problem expanded, failed or solved.
 
@@ -168,7 +170,7 @@ class TaskNode(Event):
     reason: str | None
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class PlansRanked(Event):
     """The final ranking of task plans, with what each plan's utility is made of."""
 
@@ -176,7 +178,7 @@ class PlansRanked(Event):
     plans: tuple[dict[str, Any], ...]
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class CycleExecuted(Event):
     """One executed cycle in a world: percepts, beliefs, controls, prediction."""
 
@@ -191,7 +193,7 @@ class CycleExecuted(Event):
     predicted: tuple[dict[str, Any], ...]
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class DivergenceFound(Event):
     """Monitoring found the world diverging from the prediction."""
 
@@ -202,7 +204,7 @@ class DivergenceFound(Event):
     entity: str
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class Replanned(Event):
     """A new plan from the perceived state."""
 

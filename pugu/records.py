@@ -1,0 +1,197 @@
+"""`record`: a frozen, slotted dataclass whose methods are not compiled at import.
+
+``@record`` (or ``@record(kw_only=True)``) makes the class that
+``@dataclass(frozen=True, slots=True)`` (with the same ``kw_only``) makes: a
+real dataclass (`dataclasses.fields`, `replace` and `asdict` read it), with
+``__slots__``, ``__match_args__``, an ``__init__`` taking the fields (the
+defaults and default factories of `dataclasses.field` included), a
+``__repr__`` of the fields with ``repr=True``, ``__eq__`` and ``__hash__``
+over the fields with ``compare=True`` (the same tuple the dataclass compares
+and hashes, so the same hash values), assignment and deletion raising
+`dataclasses.FrozenInstanceError`, and pickling and copying.
+
+The difference is the cost of defining it. On Python 3.11 `dataclass`
+writes each of those six methods as source text and compiles it, about
+1 ms per class; a command that loads ninety records pays 0.1 s before it
+does any work (issue 17). `record` asks `dataclass` only for the fields and
+the slots and gives each class the same six methods as closures over its
+field names, made without compiling anything. What does not carry over:
+``__dataclass_params__`` describes what `dataclass` was asked for (no
+methods, not frozen), the ``__init__``'s signature is ``(*args, **kwargs)``
+for `inspect`, and the checks are the records' own (a record may not extend
+a frozen `dataclass`, nor a `dataclass` a record). The records the engines
+make by the thousand per simulated step stay plain dataclasses, whose
+compiled ``__init__`` is faster; `record` is for the ones made per file,
+per plan or per trace event.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import reprlib
+from collections.abc import Callable
+from dataclasses import FrozenInstanceError
+from operator import attrgetter
+from typing import Any, TypeVar, cast, dataclass_transform, overload
+
+T = TypeVar("T", bound=type)
+
+_MISSING = dataclasses.MISSING
+
+
+def _key(names: tuple[str, ...]) -> Callable[[Any], tuple[Any, ...]]:
+    """The tuple of `names`' values, as the dataclass's ``(self.a, self.b)``."""
+    if len(names) > 1:
+        return attrgetter(*names)
+    if names:
+        one = attrgetter(names[0])
+        return lambda self: (one(self),)
+    return lambda self: ()
+
+
+def _init(made: type) -> Callable[..., None]:
+    """An ``__init__`` binding the fields as the dataclass's would."""
+    known = dataclasses.fields(made)
+    positional = tuple(f.name for f in known if not f.kw_only)
+    names = positional + tuple(f.name for f in known if f.kw_only)
+    defaults = {f.name: f.default for f in known if f.default is not _MISSING}
+    factories = {
+        f.name: f.default_factory for f in known if f.default_factory is not _MISSING
+    }
+    qualname = made.__qualname__
+    setter = object.__setattr__
+
+    def __init__(self: Any, *args: Any, **kwargs: Any) -> None:
+        if not kwargs and len(args) == len(positional) == len(names):
+            for name, value in zip(names, args, strict=True):
+                setter(self, name, value)
+            return
+        if len(args) > len(positional):
+            raise TypeError(
+                f"{qualname}.__init__() takes {len(positional) + 1} positional "
+                f"arguments but {len(args) + 1} were given"
+            )
+        for name, value in zip(positional, args, strict=False):
+            if name in kwargs:
+                raise TypeError(
+                    f"{qualname}.__init__() got multiple values for argument {name!r}"
+                )
+            setter(self, name, value)
+        for name in names[len(args) :]:
+            if name in kwargs:
+                setter(self, name, kwargs.pop(name))
+            elif name in defaults:
+                setter(self, name, defaults[name])
+            elif name in factories:
+                setter(self, name, factories[name]())
+            else:
+                raise TypeError(
+                    f"{qualname}.__init__() missing required argument: {name!r}"
+                )
+        if kwargs:
+            raise TypeError(
+                f"{qualname}.__init__() got an unexpected keyword argument "
+                f"{next(iter(kwargs))!r}"
+            )
+
+    return __init__
+
+
+def _repr(names: tuple[str, ...]) -> Callable[[Any], str]:
+    """A ``__repr__`` as the dataclass's: ``Name(a=1, b='x')``."""
+
+    @reprlib.recursive_repr()
+    def __repr__(self: Any) -> str:
+        shown = ", ".join(f"{name}={getattr(self, name)!r}" for name in names)
+        return f"{self.__class__.__qualname__}({shown})"
+
+    return __repr__
+
+
+def _compare(names: tuple[str, ...]) -> tuple[Callable[..., Any], Callable[..., int]]:
+    """``__eq__`` and ``__hash__`` over the tuple of `names`' values."""
+    key = _key(names)
+
+    def __eq__(self: Any, other: object) -> Any:
+        if other.__class__ is self.__class__:
+            return key(self) == key(other)
+        return NotImplemented
+
+    def __hash__(self: Any) -> int:
+        return hash(key(self))
+
+    return __eq__, __hash__
+
+
+def __setattr__(self: Any, name: str, value: object) -> None:
+    """Assignment to a record's field fails, as on a frozen dataclass."""
+    raise FrozenInstanceError(f"cannot assign to field {name!r}")
+
+
+def __delattr__(self: Any, name: str) -> None:
+    """Deletion of a record's field fails, as on a frozen dataclass."""
+    raise FrozenInstanceError(f"cannot delete field {name!r}")
+
+
+def __getstate__(self: Any) -> list[Any]:
+    """The fields' values, for pickling and copying (as a frozen dataclass's)."""
+    return [getattr(self, f.name) for f in dataclasses.fields(self)]
+
+
+def __setstate__(self: Any, state: list[Any]) -> None:
+    """Fill the fields from `__getstate__`'s values."""
+    for f, value in zip(dataclasses.fields(self), state, strict=True):
+        object.__setattr__(self, f.name, value)
+
+
+def _own(cls: type) -> set[str]:
+    """The methods `cls`'s body defines, which `record` keeps (as `dataclass`)."""
+    body = cls.__dict__
+    own = {name for name in ("__init__", "__repr__", "__eq__") if name in body}
+    if body.get("__hash__") is not None or "__hash__" in body and "__eq__" not in body:
+        own.add("__hash__")
+    if "__setattr__" in body or "__delattr__" in body:
+        raise TypeError(f"record {cls.__qualname__} defines __setattr__ or __delattr__")
+    return own
+
+
+def _make(cls: T, kw_only: bool) -> T:
+    """`cls` as a record (see the module's docstring)."""
+    own = _own(cls)
+    made = cast(
+        T,
+        dataclasses.dataclass(
+            cls, init=False, repr=False, eq=False, slots=True, kw_only=kw_only
+        ),
+    )
+    known = dataclasses.fields(made)
+    eq, hash_ = _compare(tuple(f.name for f in known if f.compare))
+    made_here: dict[str, Callable[..., Any]] = {
+        "__init__": _init(made),
+        "__repr__": _repr(tuple(f.name for f in known if f.repr)),
+        "__eq__": eq,
+        "__hash__": hash_,
+    }
+    for name, method in made_here.items():
+        if name not in own:
+            method.__qualname__ = f"{made.__qualname__}.{name}"
+            type.__setattr__(made, name, method)
+    for shared in (__setattr__, __delattr__, __getstate__, __setstate__):
+        type.__setattr__(made, shared.__name__, shared)
+    return made
+
+
+@overload
+def record(cls: T, /) -> T: ...
+
+
+@overload
+def record(*, kw_only: bool = False) -> Callable[[T], T]: ...
+
+
+@dataclass_transform(frozen_default=True, field_specifiers=(dataclasses.field,))
+def record(cls: T | None = None, /, *, kw_only: bool = False) -> T | Callable[[T], T]:
+    """``@dataclass(frozen=True, slots=True)`` without compiling methods."""
+    if cls is not None:
+        return _make(cls, kw_only)
+    return lambda late: _make(late, kw_only)
