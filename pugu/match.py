@@ -14,7 +14,6 @@ Entry points: `match_rule`, `ground_ids`, `pattern_veracity`.
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass
 
 from pugu.kb.model import BeliefPattern, Condition, EntityPattern, Rule, Slot
 from pugu.lang.syntax import Value
@@ -23,11 +22,12 @@ from pugu.mind.beliefs import ground_ids as ground_ids  # re-exported for engine
 from pugu.mind.semantics import negated as negation
 from pugu.mind.semantics import satisfied
 from pugu.mind.state import Beliefs, Percepts
+from pugu.records import record
 
 Env = dict[str, Value]
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Scene:
     """What a rule matches against: percepts, beliefs and the threshold."""
 

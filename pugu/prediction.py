@@ -11,15 +11,15 @@ Entry point: `predict`.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 
 from pugu.faults import check_changes
 from pugu.mind.semantics import still
 from pugu.mind.state import EntityAttr, Percepts, State
 from pugu.processing import Processing, apply_changes
+from pugu.records import record
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Prediction:
     """One cycle's state processing.
 

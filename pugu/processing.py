@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
 
 from pugu.errors import PugEvaluationError
 from pugu.kb.load import Problem
@@ -37,6 +36,7 @@ from pugu.mind.state import EntityAttr as EntityAttr  # re-exported: engines use
 from pugu.mind.state import Percepts, State
 from pugu.mind.steps import ActiveIntention as ActiveIntention  # engines use it here
 from pugu.mind.steps import Caps, Found
+from pugu.records import record
 
 
 def initial_percepts(problem: Problem) -> Percepts:
@@ -57,7 +57,7 @@ def _caps_by_kind(controls: Iterable[ControlSpec]) -> dict[str, dict[str, Contro
     return table
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Processing:
     """State processing prepared for one problem and one set of intentions."""
 

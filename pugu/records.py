@@ -1,13 +1,15 @@
 """`record`: a frozen, slotted dataclass whose methods are not compiled at import.
 
-``@record`` (or ``@record(kw_only=True)``) makes the class that
-``@dataclass(frozen=True, slots=True)`` (with the same ``kw_only``) makes: a
+``@record`` (or ``@record(kw_only=True)``, and ``eq`` and ``order`` as for
+`dataclass`) makes the class that ``@dataclass(frozen=True, slots=True)``
+(with the same ``kw_only``, ``eq`` and ``order``) makes: a
 real dataclass (`dataclasses.fields`, `replace` and `asdict` read it), with
 ``__slots__``, ``__match_args__``, an ``__init__`` taking the fields (the
 defaults and default factories of `dataclasses.field` included), a
 ``__repr__`` of the fields with ``repr=True``, ``__eq__`` and ``__hash__``
 over the fields with ``compare=True`` (the same tuple the dataclass compares
-and hashes, so the same hash values), assignment and deletion raising
+and hashes, so the same hash values; with ``eq=False``, neither), with
+``order=True`` the four orderings over that tuple, assignment and deletion raising
 `dataclasses.FrozenInstanceError`, and pickling and copying.
 
 The difference is the cost of defining it. On Python 3.11 `dataclass`
@@ -18,16 +20,23 @@ the slots and gives each class the same six methods as closures over its
 field names, made without compiling anything. What does not carry over:
 ``__dataclass_params__`` describes what `dataclass` was asked for (no
 methods, not frozen), the ``__init__``'s signature is ``(*args, **kwargs)``
-for `inspect`, and the checks are the records' own (a record may not extend
-a frozen `dataclass`, nor a `dataclass` a record). The records the engines
-make by the thousand per simulated step stay plain dataclasses, whose
-compiled ``__init__`` is faster; `record` is for the ones made per file,
-per plan or per trace event.
+for `inspect`, a record without a docstring gets ``Name(field, ...)`` (not
+the signature `dataclass` writes with `inspect`, which compiles the
+tokenizer's regular expressions), and the checks are the records' own (a
+record may not extend a frozen `dataclass`, nor a `dataclass` a record).
+
+The shared methods are slower than compiled ones (``__init__`` about 3
+times, ``__eq__`` and ``__hash__`` about 2 times, a few microseconds), so
+`record` is for the records made per file, per rule, per plan or per trace
+event; those made by the thousand per file read or per simulated step (the
+reader's atoms and spans, states, steps) stay plain dataclasses or
+hand-written classes.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import operator
 import reprlib
 from collections.abc import Callable
 from dataclasses import FrozenInstanceError
@@ -144,35 +153,64 @@ def __setstate__(self: Any, state: list[Any]) -> None:
         object.__setattr__(self, f.name, value)
 
 
-def _own(cls: type) -> set[str]:
+def _order(names: tuple[str, ...]) -> dict[str, Callable[..., Any]]:
+    """``__lt__``, ``__le__``, ``__gt__`` and ``__ge__`` over `names`' values."""
+    key = _key(names)
+
+    def compare(test: Callable[[Any, Any], bool], name: str) -> Callable[..., Any]:
+        def method(self: Any, other: object) -> Any:
+            if other.__class__ is self.__class__:
+                return test(key(self), key(other))
+            return NotImplemented
+
+        method.__name__ = name
+        return method
+
+    tests = {"__lt__": operator.lt, "__le__": operator.le}
+    tests |= {"__gt__": operator.gt, "__ge__": operator.ge}
+    return {name: compare(test, name) for name, test in tests.items()}
+
+
+def _own(cls: type, order: bool) -> set[str]:
     """The methods `cls`'s body defines, which `record` keeps (as `dataclass`)."""
     body = cls.__dict__
     own = {name for name in ("__init__", "__repr__", "__eq__") if name in body}
     if body.get("__hash__") is not None or "__hash__" in body and "__eq__" not in body:
         own.add("__hash__")
-    if "__setattr__" in body or "__delattr__" in body:
-        raise TypeError(f"record {cls.__qualname__} defines __setattr__ or __delattr__")
+    refused = ["__setattr__", "__delattr__"]
+    refused += ["__lt__", "__le__", "__gt__", "__ge__"] if order else []
+    if any(name in body for name in refused):
+        raise TypeError(f"record {cls.__qualname__} defines one of {refused}")
     return own
 
 
-def _make(cls: T, kw_only: bool) -> T:
+def _methods(made: type, eq: bool, order: bool) -> dict[str, Callable[..., Any]]:
+    """The methods `record` gives the dataclass `made`."""
+    known = dataclasses.fields(made)
+    compared = tuple(f.name for f in known if f.compare)
+    methods: dict[str, Callable[..., Any]] = {
+        "__init__": _init(made),
+        "__repr__": _repr(tuple(f.name for f in known if f.repr)),
+    }
+    if eq:
+        methods["__eq__"], methods["__hash__"] = _compare(compared)
+    return methods | (_order(compared) if order else {})
+
+
+def _make(cls: T, kw_only: bool, eq: bool, order: bool) -> T:
     """`cls` as a record (see the module's docstring)."""
-    own = _own(cls)
+    if order and not eq:
+        raise ValueError("eq must be true if order is true")
+    own = _own(cls, order)
+    if cls.__doc__ is None:  # dataclass would ask inspect, which compiles regexes
+        cls.__doc__ = f"{cls.__name__}({', '.join(cls.__annotations__)})"
     made = cast(
         T,
         dataclasses.dataclass(
             cls, init=False, repr=False, eq=False, slots=True, kw_only=kw_only
         ),
     )
-    known = dataclasses.fields(made)
-    eq, hash_ = _compare(tuple(f.name for f in known if f.compare))
-    made_here: dict[str, Callable[..., Any]] = {
-        "__init__": _init(made),
-        "__repr__": _repr(tuple(f.name for f in known if f.repr)),
-        "__eq__": eq,
-        "__hash__": hash_,
-    }
-    for name, method in made_here.items():
+    for name, method in _methods(made, eq, order).items():
         if name not in own:
             method.__qualname__ = f"{made.__qualname__}.{name}"
             type.__setattr__(made, name, method)
@@ -186,12 +224,21 @@ def record(cls: T, /) -> T: ...
 
 
 @overload
-def record(*, kw_only: bool = False) -> Callable[[T], T]: ...
+def record(
+    *, kw_only: bool = False, eq: bool = True, order: bool = False
+) -> Callable[[T], T]: ...
 
 
 @dataclass_transform(frozen_default=True, field_specifiers=(dataclasses.field,))
-def record(cls: T | None = None, /, *, kw_only: bool = False) -> T | Callable[[T], T]:
-    """``@dataclass(frozen=True, slots=True)`` without compiling methods."""
+def record(
+    cls: T | None = None,
+    /,
+    *,
+    kw_only: bool = False,
+    eq: bool = True,
+    order: bool = False,
+) -> T | Callable[[T], T]:
+    """``@dataclass(frozen=True, slots=True, ...)``, its methods not compiled."""
     if cls is not None:
-        return _make(cls, kw_only)
-    return lambda late: _make(late, kw_only)
+        return _make(cls, kw_only, eq, order)
+    return lambda late: _make(late, kw_only, eq, order)

@@ -18,7 +18,6 @@ docs/reliability.md has the whole policy.
 from __future__ import annotations
 
 import sys
-import traceback
 
 import click
 
@@ -64,7 +63,7 @@ def _run(args: list[str]) -> int:
         result = cli.main(args=args, prog_name="pugu", standalone_mode=False)
     except PugError as error:
         if debug:
-            traceback.print_exc()
+            _print_traceback()
         click.echo(error.render(), err=True)
         return error.exit_code
     except click.exceptions.Exit as done:
@@ -83,7 +82,7 @@ def _run(args: list[str]) -> int:
         return _interrupted(stop)
     except Exception as error:  # a bug in pugu: say so, without a traceback
         if debug:
-            traceback.print_exc()
+            _print_traceback()
         click.echo(
             f"internal error: {type(error).__name__}: {error} (this is a bug in "
             "pugu; run with --debug for the traceback and please report it)",
@@ -91,6 +90,13 @@ def _run(args: list[str]) -> int:
         )
         return EXIT_PROBLEMS
     return int(result) if isinstance(result, int) else EXIT_OK
+
+
+def _print_traceback() -> None:
+    """The traceback of the error being handled (``--debug``)."""
+    import traceback  # here: only --debug prints one (start-up, issue 17)
+
+    traceback.print_exc()
 
 
 def _over_time(expired: CpuLimitExpired) -> int:

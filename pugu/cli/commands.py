@@ -4,10 +4,19 @@ Each command's module is imported only when that command runs (or when
 ``pugu --help`` lists them all), so a command pays for the engines, plots,
 sweeps or explanations it uses and for no other's: `LazyCommands` is the
 click group that looks them up here.
+
+The collector is paused while a command's modules are imported, and what
+exists once they are is frozen (`gc.freeze`): modules, classes, functions and
+records made at import live until the process ends, and a collection that
+walks them finds nothing to free (about 12 ms of a ``pugu plan`` run, issue
+17). Nothing is frozen when the modules were imported already, so a program
+that runs commands in-process over and over freezes only once per module.
 """
 
 from __future__ import annotations
 
+import gc
+import sys
 from collections.abc import Callable
 
 import click
@@ -112,4 +121,22 @@ class LazyCommands(click.Group):
     def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
         """The command called `cmd_name`, imported now; None if there is none."""
         make = COMMANDS.get(cmd_name)
-        return None if make is None else make()
+        return None if make is None else imported(make)
+
+
+def imported(make: Callable[[], click.Command]) -> click.Command:
+    """``make()``, which imports a command, with the collector paused meanwhile.
+
+    If it imported modules, everything alive then is frozen (moved out of the
+    collector's generations for good); the collector's state is restored.
+    """
+    if not gc.isenabled():
+        return make()
+    before = len(sys.modules)
+    gc.disable()
+    try:
+        return make()
+    finally:
+        if len(sys.modules) != before:
+            gc.freeze()
+        gc.enable()

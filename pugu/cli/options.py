@@ -7,7 +7,6 @@ their content hashes) and ``settings`` (`emit_json`).
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable, Sequence
 from dataclasses import fields
 from typing import Any, TypeVar
@@ -78,4 +77,6 @@ def emit_json(payload: dict[str, Any], problem: Problem | None = None) -> None:
         body["inputs"] = inputs(problem)
         body["settings"] = settings_json(problem)
     body.update(payload)
+    import json  # here: only --json prints JSON (start-up, issue 17)
+
     click.echo(json.dumps(body, sort_keys=True, allow_nan=False, indent=2))

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import operator
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
 from functools import reduce
 from typing import Any
 
@@ -35,6 +34,7 @@ from pugu.lang.syntax import (
     Value,
     Var,
 )
+from pugu.records import record
 
 _OPERATORS: dict[str, Callable[[Any, Any], Any]] = {
     "+": operator.add,
@@ -95,7 +95,7 @@ def evaluate(
     return finish(value, label, env, expr.span)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class _Walker:
     functions: Mapping[str, FunctionDef]
     params: Mapping[str, Value]

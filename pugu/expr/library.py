@@ -11,19 +11,19 @@ recursion) and compiles all of them into one generated Python module, which
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
 from types import MappingProxyType
 
 from pugu.errors import PugDefinitionError, PugResourceError
 from pugu.expr.codegen import SourceWriter, define
 from pugu.expr.validate import RESERVED, Scope, check_expr
 from pugu.lang.syntax import Call, FunctionDef, Value
+from pugu.records import record
 
 MAX_CALL_DEPTH = 100
 """Longest chain of user functions calling one another."""
 
 
-@dataclass(frozen=True, slots=True, eq=False)
+@record(eq=False)
 class FunctionLibrary:
     """The compiled user functions of a knowledge base.
 

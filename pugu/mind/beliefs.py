@@ -12,13 +12,14 @@ matcher's, a skill's parameters, a goal's constants).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import field
 from itertools import chain
 from typing import Any
 
 from pugu.kb.model import Slot
 from pugu.lang.syntax import Value
 from pugu.mind.semantics import same_value as same_value  # values compare so
+from pugu.records import record
 
 BeliefKey = tuple[str, tuple[str, ...]]
 """A belief's identity: its predicate and its entity ids."""
@@ -28,7 +29,7 @@ def _format_value(value: Value) -> str:
     return value if isinstance(value, str) else repr(value)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Percept:
     """A typed entity such as ``(object ^id O1 ^distance 3.0 ^angle 60.0)``."""
 

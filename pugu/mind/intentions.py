@@ -9,14 +9,13 @@ text is a face's job (`pugu.notation`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from pugu.errors import PugDefinitionError, PugScenarioError
 from pugu.kb.model import BeliefPattern, Skill
 from pugu.mind.beliefs import BeliefKey, ground_ids, key_text
+from pugu.records import record
 
 
-@dataclass(frozen=True, slots=True, order=True)
+@record(order=True)
 class Intention:
     """A skill applied to entities: ``(move-to R1 O1)``."""
 
@@ -28,7 +27,7 @@ class Intention:
         return f"({' '.join((self.skill, *self.args))})"
 
 
-@dataclass(frozen=True, slots=True, order=True)
+@record(order=True)
 class Target:
     """A ground belief pattern: a key, possibly negated."""
 

@@ -11,7 +11,6 @@ simulated state, every simulation), and emit the rest.
 
 from __future__ import annotations
 
-import json
 from typing import Protocol, TextIO
 
 from pugu.trace.events import Event, TraceLevel
@@ -81,8 +80,11 @@ class JsonlTracer:
     """Writes each event at or below `level` as one JSON line to a text stream."""
 
     def __init__(self, stream: TextIO, level: TraceLevel = TraceLevel.ALL) -> None:
+        import json  # here: a run that writes no trace never imports it (issue 17)
+
         self.stream = stream
         self.level = level
+        self.dumps = json.dumps
 
     @property
     def active(self) -> bool:
@@ -93,6 +95,6 @@ class JsonlTracer:
         """Write `event` as one line (sorted keys, no NaN) and flush."""
         if not keeps(self.level, event):
             return
-        line = json.dumps(event.to_json(), sort_keys=True, allow_nan=False)
+        line = self.dumps(event.to_json(), sort_keys=True, allow_nan=False)
         self.stream.write(line + "\n")
         self.stream.flush()

@@ -145,3 +145,38 @@ def test_a_record_keeps_the_methods_its_body_defines() -> None:
             return f"<{self.name}>"
 
     assert repr(Named("a")) == "<a>" and hash(Named("a")) == hash(("a",))
+
+
+@record(order=True)
+class Ranked:
+    """An ordered record."""
+
+    rank: int
+    name: str = field(compare=False)
+
+
+RefRanked: Any = dataclass(frozen=True, slots=True, order=True)(
+    type("RefRanked", (), {"__annotations__": {"rank": "int", "name": "str"}})
+)
+
+
+def test_an_ordered_record_orders_as_the_dataclass() -> None:
+    values = [Ranked(3, "c"), Ranked(1, "a"), Ranked(2, "b"), Ranked(1, "z")]
+    assert [r.name for r in sorted(values)] == ["a", "z", "b", "c"]
+    assert Ranked(1, "a") <= Ranked(1, "b") and Ranked(2, "a") > Ranked(1, "a")
+    assert Ranked(2, "a") >= Ranked(2, "b") and not Ranked(1, "a") < Ranked(1, "b")
+    with pytest.raises(TypeError):
+        assert Ranked(1, "a") < RefRanked(2, "b")
+
+
+def test_a_record_without_eq_compares_by_identity() -> None:
+    @record(eq=False)
+    class Box:
+        """A record compared by identity."""
+
+        value: int
+
+    one = Box(1)
+    assert one == one and one != Box(1) and hash(one) == object.__hash__(one)
+    with pytest.raises(ValueError, match="eq must be true"):
+        record(eq=False, order=True)(type("Bad", (), {}))
