@@ -238,7 +238,6 @@ def draw_files(
     animation: Path | None,
 ) -> list[dict[str, Any]]:
     """Draw and write the pictures; what was written, for the report."""
-    from pugu.plots.animate import animate_run
     from pugu.plots.figure import draw_trajectory
     from pugu.plots.save import save_figure
     from pugu.plots.series import draw_series
@@ -255,6 +254,8 @@ def draw_files(
         {"path": str(output), "kind": "series" if series else "trajectory"}
     ]
     if animation is not None:
+        from pugu.plots.animate import animate_run  # only --animate needs it
+
         frames = animate_run(world, runs[0], animation, title)
         files.append({"path": str(animation), "kind": "animation", "frames": frames})
     return files

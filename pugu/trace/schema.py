@@ -6,7 +6,8 @@
 does not follow is caught. `check_event` validates one decoded line and
 says what is wrong in words; `check_trace_file` checks every line of a
 file. Validation needs ``jsonschema``, a runtime dependency imported on
-first use, so that commands which never validate do not pay for it.
+first use, so that commands which never validate do not pay for it; lines
+that the quick check of `pugu.trace.quick` accepts never need it.
 """
 
 from __future__ import annotations
@@ -14,9 +15,10 @@ from __future__ import annotations
 import json
 from collections.abc import Iterator
 from functools import cache
-from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
+
+from pugu.trace.quick import Accept, acceptor
 
 if TYPE_CHECKING:
     from jsonschema import Draft202012Validator
@@ -26,7 +28,7 @@ if TYPE_CHECKING:
 @cache
 def trace_schema() -> dict[str, Any]:
     """The trace schema as a JSON object (read once from the package)."""
-    text = resources.files("pugu.trace").joinpath("schema.json").read_text("utf-8")
+    text = Path(__file__).with_name("schema.json").read_text("utf-8")
     schema: dict[str, Any] = json.loads(text)
     return schema
 
@@ -69,6 +71,18 @@ def _kind_validators() -> dict[str, Draft202012Validator]:
     return found
 
 
+@cache
+def _quick_checks() -> dict[str, Accept]:
+    """For each event kind whose definition `acceptor` knows, its quick check."""
+    schema = trace_schema()
+    found = {}
+    for rule in schema["allOf"]:
+        check = acceptor(_inline(rule["then"], schema["$defs"]))
+        if check is not None:
+            found[rule["if"]["properties"]["event"]["const"]] = check
+    return found
+
+
 def _inline(node: object, defs: dict[str, Any]) -> object:
     if isinstance(node, dict):
         reference = node.get("$ref")
@@ -85,10 +99,15 @@ def check_event(data: object) -> str | None:
 
     A line of a known kind that its kind's definition accepts is valid; any
     other line is checked against the whole schema, which words the error.
+    The quick check (`pugu.trace.quick`) accepts most valid lines without
+    ``jsonschema``; what it turns down, ``jsonschema`` decides.
     """
+    kind = data.get("event") if isinstance(data, dict) else None
+    quick = _quick_checks().get(kind) if isinstance(kind, str) else None
+    if quick is not None and quick(data):
+        return None
     from jsonschema.exceptions import best_match
 
-    kind = data.get("event") if isinstance(data, dict) else None
     own = _kind_validators().get(kind) if isinstance(kind, str) else None
     if own is not None and own.is_valid(data):
         return None
