@@ -16,18 +16,38 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 from dataclasses import dataclass
+from pathlib import Path
 
 BASELINE = ("import click", [sys.executable, "-c", "import click"])
 
+PUGU = [sys.executable, "-m", "pugu"]
+
 COMMANDS = (
     ("import pugu", [sys.executable, "-c", "import pugu"]),
-    ("pugu --version", [sys.executable, "-m", "pugu", "--version"]),
-    (
-        "pugu plan rover/navigation",
-        [sys.executable, "-m", "pugu", "plan", "rover/navigation"],
-    ),
+    ("pugu --version", [*PUGU, "--version"]),
+    ("pugu plan rover/navigation", [*PUGU, "plan", "rover/navigation"]),
 )
+"""What every user waits for before any work."""
+
+
+def working_commands(folder: Path) -> list[tuple[str, list[str]]]:
+    """`pugu explain` on a 1 MB trace and `pugu plot`, writing into `folder`."""
+    trace = folder / "selection.jsonl"
+    subprocess.run(
+        [*PUGU, "plan", "rover/selection", "--trace", str(trace)],
+        stdout=subprocess.DEVNULL,
+        check=True,
+    )
+    picture = str(folder / "obstacles.png")
+    return [
+        ("pugu explain (1 MB trace)", [*PUGU, "explain", str(trace)]),
+        (
+            "pugu plot rover/obstacles",
+            [*PUGU, "plot", "rover/obstacles", "-o", picture],
+        ),
+    ]
 
 
 @dataclass(frozen=True, slots=True)
@@ -53,14 +73,20 @@ def cpu_seconds(argv: list[str]) -> float:
 
 def run(rounds: int) -> list[Row]:
     """Each command against the baseline, `rounds` alternating runs each."""
-    rows = []
-    for name, argv in COMMANDS:
-        cpu_seconds(argv)  # warm the file cache and the bytecode
-        ours: list[float] = []
-        base: list[float] = []
-        for _ in range(rounds):
-            base.append(cpu_seconds(BASELINE[1]))
-            ours.append(cpu_seconds(argv))
-        ratio = statistics.median(o / b for o, b in zip(ours, base, strict=True))
-        rows.append(Row(name, statistics.median(ours), statistics.median(base), ratio))
-    return rows
+    with tempfile.TemporaryDirectory(prefix="pugu-startup-") as folder:
+        return [
+            _row(name, argv, rounds)
+            for name, argv in [*COMMANDS, *working_commands(Path(folder))]
+        ]
+
+
+def _row(name: str, argv: list[str], rounds: int) -> Row:
+    """`argv`'s medians against the baseline over `rounds` alternating runs."""
+    cpu_seconds(argv)  # warm the file cache and the bytecode
+    ours: list[float] = []
+    base: list[float] = []
+    for _ in range(rounds):
+        base.append(cpu_seconds(BASELINE[1]))
+        ours.append(cpu_seconds(argv))
+    ratio = statistics.median(o / b for o, b in zip(ours, base, strict=True))
+    return Row(name, statistics.median(ours), statistics.median(base), ratio)

@@ -29,6 +29,7 @@ from pugu.mind.beliefs import BeliefKey, key_text
 from pugu.mind.intentions import Intention, Target, target_of
 from pugu.mind.state import State
 from pugu.plans import MotionPlan
+from pugu.records import record
 from pugu.simulation import Shared, Simulation, Step, shared_with, simulate
 from pugu.trace.events import MotionCandidate, MotionPlanned, source_summary
 from pugu.trace.tracer import NullTracer, Tracer
@@ -154,7 +155,7 @@ def _better(new: Simulation, old: Simulation) -> bool:
     return new.satisfied and new.average_utility > old.average_utility
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class MotionResult:
     """The motion planner's answer: a plan if the target was reached."""
 
@@ -203,7 +204,7 @@ def plan_motion(
     return MotionResult(plan, best)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class _Context:
     """What every repair step of one motion-planning call shares."""
 

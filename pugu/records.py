@@ -60,17 +60,21 @@ def _key(names: tuple[str, ...]) -> Callable[[Any], tuple[Any, ...]]:
 
 def _init(made: type) -> Callable[..., None]:
     """An ``__init__`` binding the fields as the dataclass's would."""
-    known = dataclasses.fields(made)
+    every = dataclasses.fields(made)
+    known = [f for f in every if f.init]
     positional = tuple(f.name for f in known if not f.kw_only)
     names = positional + tuple(f.name for f in known if f.kw_only)
     defaults = {f.name: f.default for f in known if f.default is not _MISSING}
     factories = {
         f.name: f.default_factory for f in known if f.default_factory is not _MISSING
     }
+    fixed = [set_ for f in every if not f.init and (set_ := _fixed(f)) is not None]
     qualname = made.__qualname__
     setter = object.__setattr__
 
     def __init__(self: Any, *args: Any, **kwargs: Any) -> None:
+        for name, make in fixed:
+            setter(self, name, make())
         if not kwargs and len(args) == len(positional) == len(names):
             for name, value in zip(names, args, strict=True):
                 setter(self, name, value)
@@ -104,6 +108,16 @@ def _init(made: type) -> Callable[..., None]:
             )
 
     return __init__
+
+
+def _fixed(f: dataclasses.Field[Any]) -> tuple[str, Callable[[], Any]] | None:
+    """How ``__init__`` sets a field that is not a parameter (``init=False``)."""
+    if f.default is not _MISSING:
+        value = f.default
+        return f.name, lambda: value
+    if f.default_factory is not _MISSING:
+        return f.name, f.default_factory
+    return None  # left unset, as the dataclass leaves it
 
 
 def _repr(names: tuple[str, ...]) -> Callable[[Any], str]:

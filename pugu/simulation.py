@@ -15,7 +15,7 @@ Entry points: `simulate` (the summary the planners keep) and `trajectory`
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator, Sequence, Set
-from dataclasses import dataclass, field
+from dataclasses import field
 from enum import StrEnum
 from itertools import chain
 
@@ -30,6 +30,7 @@ from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target, ground_goal
 from pugu.mind.state import Percepts, State
 from pugu.processing import Processing
+from pugu.records import record
 from pugu.trace.events import SimulationFinished, TraceLevel
 from pugu.trace.tracer import NullTracer, Tracer, wants
 from pugu.utility import UtilityEvent
@@ -43,7 +44,7 @@ class Ending(StrEnum):
     STILL = "no_change"
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
+@record(kw_only=True)
 class Simulation:
     """The summary of a trajectory that motion plans keep (paper 3.2)."""
 
@@ -136,7 +137,7 @@ def problem_goals(problem: Problem) -> tuple[Target, ...]:
     return tuple(ground_goal(g) for g in problem.goals)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Shared:
     """The steps a run shares with an earlier one (see `shared_with`).
 

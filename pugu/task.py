@@ -40,6 +40,7 @@ from pugu.plans import (
 )
 from pugu.processing import initial_percepts
 from pugu.ranking import rank
+from pugu.records import record
 from pugu.retrieval import retrieve
 from pugu.simulation import problem_goals
 from pugu.trace.events import TaskNode
@@ -54,7 +55,7 @@ class _LimitReached(Exception):
         self.limit = limit
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class _Focus:
     """A (sub)problem to solve, with what loop checks and budgets need."""
 
@@ -69,7 +70,7 @@ class _Focus:
     parent: int | None
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class _Solution:
     """A solved (sub)problem: its plan node and what it leaves behind."""
 

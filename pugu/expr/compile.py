@@ -22,7 +22,6 @@ from typing import cast
 from pugu.errors import PugError, PugEvaluationError
 from pugu.expr.codegen import SourceWriter, define
 from pugu.expr.failure import evaluation_error, finish
-from pugu.expr.interpret import evaluate
 from pugu.expr.library import FunctionLibrary
 from pugu.expr.validate import Scope, check_expr
 from pugu.lang.syntax import Expr, Value
@@ -116,7 +115,13 @@ def _explain(
     params: Mapping[str, Value],
     label: str,
 ) -> PugEvaluationError:
-    """Replay a failed evaluation in the interpreter to name what failed."""
+    """Replay a failed evaluation in the interpreter to name what failed.
+
+    The interpreter is imported here, on the first failure: a run whose
+    evaluations all succeed never loads it (start-up, issue 17).
+    """
+    from pugu.expr.interpret import evaluate
+
     try:
         evaluate(expr, env, mismatch, library.definitions, params, label=label)
     except PugEvaluationError as error:

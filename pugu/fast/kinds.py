@@ -10,13 +10,13 @@ kept for fusing; `LoopArgs` is everything the simulation loop starts from.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Mapping, Sequence, Set
-from dataclasses import dataclass
 from typing import Any, Protocol
 
 from pugu.mind.beliefs import BeliefKey, BeliefRow
 from pugu.mind.intentions import Intention
 from pugu.mind.state import Changes, Percepts, State
 from pugu.mind.steps import Caps, Found, Step
+from pugu.records import record
 
 Rows = Callable[..., Any]
 """``_Rget(kind, ())``: a type's percept rows ``(ident, table)``, sorted by id."""
@@ -82,7 +82,7 @@ Infer = Callable[[Percepts, State, Changes], State]
 """The next state's beliefs, for knowledge the loop does not infer inline."""
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class LoopArgs:
     """What one run of the simulation loop (`pugu.fast.loop`) starts from."""
 
@@ -110,7 +110,7 @@ class SimulationLoop(Protocol):
         ...
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class RuleText:
     """A generated rule's source, kept so that rules can be fused into one function.
 

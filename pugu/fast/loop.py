@@ -31,7 +31,6 @@ first asked for).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 
 from pugu.errors import PugResourceError
 from pugu.expr.codegen import constant, define
@@ -43,6 +42,7 @@ from pugu.fast.ruletext import Part, layout, section
 from pugu.kb.model import Motive, Process
 from pugu.kb.strata import Stratum
 from pugu.lang.syntax import MotiveKind
+from pugu.records import record
 
 
 def simulation_loop(
@@ -96,7 +96,7 @@ def simulation_loop(
     return loop
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Texts:
     """The rules' generated texts, by their order in the knowledge file."""
 

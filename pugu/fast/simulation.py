@@ -16,7 +16,6 @@ loop again after it.
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence, Set
-from dataclasses import dataclass
 
 from pugu.fast.compiled import compiled
 from pugu.fast.decline import Decline, as_decline
@@ -27,9 +26,10 @@ from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import State
 from pugu.mind.steps import Caps, Step
+from pugu.records import record
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Runner:
     """The generated simulation loop, ready for one set of intentions."""
 

@@ -6,9 +6,16 @@ what other tests imported does not hide an import.
 
 from __future__ import annotations
 
+import gc
 import json
 import subprocess
 import sys
+from pathlib import Path
+
+import click
+
+from pugu.cli import main
+from pugu.cli.commands import imported
 
 HEAVY = ("matplotlib", "rich", "dask", "distributed", "jsonschema", "numpy", "PIL")
 """Third-party packages a planning command must not load."""
@@ -26,13 +33,25 @@ ENGINES = (
 )
 """Layers above the base (errors, spans): `pugu --version` needs none."""
 
+UNUSED_STDLIB = (
+    "json",
+    "traceback",
+    "difflib",
+    "importlib.resources",
+    "tempfile",
+    "zipfile",
+)
+"""Standard modules `pugu plan` has no use for when it prints text."""
+
 
 def loaded(code: str) -> list[str]:
     """The modules loaded after running `code` in a fresh interpreter."""
     script = (
-        "import contextlib, io, json, sys\n"
+        "import contextlib, io, sys\n"
         f"{code}\n"
-        "print(json.dumps(sorted(sys.modules)))\n"
+        "names = sorted(sys.modules)\n"
+        "import json\n"
+        "print(json.dumps(names))\n"
     )
     done = subprocess.run(
         [sys.executable, "-c", script], capture_output=True, text=True, check=True
@@ -86,3 +105,30 @@ def test_plan_loads_no_plots_sweeps_explanations_or_heavy_packages() -> None:
         "pugu.cli.signals",
         "pugu.cli.tracing",
     ]
+    assert _under(modules, UNUSED_STDLIB) == []
+
+
+def test_explaining_a_valid_trace_needs_no_jsonschema(tmp_path: Path) -> None:
+    trace = tmp_path / "run.jsonl"
+    assert main(["plan", "rover/obstacles", "--trace", str(trace)]) == 0
+    modules = after_command("explain", str(trace))
+    assert "pugu.explain" in modules
+    assert _under(modules, ("jsonschema", "matplotlib")) == []
+
+
+def test_a_command_is_imported_with_the_collector_paused() -> None:
+    frozen = loaded(
+        "import gc\n"
+        "from pugu.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    assert main(['plan', 'rover/navigation']) == 0\n"
+        "assert gc.isenabled() and gc.get_freeze_count() > 0"
+    )
+    assert "pugu.cli.plan" in frozen
+
+
+def test_nothing_is_frozen_when_nothing_was_imported() -> None:
+    before = gc.get_freeze_count()
+    command = imported(lambda: click.Command("noop"))
+    assert command.name == "noop" and gc.isenabled()
+    assert gc.get_freeze_count() == before

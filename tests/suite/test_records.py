@@ -180,3 +180,23 @@ def test_a_record_without_eq_compares_by_identity() -> None:
     assert one == one and one != Box(1) and hash(one) == object.__hash__(one)
     with pytest.raises(ValueError, match="eq must be true"):
         record(eq=False, order=True)(type("Bad", (), {}))
+
+
+def test_a_field_outside_init_gets_its_default_as_the_dataclass() -> None:
+    def lazy(make: Any) -> Any:
+        class Lazy:
+            """A record with a cache outside ``__init__``."""
+
+            name: str
+            cache: list[int] = field(default_factory=list, init=False, compare=False)
+            note: str = field(default="n", init=False)
+
+        return make(Lazy)
+
+    ref, rec = lazy(DATACLASS)("a"), lazy(record)("a")
+    assert (rec.name, rec.cache, rec.note) == (ref.name, ref.cache, ref.note)
+    assert repr(rec).endswith(repr(ref).split(".")[-1])
+    with pytest.raises(TypeError):
+        lazy(record)("a", [])
+    with pytest.raises(TypeError):
+        lazy(record)("a", note="m")
