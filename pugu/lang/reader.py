@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from pugu.errors import PugResourceError, PugScenarioError, PugSyntaxError
@@ -46,13 +45,18 @@ _SIGILS = {
 }
 
 
-@dataclass
 class _Frame:
-    """A list being read: its opening span, items so far, pending comments."""
+    """A list being read: its opening span, items so far, pending comments.
 
-    open_span: Span
-    items: list[SExpr] = field(default_factory=list)
-    pending: list[Comment] = field(default_factory=list)
+    A plain class with slots: one is made for every ``(`` read.
+    """
+
+    __slots__ = ("items", "open_span", "pending")
+
+    def __init__(self, open_span: Span) -> None:
+        self.open_span = open_span
+        self.items: list[SExpr] = []
+        self.pending: list[Comment] = []
 
 
 def read_file(path: Path | str, limits: ReaderLimits | None = None) -> SFile:
@@ -122,7 +126,14 @@ class _Reader:
 
     def run(self) -> SFile:
         for match in _TOKEN.finditer(self.source.text):
-            self.token(match)
+            kind = match.lastgroup
+            if kind == "ws":  # a third of the tokens: skipped before any call
+                continue
+            if kind == "nl":
+                self.line += 1
+                self.line_start = match.end()
+                continue
+            self.token(match, kind)
         if len(self.stack) > 1:
             frame = self.stack[-1]
             raise PugSyntaxError(
@@ -133,25 +144,22 @@ class _Reader:
             tuple(self.top.items), self.top.open_span.to(end), tuple(self.top.pending)
         )
 
-    def token(self, match: re.Match[str]) -> None:
-        kind = match.lastgroup
+    def token(self, match: re.Match[str], kind: str | None) -> None:
+        """One token other than whitespace and newlines, the commonest first."""
         start, end = match.span()
-        if kind == "nl":
-            self.line += 1
-            self.line_start = end
-        elif kind == "comment":
-            self.comment(match.group(), self.span(start, end))
+        if kind == "atom" or kind == "string":
+            self.add(self.atom(match.group(), self.span(start, end), kind))
         elif kind == "open":
             self.open(self.span(start, end))
         elif kind == "close":
             self.close(self.span(start, end))
+        elif kind == "comment":
+            self.comment(match.group(), self.span(start, end))
         elif kind == "badstring":
             raise PugSyntaxError(
                 'unterminated string: expected a closing " on the same line',
                 self.span(start, end),
             )
-        elif kind in ("atom", "string"):
-            self.add(self.atom(match.group(), self.span(start, end), kind))
 
     def comment(self, text: str, span: Span) -> None:
         comment = Comment(text.lstrip(";").removeprefix(" ").rstrip(), span)
