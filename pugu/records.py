@@ -25,12 +25,11 @@ the signature `dataclass` writes with `inspect`, which compiles the
 tokenizer's regular expressions), and the checks are the records' own (a
 record may not extend a frozen `dataclass`, nor a `dataclass` a record).
 
-The shared methods are slower than compiled ones (``__init__`` about 3
-times, ``__eq__`` and ``__hash__`` about 2 times, a few microseconds), so
-`record` is for the records made per file, per rule, per plan or per trace
-event; those made by the thousand per file read or per simulated step (the
-reader's atoms and spans, states, steps) stay plain dataclasses or
-hand-written classes.
+``__init__`` stores each field through its slot's descriptor, about as fast
+as the dataclass's compiled one; ``__eq__`` and ``__hash__`` are about 2
+times slower (a microsecond), so the records hashed and compared by the
+thousand per simulated step (states, steps, beliefs) stay plain dataclasses
+or hand-written classes.
 """
 
 from __future__ import annotations
@@ -59,64 +58,80 @@ def _key(names: tuple[str, ...]) -> Callable[[Any], tuple[Any, ...]]:
 
 
 def _init(made: type) -> Callable[..., None]:
-    """An ``__init__`` binding the fields as the dataclass's would."""
+    """An ``__init__`` binding the fields as the dataclass's would.
+
+    Each field is stored through its slot's own descriptor, as fast as the
+    dataclass's compiled ``object.__setattr__`` calls.
+    """
     every = dataclasses.fields(made)
     known = [f for f in every if f.init]
     positional = tuple(f.name for f in known if not f.kw_only)
+    names = positional + tuple(f.name for f in known if f.kw_only)
+    slot = {f.name: getattr(made, f.name).__set__ for f in every}
+    puts = tuple(slot[name] for name in names)
+    fixed = [(slot[f.name], make) for f in every if (make := _fixed(f)) is not None]
+    bind = _binder(made.__qualname__, known, positional)
+    every_positional = len(puts) if positional == names else -1
+
+    def __init__(self: Any, *args: Any, **kwargs: Any) -> None:
+        if kwargs or len(args) != every_positional:
+            args = tuple(bind(args, kwargs))
+        for put, value in zip(puts, args):  # noqa: B905 (bind made them equal)
+            put(self, value)
+        for put, make in fixed:
+            put(self, make())
+
+    return __init__
+
+
+def _binder(
+    qualname: str, known: list[dataclasses.Field[Any]], positional: tuple[str, ...]
+) -> Callable[[tuple[Any, ...], dict[str, Any]], list[Any]]:
+    """The values of a call's arguments, in field order, or the dataclass's error."""
     names = positional + tuple(f.name for f in known if f.kw_only)
     defaults = {f.name: f.default for f in known if f.default is not _MISSING}
     factories = {
         f.name: f.default_factory for f in known if f.default_factory is not _MISSING
     }
-    fixed = [set_ for f in every if not f.init and (set_ := _fixed(f)) is not None]
-    qualname = made.__qualname__
-    setter = object.__setattr__
+    where = f"{qualname}.__init__()"
 
-    def __init__(self: Any, *args: Any, **kwargs: Any) -> None:
-        for name, make in fixed:
-            setter(self, name, make())
-        if not kwargs and len(args) == len(positional) == len(names):
-            for name, value in zip(names, args, strict=True):
-                setter(self, name, value)
-            return
+    def bind(args: tuple[Any, ...], kwargs: dict[str, Any]) -> list[Any]:
         if len(args) > len(positional):
             raise TypeError(
-                f"{qualname}.__init__() takes {len(positional) + 1} positional "
-                f"arguments but {len(args) + 1} were given"
+                f"{where} takes {len(positional) + 1} positional arguments but "
+                f"{len(args) + 1} were given"
             )
-        for name, value in zip(positional, args, strict=False):
-            if name in kwargs:
-                raise TypeError(
-                    f"{qualname}.__init__() got multiple values for argument {name!r}"
-                )
-            setter(self, name, value)
+        twice = [name for name in positional[: len(args)] if name in kwargs]
+        if twice:
+            raise TypeError(f"{where} got multiple values for argument {twice[0]!r}")
+        values = list(args)
         for name in names[len(args) :]:
             if name in kwargs:
-                setter(self, name, kwargs.pop(name))
+                values.append(kwargs.pop(name))
             elif name in defaults:
-                setter(self, name, defaults[name])
+                values.append(defaults[name])
             elif name in factories:
-                setter(self, name, factories[name]())
+                values.append(factories[name]())
             else:
-                raise TypeError(
-                    f"{qualname}.__init__() missing required argument: {name!r}"
-                )
+                raise TypeError(f"{where} missing required argument: {name!r}")
         if kwargs:
             raise TypeError(
-                f"{qualname}.__init__() got an unexpected keyword argument "
-                f"{next(iter(kwargs))!r}"
+                f"{where} got an unexpected keyword argument {next(iter(kwargs))!r}"
             )
+        return values
 
-    return __init__
+    return bind
 
 
-def _fixed(f: dataclasses.Field[Any]) -> tuple[str, Callable[[], Any]] | None:
-    """How ``__init__`` sets a field that is not a parameter (``init=False``)."""
+def _fixed(f: dataclasses.Field[Any]) -> Callable[[], Any] | None:
+    """What ``__init__`` sets a field outside its parameters (``init=False``) to."""
+    if f.init:
+        return None
     if f.default is not _MISSING:
         value = f.default
-        return f.name, lambda: value
+        return lambda: value
     if f.default_factory is not _MISSING:
-        return f.name, f.default_factory
+        return f.default_factory
     return None  # left unset, as the dataclass leaves it
 
 
