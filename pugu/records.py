@@ -26,10 +26,12 @@ tokenizer's regular expressions), and the checks are the records' own (a
 record may not extend a frozen `dataclass`, nor a `dataclass` a record).
 
 ``__init__`` stores each field through its slot's descriptor, about as fast
-as the dataclass's compiled one; ``__eq__`` and ``__hash__`` are about 2
-times slower (a microsecond), so the records hashed and compared by the
-thousand per simulated step (states, steps, beliefs) stay plain dataclasses
-or hand-written classes.
+as the dataclass's compiled one for a call with every field positional and
+about 2.5 times slower with keywords or defaults; ``__eq__`` and
+``__hash__`` are about 2 times slower (a microsecond). So the records made
+by the thousand per file read (the reader's atoms, lists and spans) or
+hashed and compared per simulated step (states, steps, beliefs) stay plain
+dataclasses or hand-written classes.
 """
 
 from __future__ import annotations
@@ -60,8 +62,9 @@ def _key(names: tuple[str, ...]) -> Callable[[Any], tuple[Any, ...]]:
 def _init(made: type) -> Callable[..., None]:
     """An ``__init__`` binding the fields as the dataclass's would.
 
-    Each field is stored through its slot's own descriptor, as fast as the
-    dataclass's compiled ``object.__setattr__`` calls.
+    Each field is stored through its slot's own descriptor: a call with every
+    field positional is about as fast as the dataclass's compiled
+    ``__init__``; keywords and defaults go through `_binder`, slower.
     """
     every = dataclasses.fields(made)
     known = [f for f in every if f.init]
