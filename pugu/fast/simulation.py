@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import contextvars
 from collections.abc import Iterator, Sequence, Set
-from dataclasses import dataclass
 
 from pugu.fast.compiled import Compiled, compiled
 from pugu.fast.decline import Decline, as_decline
@@ -28,9 +27,10 @@ from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import Percepts, State
 from pugu.mind.steps import Caps, Step
+from pugu.records import record
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Runner:
     """The generated simulation loop, ready for one set of intentions."""
 

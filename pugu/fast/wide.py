@@ -12,14 +12,14 @@ the loop over these types impossible (`chosen` gives None texts then).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 
 from pugu.fast.kinds import RuleText, Texts
 from pugu.kb.model import EntityPattern, Motive, Process, Rule
 from pugu.kb.strata import Stratum
+from pugu.records import record
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Wide:
     """A set of wide types, the rules' column texts and the column code's names."""
 
