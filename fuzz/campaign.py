@@ -35,6 +35,8 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from fuzz.runner import TARGETS, Finding, Report, run_campaign  # noqa: E402
 
+from pugu.fast import simulation as fast_simulation  # noqa: E402
+
 
 def _saver(crashes: Path) -> Callable[[Finding], None]:
     """Save each finding's input and traceback as it is found, once per place."""
@@ -85,7 +87,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--timeout", type=float, default=20.0)
     parser.add_argument("--crashes", default=str(ROOT / "fuzz" / "crashes"))
     parser.add_argument("--report", default=None)
+    parser.add_argument(
+        "--wide",
+        type=int,
+        default=None,
+        help="entities of one type from which untraced simulations run on "
+        "columns (pugu.fast.simulation.WIDE; lower it to fuzz the columns)",
+    )
     args = parser.parse_args(argv)
+    if args.wide is not None:
+        fast_simulation.WIDE = args.wide
     report = run_campaign(
         args.target,
         args.inputs,
