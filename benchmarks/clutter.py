@@ -24,7 +24,7 @@ from functools import partial
 from pathlib import Path
 
 from benchmarks import fields
-from benchmarks.timing import median_seconds
+from benchmarks.timing import compare, median_seconds
 from pugu.fast import simulation as fast_simulation
 from pugu.kb.load import Problem, load_problem
 from pugu.task import plan_task
@@ -45,29 +45,42 @@ class Padded:
 
 
 def padded_rows(sizes: tuple[int, ...], rounds: int) -> list[Padded]:
-    """Each padded scene planned, `rounds` times (three at 10,000 objects).
+    """Each padded scene planned alternately with the plain one (`compare`).
 
-    Planning uses columns for the rocks (`pugu.fast.columns`) from
-    `pugu.fast.simulation.WIDE` objects on; up to 1,000 rocks the scene is
-    also planned with that threshold out of reach (the scalar loop alone).
+    The ratio to the plain scenario is the median of per-round ratios
+    (three rounds at 10,000 objects). Planning uses columns for the rocks
+    (`pugu.fast.columns`) from `pugu.fast.simulation.WIDE` objects on; up
+    to 1,000 rocks the scene is also planned with that threshold out of
+    reach (the scalar loop alone).
     """
     rows: list[Padded] = []
-    plain = 0.0
     with tempfile.TemporaryDirectory() as folder:
+        plain = _problem(Path(folder), 0)
         for size in sizes:
-            text = fields.padded("obstacles", size, seed=1)
-            problem = load_problem(fields.write(text, Path(folder), f"pad{size}"))
-            result = plan_task(problem)
-            states = result.stats.simulated_states
+            problem = _problem(Path(folder), size) if size else plain
+            states = plan_task(problem).stats.simulated_states
             times = 3 if size >= 10_000 else rounds
-            seconds = median_seconds(partial(plan_task, problem), times)
-            plain = seconds if size == 0 else plain
-            extra = (seconds - plain) / (size * states) if size else None
-            scalar = None
-            if 0 < size <= 1_000:
-                scalar = _scalar_seconds(problem, times)
-            rows.append(Padded(size, seconds, states, extra, seconds / plain, scalar))
+            timing = compare(
+                [
+                    ("plain", partial(plan_task, plain)),
+                    ("padded", partial(plan_task, problem)),
+                ],
+                rounds=times,
+                budget=0.0,
+            )
+            seconds = timing.seconds[1]
+            extra = None
+            if size:
+                extra = (seconds - timing.seconds[0]) / (size * states)
+            scalar = _scalar_seconds(problem, times) if 0 < size <= 1_000 else None
+            rows.append(Padded(size, seconds, states, extra, timing.ratios[1], scalar))
     return rows
+
+
+def _problem(folder: Path, size: int) -> Problem:
+    """The obstacle scenario with `size` far rocks, written and loaded."""
+    text = fields.padded("obstacles", size, seed=1)
+    return load_problem(fields.write(text, folder, f"pad{size}"))
 
 
 def _scalar_seconds(problem: Problem, rounds: int) -> float:

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 from pugu.expr.builtins import BUILTINS, Builtin, Emit
 from pugu.expr.codegen import SourceWriter, number
-from pugu.lang.syntax import Call, Cond, Expr, If, Special, Sym, Value, Var
+from pugu.lang.syntax import Call, Cond, Expr, If, Num, Special, Sym, Value, Var
 
 _EACH = frozenset({"sin", "cos", "tan", "asin", "acos", "atan2", "exp", "log"})
 """Math functions run by Python's ``math`` on each value (`_each`)."""
@@ -127,6 +127,10 @@ class ArrayWriter:
         if not clauses:
             return "0.0" if default is None else self.value(default, index)
         (test, value), rest = clauses[0], clauses[1:]
+        if _total(value) and all(_total(e) for e in _rest(rest, default)):
+            then = self.value(value, index)
+            orelse = self._cond(rest, default, index)
+            return f"_where({self.test(test, index)}, {then}, {orelse})"
         inner = self._fresh()
         then = self.value(value, inner)
         orelse = self._cond(rest, default, inner)
@@ -192,6 +196,43 @@ class ArrayWriter:
             inner = self._fresh()
             text = f"{join}({text}, {index}, lambda {inner}: {self.test(arg, inner)})"
         return text
+
+
+_TOTAL = frozenset(
+    {"+", "-", "*", "<", ">", "<=", ">=", "=", "/=", "not", "abs", "min", "max"}
+    | {"sign", "floor", "sin", "cos", "atan2", "degrees", "radians"}
+)
+"""Operations that fail on no finite number (an overflow aside)."""
+
+
+def _total(expr: Expr) -> bool:
+    """Whether `expr` fails for no finite inputs, but by overflowing.
+
+    The branches of such a ``cond`` are computed for every entity and
+    chosen from (``_where``): an overflow in a branch not taken raises, and
+    the fast tier declines where the scalar path would not have to, which
+    costs time and changes no result. Other branches (a division by a
+    variable, ``sqrt``, ``asin``, ``log``, ...) are computed only for the
+    entities that take them (``_choose``).
+    """
+    match expr:
+        case Call():
+            if expr.op == "/":
+                divisors = expr.args[1:]
+                constant = all(isinstance(d, Num) and d.value != 0.0 for d in divisors)
+                return constant and _total(expr.args[0])
+            return expr.op in _TOTAL and all(_total(a) for a in expr.args)
+        case Cond():
+            return all(_total(e) for e in _rest(list(expr.clauses), expr.default))
+        case If():
+            return all(_total(e) for e in (expr.test, expr.then, expr.orelse))
+    return True
+
+
+def _rest(clauses: list[tuple[Expr, Expr]], default: Expr | None) -> list[Expr]:
+    """Every test and value of `clauses`, and `default`."""
+    found = [e for clause in clauses for e in clause]
+    return found if default is None else [*found, default]
 
 
 def _numeric(expr: Sym | Special, scalar: SourceWriter) -> bool:

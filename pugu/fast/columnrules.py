@@ -100,7 +100,10 @@ class ColumnSource(RuleSource):
 
     def _narrow(self, test: str) -> None:
         mask = self.fresh("_cm")
-        self.emit(f"{mask} = {self.mask} & {test}")
+        if self.mask == "True":  # the first narrowing: no copy of a kept mask
+            self.emit(f"{mask} = {test}")
+        else:
+            self.emit(f"{mask} = {self.mask} & {test}")
         self.mask = mask
 
     def _live(self) -> str:
@@ -109,7 +112,7 @@ class ColumnSource(RuleSource):
             return "None"
         if self.index is None or self.index[0] != self.mask:
             local = self.fresh("_ci")
-            self.emit(f"{local} = _live({self.mask}, {self.size})")
+            self.emit(f"{local} = {columns_local(self.kind or '')}.live({self.mask})")
             self.index = (self.mask, local)
         return self.index[1]
 

@@ -43,6 +43,7 @@ class Columns:
 
     __slots__ = (
         "_equal",
+        "_lives",
         "_rows",
         "_tables",
         "attrs",
@@ -62,6 +63,7 @@ class Columns:
         symbols: dict[str, tuple[str, ...]],
         equal: dict[tuple[str, Value], Array] | None = None,
         index: dict[str, int] | None = None,
+        lives: dict[int, tuple[Array, Array | None]] | None = None,
     ) -> None:
         self.kind = kind
         self.ids = ids
@@ -72,6 +74,7 @@ class Columns:
         self._equal = {} if equal is None else equal  # symbols never change in a run
         self._rows: tuple[Row, ...] | None = None
         self._tables: dict[str, dict[str, Value]] = {}
+        self._lives = {} if lives is None else lives  # masks of `equal`: their rows
 
     @staticmethod
     def of(kind: str, rows: Sequence[Row]) -> Columns | None:
@@ -118,6 +121,24 @@ class Columns:
             self._equal[key] = found
         return found
 
+    def live(self, mask: Array | bool) -> Array | None:
+        """The rows of the entities `mask` keeps (None when it keeps all).
+
+        The rows of a mask kept from one state to the next (a test of
+        symbols, `equal`) are found once.
+        """
+        if mask is True:
+            return None
+        found = self._lives.get(id(mask))
+        if found is not None and found[0] is mask:
+            return found[1]
+        chosen = _mask(mask, len(self.ids))
+        every = chosen is True or bool(np.all(chosen))
+        rows = None if every else np.flatnonzero(chosen)
+        if any(mask is kept for kept in self._equal.values()):
+            self._lives[id(mask)] = (mask, rows)
+        return rows
+
     def changed(self, floats: dict[str, Array]) -> Columns:
         """These columns with `floats` replacing some float columns."""
         return Columns(
@@ -128,6 +149,7 @@ class Columns:
             self.symbols,
             self._equal,
             self.index,
+            self._lives,
         )
 
     def rows(self) -> tuple[Row, ...]:

@@ -34,6 +34,7 @@ def columns_of(percepts: Percepts, kind: str) -> Columns:
     found = Columns.of(kind, rows) if rows else None
     if found is None:
         raise Decline(f"entities of {kind} differ")
+    percepts.keep_columns(kind, found)  # the next run from this state reads them
     return found
 
 

@@ -84,7 +84,7 @@ class Percepts:
         self._items: tuple[Percept, ...] | None = None
         self._hash: int | None = None
         self._plain = plain
-        self._columns = columns
+        self._columns = None if columns is None else dict(columns)
 
     @staticmethod
     def of(percepts: Iterable[Percept]) -> Percepts:
@@ -144,12 +144,20 @@ class Percepts:
 
     @property
     def columns(self) -> Mapping[str, object]:
-        """What the fast tier made this set's wide types from (`pugu.fast.columns`).
+        """The fast tier's columns of this set's wide types (`pugu.fast.columns`).
 
-        Its rows and tables of those types are `pugu.mind.deferred` mappings
-        over them, made when first read; for any other set, nothing.
+        A set the fast tier made from columns has its rows and tables of
+        those types as `pugu.mind.deferred` mappings over them, made when
+        first read; a set it made columns from keeps them (`keep_columns`),
+        as it keeps its hash.
         """
         return self._columns or {}
+
+    def keep_columns(self, kind: str, columns: object) -> None:
+        """Keep the fast tier's columns of `kind`, made from these percepts."""
+        if self._columns is None:
+            self._columns = {}
+        self._columns[kind] = columns
 
     @property
     def plain(self) -> bool:
