@@ -16,14 +16,18 @@ from collections.abc import Callable
 
 from pugu.fast.compiled import compiled
 from pugu.kb.knowledge_base import KnowledgeBase
+from pugu.kb.model import EntityPattern
 
 
 def sources(kb: KnowledgeBase) -> dict[str, str]:
     """File name -> source of each generated function of `kb`, in a stable order.
 
     Names are ``concept-NN-NAME.py``, ``skill-NN-NAME.py``, ``concepts.py``
-    (the simple strata fused) and ``simulation-loop.py`` (which inlines the
-    motives and processes); a part the generators leave out has no file.
+    (the simple strata fused), ``simulation-loop.py`` (which inlines the
+    motives and processes) and ``simulation-loop-columns-TYPE.py``, the loop
+    that runs the rules over a type on its columns when a scene has many of
+    its entities (`pugu.fast.columns`); a part the generators leave out has
+    no file.
     """
     code = compiled(kb)
     found: dict[str, str] = {}
@@ -40,7 +44,25 @@ def sources(kb: KnowledgeBase) -> dict[str, str]:
     loop = code.loop()
     if loop is not None:
         _add(found, "simulation-loop", loop)
+        for kind in _entity_types(kb):
+            wide = code.loop(frozenset({kind}))
+            if wide is not None:
+                _add(found, f"simulation-loop-columns-{kind}", wide)
     return found
+
+
+def _entity_types(kb: KnowledgeBase) -> list[str]:
+    """The types the rules' entity patterns name, sorted."""
+    rules = [c.rule for c in kb.concepts] + [m.rule for m in kb.motives]
+    rules += [p.rule for p in kb.processes]
+    return sorted(
+        {
+            pattern.kind
+            for rule in rules
+            for pattern in (*rule.elements, *rule.conditions)
+            if isinstance(pattern, EntityPattern)
+        }
+    )
 
 
 def _add(found: dict[str, str], name: str, function: Callable[..., object]) -> None:

@@ -34,6 +34,10 @@ def test_check_emit_writes_every_generated_function(tmp_path: Path) -> None:
         compile(text, name, "exec")  # what was emitted is Python
     loop = (tmp_path / "obstacles" / "simulation-loop.py").read_text()
     assert loop.startswith("def _loop(_g_args):")
+    # the rover's rules over objects run on columns in wide scenes
+    columns = (tmp_path / "obstacles" / "simulation-loop-columns-object.py").read_text()
+    assert "_columns_of(_g_state.percepts, 'object')" in columns
+    assert "simulation-loop-columns-robot.py" not in written  # no rule has them last
 
 
 def test_check_emit_writes_nothing_when_there_are_errors(tmp_path: Path) -> None:
