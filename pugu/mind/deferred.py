@@ -54,6 +54,10 @@ class Deferred(Mapping[K, V], Generic[K, V]):
     def __len__(self) -> int:
         return len(self._keys)
 
+    def __reduce__(self) -> tuple[type[dict[K, V]], tuple[dict[K, V]]]:
+        # Pickled (and deep-copied) as the dictionary it stands for.
+        return (dict, ({key: self[key] for key in self._keys},))
+
 
 Rows = Callable[[], Sequence[tuple[str, Mapping[str, Any]]]]
 """How a type's percept rows ``(id, table)`` are made."""
@@ -119,3 +123,7 @@ class DeferredTables(Mapping[tuple[str, str], Mapping[str, Any]]):
 
     def __len__(self) -> int:
         return len(self._all())
+
+    def __reduce__(self) -> tuple[type[dict[Any, Any]], tuple[dict[Any, Any]]]:
+        # Pickled (and deep-copied) as the dictionary it stands for.
+        return (dict, ({key: self[key] for key in self},))

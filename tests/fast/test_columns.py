@@ -12,8 +12,10 @@ against the scalar one, value by value, on random expressions.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import os
+import pickle
 import random
 from pathlib import Path
 from typing import Any
@@ -36,6 +38,7 @@ from pugu.kb.load import Problem, load_problem
 from pugu.lang.span import Source, Span
 from pugu.lang.syntax import Call, Cond, ControlSpec, Expr, If, Num, Var
 from pugu.mind.beliefs import Percept
+from pugu.mind.deferred import Deferred
 from pugu.mind.intentions import Intention, Target, target_of
 from pugu.mind.state import Percepts
 from pugu.processing import initial_percepts
@@ -134,6 +137,20 @@ def test_wide_scenes_plan_alike_on_columns_the_loop_and_the_reference(
     _scalar(monkeypatch)
     assert _plan(problem) == on_columns
     assert _plan(problem, traced=True).startswith(on_columns)  # traces: the loop
+
+
+def test_a_state_made_on_columns_pickles_as_the_state_it_stands_for(
+    tmp_path: Path, column_runs: list[int]
+) -> None:
+    problem = _scene(tmp_path, 70, 4)
+    result = plan_task(problem)
+    assert column_runs and result.plans
+    final = result.plans[0].motion_plans[0].final
+    assert isinstance(final.beliefs.tables, Deferred)  # made on columns
+    again = pickle.loads(pickle.dumps(final))
+    assert again == final and copy.deepcopy(final) == final
+    assert dict(again.beliefs.tables) == dict(final.beliefs.tables)
+    assert repr(again.percepts) == repr(final.percepts)
 
 
 def _states(problem: Problem, start: Percepts, intentions: list[Intention]) -> str:
