@@ -35,8 +35,9 @@ def emits(
     """``(id, value)`` of each chosen entity whose value is not zero, in row order."""
     if isinstance(values, np.ndarray) and values.ndim:
         hits = np.flatnonzero(chosen & (values != 0.0))
-        listed = values.tolist()
-        return ((ids[i], listed[i]) for i in hits.tolist())
+        if not len(hits):
+            return iter(())
+        return zip([ids[i] for i in hits.tolist()], values[hits].tolist(), strict=True)
     value = values.item() if isinstance(values, (np.ndarray, np.generic)) else values
     if value == 0.0:
         return iter(())

@@ -28,6 +28,7 @@ import numpy as np
 from pugu.fast.decline import Decline
 from pugu.lang.syntax import Value
 from pugu.mind.beliefs import BeliefRow
+from pugu.mind.semantics import still
 from pugu.mind.state import Row
 
 Array = Any  # a one-dimensional float64 numpy array (numpy's stubs are optional)
@@ -221,12 +222,17 @@ class Changes:
         except FloatingPointError as error:
             raise Decline(str(error)) from error
 
-    def moving(self, still: float) -> bool:
-        """Whether some change reached an entity with a size of `still` or more."""
-        return any(
-            bool(np.any(self.touched[a] & ~(still > np.abs(s))))
-            for a, s in self.sums.items()
-        )
+    def moving(self) -> bool:
+        """Whether a change that reached an entity is not still (`semantics.still`).
+
+        `still` holds for the largest change if it holds for every one.
+        """
+        for attr, sums in self.sums.items():  # finite sums: no NaN to compare
+            touched = self.touched[attr]
+            reached = sums if touched is True else sums[touched]
+            if len(reached) and not still(float(np.abs(reached).max())):
+                return True
+        return False
 
     def applied(self, columns: Columns) -> tuple[Columns, list[tuple[str, str]]]:
         """The columns after the changes, and the ``(type, attribute)`` pairs changed.

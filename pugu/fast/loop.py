@@ -144,7 +144,7 @@ def _apply(wide: Wide | None) -> str:
             .replace("{percepts}", text.PERCEPTS)
         )
     kinds = sorted(wide.kinds)
-    moving = " or ".join(f"{changes_local(k)}.moving(_STILL)" for k in kinds)
+    moving = " or ".join(f"{changes_local(k)}.moving()" for k in kinds)
     applied = "".join(
         text.WIDE_APPLIED.replace("{hex}", k.encode().hex()) for k in kinds
     )
