@@ -45,6 +45,7 @@ from pugu.processing import initial_percepts
 from pugu.settings import Settings
 from pugu.simulation import _steps, simulate
 from pugu.task import plan_task
+from pugu.trace.events import TraceLevel
 from pugu.trace.tracer import ListTracer
 
 ROVER = DOMAINS_DIR / "rover" / "rover.pug"
@@ -83,9 +84,11 @@ def _scene(folder: Path, rocks: int, seed: int, near: bool = False) -> Problem:
     return load_problem(path)
 
 
-def _plan(problem: Problem, traced: bool = False) -> str:
+def _plan(
+    problem: Problem, traced: bool = False, level: TraceLevel = TraceLevel.ALL
+) -> str:
     """The plan result (final states included) and, traced, the trace, as text."""
-    tracer = ListTracer() if traced else None
+    tracer = ListTracer(level) if traced else None
     result = reference_or_error(plan_task, problem, tracer)
     if not hasattr(result, "plans"):
         return repr(result)
@@ -130,13 +133,15 @@ def test_wide_scenes_plan_alike_on_columns_the_loop_and_the_reference(
 ) -> None:
     problem = _scene(tmp_path, rocks, seed, near)
     on_columns = _plan(problem)
+    summaries = _plan(problem, traced=True, level=TraceLevel.SIM)  # on columns too
     assert column_runs, "the scene did not run on columns"
     assert on_columns.startswith("(<PlanStatus.SOLVED")
     with general_path():
         assert _plan(problem) == on_columns
     _scalar(monkeypatch)
     assert _plan(problem) == on_columns
-    assert _plan(problem, traced=True).startswith(on_columns)  # traces: the loop
+    assert _plan(problem, traced=True, level=TraceLevel.SIM) == summaries
+    assert _plan(problem, traced=True).startswith(on_columns)  # every state: the loop
 
 
 def test_a_state_made_on_columns_pickles_as_the_state_it_stands_for(
