@@ -1,23 +1,13 @@
-"""Rules over a wide type, written to run on its columns (`pugu.fast.columns`).
+"""Rules over a wide type matched on its columns (`pugu.fast.columns`).
 
 A rule whose last pattern ranges over a wide type (with its ``^id`` a new
 variable) matches its other patterns as `pugu.fast.rulegen` writes them,
-one Python loop each, and then every entity of the wide type at once: the
-pattern's constant slots and the rule's ``:tests`` over its columns become
-a mask of the entities that match (``_cm``), its variables columns, and its
-binds, values and tests numpy text (`pugu.fast.columnexpr`). The bodies do
-what `pugu.fast.rulebody`'s do with each match, in the same order:
-
-* a concept (only a predicate's sole rule, `fresh`) adds one run of
-  beliefs to its `pugu.fast.columns.BeliefColumns` (``_F``);
-* a motive emits ``(ids, value)`` for each matching entity whose value is
-  not zero, in row order;
-* a process adds its changes to the type's `pugu.fast.columns.Changes`
-  (``_CD`` and the type's name in hexadecimal).
-
-Each writer returns None for a rule it does not take (another shape, an
-expression `pugu.fast.columnexpr` does not write): the loop then runs no
-columns for that type.
+one Python loop each, and then every entity of the wide type at once
+(`ColumnSource`): the pattern's constant slots and the rule's ``:tests``
+over its columns become a mask of the entities that match (``_cm``), its
+variables columns, and its binds and values numpy text
+(`pugu.fast.columnexpr`). What each kind of rule then does is in
+`pugu.fast.columnbodies`.
 """
 
 from __future__ import annotations
@@ -26,15 +16,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from pugu.expr.codegen import constant
-from pugu.expr.library import FunctionLibrary
 from pugu.fast.columnexpr import ArrayWriter, NotColumnar
-from pugu.fast.kinds import RuleText
-from pugu.fast.rulebody import RuleForm
 from pugu.fast.rulegen import RuleSource
-from pugu.kb.model import BeliefPattern, EntityPattern, Rule, Slot
+from pugu.kb.model import BeliefPattern, EntityPattern, Slot
 from pugu.lang import syntax as syn
-from pugu.lang.syntax import Call, Expr, Num, Sym, Value, Var
-from pugu.mind.semantics import CLAMPED_COLUMN
+from pugu.lang.syntax import Call, Expr, Num, Sym, Var
 
 
 def columns_local(kind: str) -> str:
@@ -280,118 +266,3 @@ def _calls(expr: Expr) -> list[Call]:
 
 def _reads(expr: Expr, arrays: frozenset[str]) -> bool:
     return any(v.name in arrays for v in _all_vars(expr))
-
-
-def _matched(
-    rule: Rule,
-    form: RuleForm,
-    library: FunctionLibrary,
-    params: Mapping[str, Value],
-    wide: frozenset[str],
-    budget: bool = False,
-) -> ColumnSource:
-    """A column writer that has matched `rule` and run its binds and tests."""
-    source = ColumnSource(library, params, "None", budget=budget, wide=wide)
-    if not source.patterns((*rule.elements, *rule.conditions)) or source.kind is None:
-        raise NotColumnar("no wide pattern")
-    for name, expr in form.binds:
-        if not source.bound(expr):
-            raise NotColumnar("an unbound variable")
-        source.binds(((name, expr),))
-    if not all(source.bound(t) for t in form.tests):
-        raise NotColumnar("an unbound variable")
-    source.tests(form.tests)
-    return source
-
-
-def concept_columns(
-    head: BeliefPattern,
-    rule: Rule,
-    form: syn.ConceptDef,
-    library: FunctionLibrary,
-    params: Mapping[str, Value],
-    wide: frozenset[str],
-) -> RuleText | None:
-    """The body of a predicate's sole rule over columns: ``_F.add(run)``, ``_n``."""
-    try:
-        source = _matched(rule, form, library, params, wide, budget=True)
-        source.prologue = ("_mismatch = 0.0", "_ch = False", "_n = 0")
-        before = source.split_ids(head.ids)
-        veracity = "1.0"
-        if form.veracity is not None:
-            veracity = source.value(form.veracity, number=True)
-        clamped = source.fresh("_w")
-        source.emit(f"{clamped} = {CLAMPED_COLUMN.format(veracity=veracity)}")
-        attrs = _head_columns(head.slots, source)
-        source.emit(
-            f"_n += _F.add({before}, {source.mask} & ({clamped} > _vt), "
-            f"{clamped}, {attrs})"
-        )
-        source.emit("if _n > _maxb: _replay()")
-    except NotColumnar:
-        return None
-    return source.rule_text()
-
-
-def _head_columns(slots: tuple[Slot, ...], source: ColumnSource) -> str:
-    """The head's attributes (sorted by name) as ``(('a', values), ...)`` text."""
-    values: dict[str, str] = {}
-    for slot in slots:
-        if slot.var is None:
-            values[slot.attr] = constant(slot.const)
-        elif slot.var in source.variables:
-            if slot.var == source.ident:
-                raise NotColumnar("an id as a head attribute")
-            values[slot.attr] = source.variables[slot.var]
-    items = "".join(f"({constant(n)}, {values[n]}), " for n in sorted(values))
-    return f"({items})"
-
-
-def motive_columns(
-    head: BeliefPattern,
-    rule: Rule,
-    form: syn.MotiveDef,
-    library: FunctionLibrary,
-    params: Mapping[str, Value],
-    wide: frozenset[str],
-) -> RuleText | None:
-    """The body of a motive over columns: ``_emit((ids, value))`` where non-zero."""
-    try:
-        source = _matched(rule, form, library, params, wide)
-        before = source.split_ids(head.ids)
-        value = source.value(form.function, number=True)
-        ids = source.variables[source.ident or ""]
-        source.emit(f"for _ci, _cx in _emits({ids}, {source.mask}, {value}):")
-        source.emit(f"    _emit(((*{before}, _ci), _cx))")
-    except NotColumnar:
-        return None
-    return source.rule_text()
-
-
-def process_columns(
-    rule: Rule,
-    form: syn.ProcessDef,
-    library: FunctionLibrary,
-    params: Mapping[str, Value],
-    wide: frozenset[str],
-) -> RuleText | None:
-    """The body of a process over columns: its changes added to the type's totals."""
-    try:
-        source = _matched(rule, form, library, params, wide)
-        kind = source.kind or ""
-        made: list[tuple[str, str]] = []
-        for update in form.changes:
-            term = update.ident
-            if update.kind != kind or not isinstance(term, Var):
-                raise NotColumnar("a change to another entity")
-            if term.name != source.ident:
-                raise NotColumnar("a change to another entity")
-            for attr, expr in update.values:
-                made.append((attr, source.value(expr, number=True)))
-        for attr, local in sorted(made, key=lambda item: item[0]):
-            source.emit(
-                f"{changes_local(kind)}.add({constant(attr)}, {source.mask}, {local})"
-            )
-    except NotColumnar:
-        return None
-    return source.rule_text()

@@ -17,7 +17,12 @@ from __future__ import annotations
 from typing import cast
 
 from pugu.errors import PugResourceError
-from pugu.fast.columnrules import concept_columns, motive_columns, process_columns
+from pugu.fast.columnbodies import (
+    Writing,
+    concept_columns,
+    motive_columns,
+    process_columns,
+)
 from pugu.fast.fusion import concepts as fused_concepts
 from pugu.fast.kinds import (
     ConceptRule,
@@ -142,6 +147,7 @@ def _wide(kb: KnowledgeBase, kinds: frozenset[str]) -> Wide:
     from pugu.fast.columnmath import NAMES, math_functions  # numpy: wide scenes only
 
     names = [c.name for c in kb.concepts]
+    writing = Writing(kb.library, kb.parameters, kinds)
     concepts: list[RuleText | None] = []
     predicates: dict[str, str] = {}
     for concept in kb.concepts:
@@ -151,24 +157,17 @@ def _wide(kb: KnowledgeBase, kinds: frozenset[str]) -> Wide:
         )
         made = None
         if kind is not None and fresh:
-            made = concept_columns(
-                concept.head,
-                concept.rule,
-                concept.form,
-                kb.library,
-                kb.parameters,
-                kinds,
-            )
+            made = concept_columns(concept.head, concept.rule, concept.form, writing)
             predicates[concept.name] = kind
         concepts.append(made)
     motives = [
-        motive_columns(m.head, m.rule, m.form, kb.library, kb.parameters, kinds)
+        motive_columns(m.head, m.rule, m.form, writing)
         if over(m.rule, kinds) is not None
         else None
         for m in kb.motives
     ]
     processes = [
-        process_columns(p.rule, p.form, kb.library, kb.parameters, kinds)
+        process_columns(p.rule, p.form, writing)
         if over(p.rule, kinds) is not None
         else None
         for p in kb.processes
