@@ -25,9 +25,10 @@ from functools import partial
 from pugu.expr.codegen import constant
 from pugu.expr.library import FunctionLibrary
 from pugu.fast.columnexpr import NotColumnar
-from pugu.fast.columnrules import ColumnSource, changes_local
+from pugu.fast.columnrules import ColumnSource
 from pugu.fast.kinds import RuleText
 from pugu.fast.rulebody import RuleForm
+from pugu.fast.wide import changes_local
 from pugu.kb.model import BeliefPattern, Rule, Slot
 from pugu.lang import syntax as syn
 from pugu.lang.syntax import Value, Var

@@ -18,19 +18,10 @@ from dataclasses import dataclass, field
 from pugu.expr.codegen import constant
 from pugu.fast.columnexpr import ArrayWriter, NotColumnar
 from pugu.fast.rulegen import RuleSource
+from pugu.fast.wide import columns_local
 from pugu.kb.model import BeliefPattern, EntityPattern, Slot
 from pugu.lang import syntax as syn
 from pugu.lang.syntax import Call, Expr, Num, Sym, Var
-
-
-def columns_local(kind: str) -> str:
-    """The loop's local holding a wide type's `Columns` in the current state."""
-    return f"_C{kind.encode().hex()}"
-
-
-def changes_local(kind: str) -> str:
-    """The loop's local holding a wide type's `Changes` in the current cycle."""
-    return f"_CD{kind.encode().hex()}"
 
 
 @dataclass(slots=True)

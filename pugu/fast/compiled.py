@@ -17,12 +17,6 @@ from __future__ import annotations
 from typing import cast
 
 from pugu.errors import PugResourceError
-from pugu.fast.columnbodies import (
-    Writing,
-    concept_columns,
-    motive_columns,
-    process_columns,
-)
 from pugu.fast.fusion import concepts as fused_concepts
 from pugu.fast.kinds import (
     ConceptRule,
@@ -144,6 +138,12 @@ class Compiled:
 
 def _wide(kb: KnowledgeBase, kinds: frozenset[str]) -> Wide:
     """The column texts of every rule over `kinds` (the others' are None)."""
+    from pugu.fast.columnbodies import (  # written for wide scenes only
+        Writing,
+        concept_columns,
+        motive_columns,
+        process_columns,
+    )
     from pugu.fast.columnmath import NAMES, math_functions  # numpy: wide scenes only
 
     names = [c.name for c in kb.concepts]

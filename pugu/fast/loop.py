@@ -36,12 +36,11 @@ from pugu.errors import PugResourceError
 from pugu.expr.codegen import constant, define
 from pugu.fast import fusion
 from pugu.fast import looptext as text
-from pugu.fast.columnrules import changes_local, columns_local
 from pugu.fast.kinds import RuleText, SimulationLoop, Texts
 from pugu.fast.loopruntime import NAMES
 from pugu.fast.looptext import WIDE_SUBSETS
 from pugu.fast.ruletext import Part, layout, section
-from pugu.fast.wide import Wide
+from pugu.fast.wide import Wide, changes_local, columns_local
 from pugu.kb.model import Motive, Process
 from pugu.kb.strata import Stratum
 from pugu.lang.syntax import MotiveKind

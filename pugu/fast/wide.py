@@ -72,3 +72,13 @@ def over(rule: Rule, kinds: frozenset[str]) -> str | None:
         if isinstance(pattern, EntityPattern) and pattern.kind in kinds:
             return pattern.kind
     return None
+
+
+def columns_local(kind: str) -> str:
+    """The loop's local holding a wide type's `Columns` in the current state."""
+    return f"_C{kind.encode().hex()}"
+
+
+def changes_local(kind: str) -> str:
+    """The loop's local holding a wide type's `Changes` in the current cycle."""
+    return f"_CD{kind.encode().hex()}"

@@ -23,6 +23,16 @@ HEAVY = ("matplotlib", "rich", "dask", "distributed", "jsonschema", "numpy", "PI
 FACES = ("pugu.plots", "pugu.sweep", "pugu.explain", "pugu.execution", "pugu.world")
 """pugu's faces that `pugu plan` does not use."""
 
+COLUMNS = (
+    "pugu.fast.columns",
+    "pugu.fast.columnexpr",
+    "pugu.fast.columnrules",
+    "pugu.fast.columnbodies",
+    "pugu.fast.columnstate",
+    "pugu.fast.columnmath",
+)
+"""The fast tier's columns: only a scene with a wide type needs them."""
+
 ENGINES = (
     "pugu.expr",
     "pugu.kb",
@@ -106,6 +116,7 @@ def test_plan_loads_no_plots_sweeps_explanations_or_heavy_packages() -> None:
         "pugu.cli.tracing",
     ]
     assert _under(modules, UNUSED_STDLIB) == []
+    assert _under(modules, COLUMNS) == []  # no type has 64 entities
 
 
 def test_explaining_a_valid_trace_needs_no_jsonschema(tmp_path: Path) -> None:
