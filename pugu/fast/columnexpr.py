@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 from pugu.expr.builtins import BUILTINS, Builtin, Emit
 from pugu.expr.codegen import SourceWriter, number
+from pugu.kb.check_index import walk
 from pugu.lang.syntax import Call, Cond, Expr, If, Num, Special, Sym, Value, Var
 
 _EACH = frozenset({"sin", "cos", "tan", "asin", "acos", "atan2", "exp", "log"})
@@ -72,20 +73,7 @@ class ArrayWriter:
 
     def columnar(self, expr: Expr) -> bool:
         """Whether `expr` reads a column."""
-        match expr:
-            case Var():
-                return expr.name in self.arrays
-            case Call():
-                return any(self.columnar(arg) for arg in expr.args)
-            case Cond():
-                parts = [p for clause in expr.clauses for p in clause]
-                if expr.default is not None:
-                    parts.append(expr.default)
-                return any(self.columnar(p) for p in parts)
-            case If():
-                branches = (expr.test, expr.then, expr.orelse)
-                return any(self.columnar(p) for p in branches)
-        return False
+        return any(isinstance(n, Var) and n.name in self.arrays for n in walk(expr))
 
     def value(self, expr: Expr, index: str) -> str:
         """Numpy text of `expr`'s value for each entity of `index` (or a scalar's)."""
@@ -127,7 +115,10 @@ class ArrayWriter:
         if not clauses:
             return "0.0" if default is None else self.value(default, index)
         (test, value), rest = clauses[0], clauses[1:]
-        if _total(value) and all(_total(e) for e in _rest(rest, default)):
+        parts = [value, *(e for clause in rest for e in clause)]
+        if default is not None:
+            parts.append(default)
+        if all(map(_total, parts)):
             then = self.value(value, index)
             orelse = self._cond(rest, default, index)
             return f"_where({self.test(test, index)}, {then}, {orelse})"
@@ -215,24 +206,16 @@ def _total(expr: Expr) -> bool:
     variable, ``sqrt``, ``asin``, ``log``, ...) are computed only for the
     entities that take them (``_choose``).
     """
-    match expr:
-        case Call():
-            if expr.op == "/":
-                divisors = expr.args[1:]
-                constant = all(isinstance(d, Num) and d.value != 0.0 for d in divisors)
-                return constant and _total(expr.args[0])
-            return expr.op in _TOTAL and all(_total(a) for a in expr.args)
-        case Cond():
-            return all(_total(e) for e in _rest(list(expr.clauses), expr.default))
-        case If():
-            return all(_total(e) for e in (expr.test, expr.then, expr.orelse))
-    return True
+    return all(_fails_for_no_number(node) for node in walk(expr))
 
 
-def _rest(clauses: list[tuple[Expr, Expr]], default: Expr | None) -> list[Expr]:
-    """Every test and value of `clauses`, and `default`."""
-    found = [e for clause in clauses for e in clause]
-    return found if default is None else [*found, default]
+def _fails_for_no_number(node: Expr) -> bool:
+    """Whether one node's own operation fails for no finite number."""
+    if not isinstance(node, Call):
+        return True  # a leaf, or a cond/if, whose parts `walk` visits
+    if node.op == "/":
+        return all(isinstance(d, Num) and d.value != 0.0 for d in node.args[1:])
+    return node.op in _TOTAL
 
 
 def _numeric(expr: Sym | Special, scalar: SourceWriter) -> bool:

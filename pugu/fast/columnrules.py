@@ -16,11 +16,12 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from pugu.expr.codegen import constant
+from pugu.expr.library import FunctionLibrary
 from pugu.fast.columnexpr import ArrayWriter, NotColumnar
 from pugu.fast.rulegen import RuleSource
 from pugu.fast.wide import columns_local
+from pugu.kb.check_index import walk
 from pugu.kb.model import BeliefPattern, EntityPattern, Slot
-from pugu.lang import syntax as syn
 from pugu.lang.syntax import Call, Expr, Num, Sym, Var
 
 
@@ -140,7 +141,7 @@ class ColumnSource(RuleSource):
                 self._narrow(f"_spread({found}, {index}, {self.size}, False)")
 
     def _reads_columns(self, expr: Expr, arrays: set[str] | frozenset[str]) -> bool:
-        names = {v.name for v in _all_vars(expr)}
+        names = {n.name for n in walk(expr) if isinstance(n, Var)}
         if self.ident is not None and self.ident in names:
             raise NotColumnar("a wide entity's id in an expression")
         return bool(names & arrays)
@@ -152,7 +153,7 @@ class ColumnSource(RuleSource):
 
     def _plain(self, expr: Expr) -> Expr:
         """`expr` if it calls no user function (tests are written whole)."""
-        if any(c.op in self.library.definitions for c in _calls(expr)):
+        if _calls_function(expr, self.library):
             raise NotColumnar("a user function in a test over columns")
         return expr
 
@@ -173,7 +174,7 @@ class ColumnSource(RuleSource):
         if isinstance(expr, Call):
             definition = self.library.definitions.get(expr.op)
         if definition is None:
-            if any(c.op in self.library.definitions for c in _calls(expr)):
+            if _calls_function(expr, self.library):
                 raise NotColumnar("a user function inside an expression")
             writer = self._array_writer(variables, arrays)
             text = writer.value(expr, index)
@@ -223,37 +224,11 @@ class ColumnSource(RuleSource):
         return ids
 
 
-def _all_vars(expr: Expr) -> list[Var]:
-    match expr:
-        case Var():
-            return [expr]
-        case Call():
-            return [v for arg in expr.args for v in _all_vars(arg)]
-        case syn.Cond():
-            parts = [p for clause in expr.clauses for p in clause]
-            if expr.default is not None:
-                parts.append(expr.default)
-            return [v for p in parts for v in _all_vars(p)]
-        case syn.If():
-            return [
-                v for p in (expr.test, expr.then, expr.orelse) for v in _all_vars(p)
-            ]
-    return []
-
-
-def _calls(expr: Expr) -> list[Call]:
-    match expr:
-        case Call():
-            return [expr, *(c for arg in expr.args for c in _calls(arg))]
-        case syn.Cond():
-            parts = [p for clause in expr.clauses for p in clause]
-            if expr.default is not None:
-                parts.append(expr.default)
-            return [c for p in parts for c in _calls(p)]
-        case syn.If():
-            return [c for p in (expr.test, expr.then, expr.orelse) for c in _calls(p)]
-    return []
-
-
 def _reads(expr: Expr, arrays: frozenset[str]) -> bool:
-    return any(v.name in arrays for v in _all_vars(expr))
+    """Whether `expr` reads a variable of `arrays` (a column)."""
+    return any(isinstance(n, Var) and n.name in arrays for n in walk(expr))
+
+
+def _calls_function(expr: Expr, library: FunctionLibrary) -> bool:
+    """Whether `expr` calls one of the knowledge's functions."""
+    return any(isinstance(n, Call) and n.op in library.definitions for n in walk(expr))
