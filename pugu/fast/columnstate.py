@@ -39,20 +39,15 @@ def columns_of(percepts: Percepts, kind: str) -> Columns:
 
 
 def columnable(percepts: Percepts, kind: str) -> bool:
-    """Whether the type's entities can be columns (the same names, one type each)."""
-    if kind in percepts.columns:
-        return True
-    rows = percepts.rows.get(kind, ())
-    if not rows:
+    """Whether the type's entities can be columns (the same names, one type each).
+
+    The columns made to tell are kept with the percepts for `columns_of`.
+    """
+    try:
+        columns_of(percepts, kind)
+    except Decline:
         return False
-    names = rows[0][1].keys()
-    if any(table.keys() != names for _, table in rows):
-        return False
-    return all(
-        len({type(table[a]) for _, table in rows} - {float}) == 0
-        or {type(table[a]) for _, table in rows} == {str}
-        for a in names
-    )
+    return True
 
 
 def split(

@@ -48,9 +48,8 @@ class Compiled:
 
     def __init__(self, kb: KnowledgeBase) -> None:
         self.kb = kb
-        names = [c.name for c in kb.concepts]
         self.concepts: tuple[ConceptCode, ...] = tuple(
-            self._concept(c, names.count(c.name) == 1) for c in kb.concepts
+            self._concept(c) for c in kb.concepts
         )
         """Each concept's rule and text, in knowledge-file order."""
         self.fused: FusedConcepts | None = self._fused()
@@ -58,9 +57,9 @@ class Compiled:
         self._skills: dict[int, SkillBinder | None] = {}
         self._loops: dict[frozenset[str], SimulationLoop | None] = {}
 
-    def _concept(self, concept: Concept, single: bool) -> ConceptCode:
+    def _concept(self, concept: Concept) -> ConceptCode:
         kb = self.kb
-        fresh = single and in_key_order(concept.head, concept.rule)
+        fresh = _fresh(kb, concept)
         try:
             made = concept_code(
                 concept.head,
@@ -136,6 +135,12 @@ class Compiled:
         )
 
 
+def _fresh(kb: KnowledgeBase, concept: Concept) -> bool:
+    """Whether `concept` is its predicate's only rule and derives each key once."""
+    rules = sum(1 for other in kb.concepts if other.name == concept.name)
+    return rules == 1 and in_key_order(concept.head, concept.rule)
+
+
 def _wide(kb: KnowledgeBase, kinds: frozenset[str]) -> Wide:
     """The column texts of every rule over `kinds` (the others' are None)."""
     from pugu.fast.columnbodies import (  # written for wide scenes only
@@ -146,17 +151,13 @@ def _wide(kb: KnowledgeBase, kinds: frozenset[str]) -> Wide:
     )
     from pugu.fast.columnmath import NAMES, math_functions  # numpy: wide scenes only
 
-    names = [c.name for c in kb.concepts]
     writing = Writing(kb.library, kb.parameters, kinds)
     concepts: list[RuleText | None] = []
     predicates: dict[str, str] = {}
     for concept in kb.concepts:
         kind = over(concept.rule, kinds)
-        fresh = names.count(concept.name) == 1 and in_key_order(
-            concept.head, concept.rule
-        )
         made = None
-        if kind is not None and fresh:
+        if kind is not None and _fresh(kb, concept):
             made = concept_columns(concept.head, concept.rule, concept.form, writing)
             predicates[concept.name] = kind
         concepts.append(made)
