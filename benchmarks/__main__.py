@@ -1,7 +1,8 @@
 """Run the benchmark suite: ``.venv/bin/python -m benchmarks [--quick] [--only NAME]``.
 
 Prints Markdown tables (the ones in docs/performance.md): simulation
-overhead, inference scaling, pugu against CLIPS, planning, and start-up
+overhead, inference scaling, pugu against CLIPS, planning, task planning
+on discrete and mixed problems, and start-up
 (whole commands as processes). Every
 comparison is checked for equal results before it is timed, and its ratios
 are measured in the same run (see `benchmarks.timing`).
@@ -23,9 +24,18 @@ from benchmarks import (
     planning,
     simulation,
     startup,
+    tasks,
 )
 
-SECTIONS = ("simulation", "inference", "clips", "planning", "startup", "scenes")
+SECTIONS = (
+    "simulation",
+    "inference",
+    "clips",
+    "planning",
+    "tasks",
+    "startup",
+    "scenes",
+)
 
 
 def machine() -> str:
@@ -229,6 +239,19 @@ def show_planning(rounds: int, quick: bool) -> str:
     )
 
 
+def show_tasks() -> str:
+    """Discrete and mixed task planning against independent optima, per mode."""
+    return (
+        "### Task planning: discrete and mixed problems (issue 19)\n\n"
+        + table(tasks.HEADER, tasks.rows(tasks.run()))
+        + "\n\nLength and optimum count actions (motion plans); the optimum of"
+        + " a blocks or gripper problem is breadth first in benchmarks/strips.py,"
+        + " and replay checks the best plan there. A waypoints problem's"
+        + " reference is the best goal order's average utility, by brute force"
+        + " with pugu's own simulation (benchmarks/orders.py)."
+    )
+
+
 def show_startup(rounds: int) -> str:
     """The start-up table: whole commands' CPU time beside ``import click``."""
     rows = [
@@ -306,6 +329,7 @@ def main(argv: list[str] | None = None) -> int:
         "inference": lambda: show_inference(rounds, sizes),
         "clips": lambda: show_clips(rounds, sizes),
         "planning": lambda: show_planning(rounds, args.quick),
+        "tasks": show_tasks,
         "startup": lambda: show_startup(rounds),
         "scenes": lambda: show_scenes(rounds, args.quick),
     }

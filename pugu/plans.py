@@ -90,7 +90,10 @@ class Role(StrEnum):
 class PlanNode:
     """One element of a task plan's AND tree (paper Table 3).
 
-    `motion` is None for a problem whose goals already hold.
+    `motion` is None for a problem whose goals already hold. `forward`
+    tells a motion plan chosen by the forward-chaining fallback
+    (`pugu.forward`), whose target need not be one of the goals, from one
+    retrieved by means-ends analysis for a goal.
     """
 
     role: Role
@@ -100,6 +103,7 @@ class PlanNode:
     motion: MotionPlan | None
     right: PlanNode | None
     final: State
+    forward: bool = False
 
     @property
     def before(self) -> State:
@@ -121,12 +125,22 @@ class PlanNode:
 
 @record(kw_only=True)
 class TaskPlan:
-    """A complete task plan with its score."""
+    """A task plan with its score and what holds at its end.
+
+    `held` and `unmet` split the top-level goals by whether they hold in
+    the plan's final state; `undone` are goals a motion plan achieved that
+    no longer hold there; `negative_states` counts the simulated states
+    with negative utility (each motion plan's, summed).
+    """
 
     root: PlanNode
     utility: float
     steps: int
     complete: bool  # achieves every top-level goal
+    held: tuple[Target, ...] = ()
+    unmet: tuple[Target, ...] = ()
+    undone: tuple[BeliefKey, ...] = ()
+    negative_states: int = 0
 
     @property
     def average_utility(self) -> float:

@@ -17,6 +17,7 @@ from pugu.lang.syntax import MotiveKind
 from pugu.mind.beliefs import key_text
 from pugu.mind.intentions import Intention
 from pugu.plans import MotionPlan, PlanNode, TaskPlan
+from pugu.simulation import problem_goals
 from pugu.trace.events import PlansRanked, source_summary
 from pugu.trace.tracer import Tracer
 
@@ -38,14 +39,7 @@ def rank(
         if signature in seen:
             continue
         seen.add(signature)
-        plans.append(
-            TaskPlan(
-                root=node,
-                utility=sum(m.utility for m in motions),
-                steps=sum(m.steps for m in motions),
-                complete=complete,
-            )
-        )
+        plans.append(_plan(problem, node, motions, complete))
     plans.sort(
         key=lambda p: (
             -p.average_utility,
@@ -69,12 +63,41 @@ def rank(
                         "motion_details": [
                             _motion_json(problem, m) for m in p.motion_plans
                         ],
+                        "goals_held": [g.text() for g in p.held],
+                        "goals_unmet": [g.text() for g in p.unmet],
+                        "goals_undone": [key_text(k) for k in p.undone],
+                        "negative_states": p.negative_states,
                     }
                     for rank, p in enumerate(plans, 1)
                 )
             )
         )
     return tuple(plans)
+
+
+def _plan(
+    problem: Problem,
+    node: PlanNode,
+    motions: tuple[MotionPlan, ...],
+    complete: bool,
+) -> TaskPlan:
+    """The task plan of a solution, with what holds at its end."""
+    threshold = problem.settings.satisfaction_threshold
+    goals = problem_goals(problem)
+    final = node.final
+    held = tuple(g for g in goals if final.satisfied(g.key, threshold, g.negated))
+    achieved = {k for m in motions for k in m.achieved_after - m.achieved_before}
+    undone = tuple(g.key for g in goals if g.key in achieved and g not in held)
+    return TaskPlan(
+        root=node,
+        utility=sum(m.utility for m in motions),
+        steps=sum(m.steps for m in motions),
+        complete=complete,
+        held=held,
+        unmet=tuple(g for g in goals if g not in held),
+        undone=undone,
+        negative_states=sum(len({e.step for e in m.negative}) for m in motions),
+    )
 
 
 def _motion_json(problem: Problem, motion: MotionPlan) -> dict[str, Any]:

@@ -35,6 +35,9 @@ class Settings:
     step_limit: int = 500
     max_motion_plans: int = 8
     max_solutions: int = 3
+    positive_solutions: int = 1
+    utility_guided: int = 1
+    forward_search_depth: int = 8
     max_supporting_intentions: int = 6
     repair_depth: int = 2
     node_limit: int = 10_000
@@ -95,6 +98,34 @@ SETTINGS: dict[str, SettingSpec] = {
     ),
     "max-solutions": SettingSpec(
         "max_solutions", int, 1, 1e6, "task plans to find before stopping (paper: 3)"
+    ),
+    "positive-solutions": SettingSpec(
+        "positive_solutions",
+        int,
+        0,
+        1,
+        "1: only plans with positive utility count toward max-solutions, as "
+        "the paper says (the best is still returned when none is positive); "
+        "0: every complete plan counts (1)",
+    ),
+    "utility-guided": SettingSpec(
+        "utility_guided",
+        int,
+        0,
+        1,
+        "0: the paper's depth-first search, trying intentions in goal order; "
+        "1: depth first, trying first at each choice the intentions whose "
+        "motion plan leaves the fewest goals unmet and scores the best "
+        "average utility (1)",
+    ),
+    "forward-search-depth": SettingSpec(
+        "forward_search_depth",
+        int,
+        0,
+        1e6,
+        "most motion plans of the forward-chaining search the task planner "
+        "falls back on when means-ends analysis finds no complete plan for a "
+        "problem; 0: no fallback (8)",
     ),
     "max-supporting-intentions": SettingSpec(
         "max_supporting_intentions",

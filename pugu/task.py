@@ -21,16 +21,15 @@ from __future__ import annotations
 
 import time
 from collections.abc import Iterator
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 
+from pugu.forward import forward
 from pugu.inference import infer
 from pugu.kb.load import Problem
-from pugu.kb.model import Rule
 from pugu.mind.beliefs import BeliefKey
-from pugu.mind.intentions import Intention, Target, target_of
-from pugu.mind.semantics import satisfied
+from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import State
-from pugu.motion import Simulations, plan_motion
+from pugu.motion import Simulations
 from pugu.plans import (
     PlanNode,
     PlanResult,
@@ -40,137 +39,28 @@ from pugu.plans import (
 )
 from pugu.processing import initial_percepts
 from pugu.ranking import rank
-from pugu.records import record
 from pugu.retrieval import retrieve
+from pugu.search import Focus, LimitReached, Search, Solution
 from pugu.simulation import problem_goals
-from pugu.trace.events import TaskNode
 from pugu.trace.tracer import NullTracer, Tracer
-
-
-class _LimitReached(Exception):
-    """Unwinds the search when a node or CPU-time limit is hit."""
-
-    def __init__(self, limit: str) -> None:
-        super().__init__(limit)
-        self.limit = limit
-
-
-@record
-class _Focus:
-    """A (sub)problem to solve, with what loop checks and budgets need."""
-
-    state: State
-    goals: tuple[Target, ...]
-    role: Role
-    achieved: frozenset[BeliefKey]
-    budget: int  # motion plans this subproblem may still use
-    partial_ok: bool  # on the top problem's right chain
-    ancestors: tuple[tuple[frozenset[Target], frozenset[BeliefKey]], ...]
-    node: int
-    parent: int | None
-
-
-@record
-class _Solution:
-    """A solved (sub)problem: its plan node and what it leaves behind."""
-
-    node: PlanNode
-    achieved: frozenset[BeliefKey]
-    motion_plans: int
-    complete: bool
-
-
-@dataclass
-class _Search:
-    """The mutable bookkeeping of one planning call."""
-
-    problem: Problem
-    sims: Simulations
-    tracer: Tracer
-    started: float = field(default_factory=time.process_time)
-    nodes: int = 0
-    applicable: dict[str, Rule] = field(default_factory=dict)
-
-    def new_node(self) -> int:
-        settings = self.problem.settings
-        if self.nodes >= settings.node_limit:
-            raise _LimitReached("node-limit")
-        if time.process_time() - self.started > settings.cpu_limit:
-            raise _LimitReached("cpu-limit")
-        self.nodes += 1
-        return self.nodes
-
-    def report(
-        self,
-        focus: _Focus,
-        status: str,
-        intention: Intention | None = None,
-        reason: str | None = None,
-        conditions: tuple[Target, ...] = (),
-    ) -> None:
-        if self.tracer.active:
-            skill = self.problem.kb.skill(intention.skill) if intention else None
-            self.tracer.emit(
-                TaskNode(
-                    node=focus.node,
-                    parent=focus.parent,
-                    role=focus.role.value,
-                    status=status,
-                    goals=tuple(g.text() for g in focus.goals),
-                    unsatisfied=self.unmet(focus.state, focus.goals),
-                    intention=intention.text() if intention else None,
-                    goal=target_of(skill, intention.args).text()
-                    if skill and intention and status == "candidate"
-                    else None,
-                    conditions=tuple(c.text() for c in conditions),
-                    unmet=self.unmet(focus.state, conditions),
-                    reason=reason,
-                )
-            )
-
-    def unmet(self, state: State, goals: tuple[Target, ...]) -> tuple[str, ...]:
-        return tuple(g.text() for g in goals if not self.satisfied(state, g))
-
-    def satisfied(self, state: State, goal: Target) -> bool:
-        threshold = self.problem.settings.satisfaction_threshold
-        return state.satisfied(goal.key, threshold, goal.negated)
-
-    def satisfied_keys(self, state: State) -> frozenset[BeliefKey]:
-        threshold = self.problem.settings.satisfaction_threshold
-        return frozenset(
-            b.key for b in state.beliefs if satisfied(b.veracity, threshold)
-        )
 
 
 def plan_task(problem: Problem, tracer: Tracer | None = None) -> PlanResult:
     """Search for task plans for the problem's goals from its initial state."""
     tracer = tracer or NullTracer()
-    search = _Search(problem, Simulations(problem, tracer), tracer)
+    search = Search(problem, Simulations(problem, tracer), tracer)
     state = infer(problem.kb, initial_percepts(problem), problem.settings)
-    complete: list[_Solution] = []
-    partial: list[_Solution] = []
+    found = _Found(problem)
     limit: str | None = None
     try:
-        root = _Focus(
-            state,
-            problem_goals(problem),
-            Role.TOP,
-            frozenset(),
-            problem.settings.max_motion_plans,
-            True,
-            (),
-            search.new_node(),
-            None,
-        )
-        for solution in _solve(search, root):
-            (complete if solution.complete else partial).append(solution)
-            if len(complete) >= problem.settings.max_solutions:
+        for solution in _solutions(search, state):
+            if found.enough(solution):
                 break
-    except _LimitReached as reached:
+    except LimitReached as reached:
         limit = reached.limit
-    chosen = complete or partial
+    chosen = found.complete or found.partial
     plans = rank(problem, tracer, [(s.node, s.complete) for s in chosen])
-    status = _status(limit, complete, partial)
+    status = _status(limit, found.complete, found.partial)
     stats = SearchStats(
         nodes=search.nodes,
         simulations=search.sims.runs,
@@ -181,9 +71,63 @@ def plan_task(problem: Problem, tracer: Tracer | None = None) -> PlanResult:
     return PlanResult(status=status, plans=plans, stats=stats, limit=limit)
 
 
+class _Found:
+    """The distinct solutions found so far, and the stopping rule.
+
+    Solutions with the same motion plans count once. The search stops after
+    ``max-solutions`` complete ones, counting (with ``positive-solutions``,
+    as the paper says) only those whose utility is positive.
+    """
+
+    def __init__(self, problem: Problem) -> None:
+        self.settings = problem.settings
+        self.seen: set[tuple[tuple[Intention, ...], ...]] = set()
+        self.complete: list[Solution] = []
+        self.partial: list[Solution] = []
+        self.counted = 0
+
+    def enough(self, solution: Solution) -> bool:
+        """Keep `solution` unless seen; whether the search may stop now."""
+        signature = solution.signature()
+        if signature in self.seen:
+            return False
+        self.seen.add(signature)
+        if not solution.complete:
+            self.partial.append(solution)
+            return False
+        self.complete.append(solution)
+        if not self.settings.positive_solutions or solution.utility() > 0:
+            self.counted += 1
+        return self.counted >= self.settings.max_solutions
+
+
+def _solutions(search: Search, state: State) -> Iterator[Solution]:
+    """Solutions of the top problem by means-ends, then forward chaining if none."""
+    problem = search.problem
+    budget = problem.settings.max_motion_plans
+    root = Focus(
+        state,
+        problem_goals(problem),
+        Role.TOP,
+        frozenset(),
+        budget,
+        True,
+        (),
+        search.new_node(),
+        None,
+    )
+    complete = False
+    for solution in _solve(search, root):
+        complete = complete or solution.complete
+        yield solution
+    if not complete:
+        yield from forward(search, root)
+
+
 def _status(
-    limit: str | None, complete: list[_Solution], partial: list[_Solution]
+    limit: str | None, complete: list[Solution], partial: list[Solution]
 ) -> PlanStatus:
+    """How the search ended: a limit, complete plans, partial ones, or none."""
     if limit is not None:
         return PlanStatus.LIMIT_REACHED
     if complete:
@@ -191,7 +135,7 @@ def _status(
     return PlanStatus.PARTIAL if partial else PlanStatus.NO_PLAN
 
 
-def _solve(search: _Search, focus: _Focus) -> Iterator[_Solution]:
+def _solve(search: Search, focus: Focus) -> Iterator[Solution]:
     """Every solution of `focus`, depth first, best-first within each choice."""
     search.report(focus, "expanded")
     if all(search.satisfied(focus.state, g) for g in focus.goals):
@@ -205,26 +149,65 @@ def _solve(search: _Search, focus: _Focus) -> Iterator[_Solution]:
             right=None,
             final=focus.state,
         )
-        yield _Solution(node, focus.achieved, 0, True)
+        yield Solution(node, focus.achieved, 0, True)
         return
     reason = _loop(search, focus)
     if reason is not None:
         search.report(focus, "failed", reason=reason)
         return
     found = False
-    for goal in focus.goals:
-        if search.satisfied(focus.state, goal):
-            continue
-        found_here = retrieve(search.problem, focus.state, goal, search.applicable)
-        for intention, conditions in found_here:
-            for solution in _try(search, focus, intention, conditions):
-                found = True
-                yield solution
+    for intention, conditions in _candidates(search, focus):
+        for solution in _try(search, focus, intention, conditions):
+            found = True
+            yield solution
     if not found:
         search.report(focus, "failed", reason="no candidate intention succeeded")
 
 
-def _loop(search: _Search, focus: _Focus) -> str | None:
+Candidate = tuple[Intention, tuple[Target, ...]]
+
+
+def _candidates(search: Search, focus: Focus) -> Iterator[Candidate]:
+    """The intentions retrieved for the unmet goals, in the search mode's order.
+
+    The paper's order is the goals' order, then retrieval's. Utility-guided
+    search tries first the intentions whose conditions hold, those whose
+    motion plan leaves the fewest goals unmet first, then the best average
+    utility; then those that need a down subproblem, in the paper's order;
+    intentions whose motion plan does not reach the target go last.
+    """
+    found = (
+        candidate
+        for goal in focus.goals
+        if not search.satisfied(focus.state, goal)
+        for candidate in retrieve(search.problem, focus.state, goal, search.applicable)
+    )
+    if not search.problem.settings.utility_guided:
+        yield from found
+        return
+    ranked = sorted(
+        (_estimate(search, focus, candidate), index, candidate)
+        for index, candidate in enumerate(found)
+    )
+    for _, _, candidate in ranked:
+        yield candidate
+
+
+def _estimate(
+    search: Search, focus: Focus, candidate: Candidate
+) -> tuple[int, int, float]:
+    """How promising a candidate looks: its class, unmet goals, -average utility."""
+    intention, conditions = candidate
+    if not all(search.satisfied(focus.state, c) for c in conditions):
+        return (1, 0, 0.0)
+    motion = search.motion(focus.state, intention, focus.achieved)
+    if motion is None:
+        return (2, 0, 0.0)
+    left = search.remaining(motion.final, focus.goals)
+    return (0, left, -motion.average_utility)
+
+
+def _loop(search: Search, focus: Focus) -> str | None:
     goals = frozenset(focus.goals)
     satisfied = search.satisfied_keys(focus.state)
     for ancestor_goals, ancestor_satisfied in focus.ancestors:
@@ -236,16 +219,16 @@ def _loop(search: _Search, focus: _Focus) -> str | None:
 
 
 def _child(
-    search: _Search,
-    focus: _Focus,
+    search: Search,
+    focus: Focus,
     state: State,
     goals: tuple[Target, ...],
     role: Role,
     achieved: frozenset[BeliefKey],
     budget: int,
-) -> _Focus:
+) -> Focus:
     ancestry = (frozenset(focus.goals), search.satisfied_keys(focus.state))
-    return _Focus(
+    return Focus(
         state,
         goals,
         role,
@@ -259,8 +242,8 @@ def _child(
 
 
 def _try(
-    search: _Search, focus: _Focus, intention: Intention, conditions: tuple[Target, ...]
-) -> Iterator[_Solution]:
+    search: Search, focus: Focus, intention: Intention, conditions: tuple[Target, ...]
+) -> Iterator[Solution]:
     """Solutions that use `intention` as the focus problem's motion plan."""
     search.report(focus, "candidate", intention, conditions=conditions)
     if all(search.satisfied(focus.state, c) for c in conditions):
@@ -281,19 +264,18 @@ def _try(
 
 
 def _after_down(
-    search: _Search, focus: _Focus, intention: Intention, down: _Solution | None
-) -> Iterator[_Solution]:
+    search: Search, focus: Focus, intention: Intention, down: Solution | None
+) -> Iterator[Solution]:
     used = down.motion_plans if down else 0
     before = down.node.final if down else focus.state
     achieved = down.achieved if down else focus.achieved
     if used + 1 > focus.budget:
         search.report(focus, "failed", intention, "motion-plan limit")
         return
-    result = plan_motion(search.problem, before, intention, achieved, search.sims)
-    if result.plan is None:
+    motion = search.motion(before, intention, achieved)
+    if motion is None:
         search.report(focus, "failed", intention, "motion plan did not reach target")
         return
-    motion = result.plan
     node = PlanNode(
         role=focus.role,
         initial=focus.state,
@@ -305,7 +287,7 @@ def _after_down(
     )
     if all(search.satisfied(motion.final, g) for g in focus.goals):
         search.report(focus, "solved", intention)
-        yield _Solution(node, motion.achieved_after, used + 1, True)
+        yield Solution(node, motion.achieved_after, used + 1, True)
         return
     right = _child(
         search,
@@ -319,11 +301,11 @@ def _after_down(
     found = False
     for solution in _solve(search, right):
         found = True
-        yield _Solution(
+        yield Solution(
             replace(node, right=solution.node, final=solution.node.final),
             solution.achieved,
             used + 1 + solution.motion_plans,
             solution.complete,
         )
     if not found and focus.partial_ok:
-        yield _Solution(node, motion.achieved_after, used + 1, False)
+        yield Solution(node, motion.achieved_after, used + 1, False)

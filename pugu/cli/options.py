@@ -21,8 +21,14 @@ from pugu.settings import parse_assignment
 
 F = TypeVar("F", bound=Callable[..., Any])
 
-SCHEMA_VERSION = 1
-"""The version of every ``--json`` object and of the trace schema."""
+SCHEMA_VERSION = 2
+"""The version of every ``--json`` object and of the trace schema.
+
+Version 2 added what holds at each plan's end (``goals_held``,
+``goals_unmet``, ``goals_undone``, ``negative_states``) to ``pugu plan --json``
+and to the trace's ``ranking`` event, and the forward-chaining fallback's
+``task_node`` role and status ``forward``; everything of version 1 is kept.
+"""
 
 
 def set_option(function: F) -> F:

@@ -11,7 +11,14 @@ from pugu.cli.options import emit_json, inputs, json_option, load, set_option
 from pugu.cli.tracing import finish, run_trace, settings_json, trace_option
 from pugu.plans import PlanResult, PlanStatus, TaskPlan
 from pugu.task import plan_task
-from pugu.trace.render import node_json, plan_heading, render_plan, result_summary
+from pugu.trace.render import (
+    node_json,
+    outcome_json,
+    outcome_lines,
+    plan_heading,
+    render_plan,
+    result_summary,
+)
 
 EXIT_CODES = {
     PlanStatus.SOLVED: 0,
@@ -27,7 +34,10 @@ EXIT_CODES = {
 @trace_option
 @json_option
 @click.option(
-    "--detail", is_flag=True, help="Show veracities, attributes, steps and utilities."
+    "--detail",
+    is_flag=True,
+    help="Show veracities, attributes, steps and utilities, and what holds at "
+    "each plan's end.",
 )
 def plan_command(
     scenario: str,
@@ -96,6 +106,7 @@ def _plan_json(rank: int, plan: TaskPlan, threshold: float) -> dict[str, Any]:
             for m in plan.motion_plans
         ],
         "tree": node_json(plan.root, threshold),
+        **outcome_json(plan),
     }
 
 
@@ -103,5 +114,7 @@ def _print(result: PlanResult, threshold: float, detail: bool) -> None:
     for rank, plan in enumerate(result.plans, 1):
         click.echo(plan_heading(plan, rank))
         click.echo(render_plan(plan, threshold, detail))
+        if detail:
+            click.echo("\n".join(outcome_lines(plan)))
         click.echo("")
     click.echo(result_summary(result))

@@ -38,7 +38,14 @@ class RankedMotion:
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class RankedPlan:
-    """A task plan as ranked, with the parts of its utility."""
+    """A task plan as ranked, with the parts of its utility.
+
+    `goals_held` and `goals_unmet` split the top-level goals by whether they
+    hold at the plan's end, `goals_undone` are goals a motion plan achieved
+    that no longer hold there, and `negative_states` counts its states with
+    negative utility; all four are None for a trace of schema version 1,
+    which does not record them.
+    """
 
     rank: int
     complete: bool
@@ -46,6 +53,21 @@ class RankedPlan:
     utility: float
     steps: int
     motions: tuple[RankedMotion, ...]
+    goals_held: tuple[str, ...] | None = None
+    goals_unmet: tuple[str, ...] | None = None
+    goals_undone: tuple[str, ...] | None = None
+    negative_states: int | None = None
+
+    @property
+    def achieved(self) -> tuple[str, ...]:
+        """Top-level goals its motion plans achieved that hold at its end.
+
+        A goal achieved and then undone is not among them (a version-1
+        trace cannot tell: there every goal a motion plan achieved counts).
+        """
+        undone = set(self.goals_undone or ())
+        found = (g for m in self.motions for g in m.achieved if g not in undone)
+        return tuple(dict.fromkeys(found))
 
     @property
     def negative_utility(self) -> float:
@@ -172,9 +194,18 @@ def _plans(
             utility=plan["utility"],
             steps=plan["steps"],
             motions=_motions(plan, searches),
+            goals_held=_texts(plan.get("goals_held")),
+            goals_unmet=_texts(plan.get("goals_unmet")),
+            goals_undone=_texts(plan.get("goals_undone")),
+            negative_states=plan.get("negative_states"),
         )
         for plan in ranking.plans
     )
+
+
+def _texts(value: list[str] | None) -> tuple[str, ...] | None:
+    """A list of a version-2 ranking as a tuple; None where version 1 lacks it."""
+    return None if value is None else tuple(value)
 
 
 def _motions(

@@ -29,8 +29,9 @@ from pugu.trace.schema import check_event
 
 E = TypeVar("E", bound=Event)
 
-READABLE_VERSIONS = (1,)
-"""The trace schema versions this pugu reads."""
+READABLE_VERSIONS = (1, 2)
+"""The trace schema versions this pugu reads (a version-1 trace lacks what
+version 2 added: see `pugu.cli.options.SCHEMA_VERSION`)."""
 
 
 class TraceError(PugError):
@@ -143,7 +144,7 @@ def _event(name: str, number: int, text: str, last: bool) -> Event | None:
             raise TraceError(
                 name,
                 number,
-                f"trace schema version {version}: this pugu reads version "
+                f"trace schema version {version}: this pugu reads versions "
                 f"{', '.join(map(str, READABLE_VERSIONS))}",
             )
     problem = check_event(data)

@@ -18,7 +18,7 @@ from typing import Any
 
 from pugu.explain.answers import Comparison, Explanation, RankedPlan, succeeded
 from pugu.explain.motions import Alternative, MotionSearch, Repair, Source
-from pugu.explain.tasks import Candidate, Node
+from pugu.explain.tasks import FORWARD, Candidate, Node
 
 Line = tuple[str, str]
 """A style name (``""``, ``"bold"``, ``"dim"``, ``"yellow"``) and a text."""
@@ -77,7 +77,8 @@ def _ranking(e: Explanation) -> Iterator[Line]:
 
 def _plan(plan: RankedPlan) -> Iterator[Line]:
     count = len(plan.motions)
-    unfinished = "" if plan.complete else ", leaves goals unachieved"
+    unmet = not plan.complete or bool(plan.goals_unmet)
+    unfinished = ", leaves goals unachieved" if unmet else ""
     yield (
         "",
         (
@@ -86,12 +87,15 @@ def _plan(plan: RankedPlan) -> Iterator[Line]:
             f"plan{'s' if count != 1 else ''}{unfinished})"
         ),
     )
-    achieved = [g for m in plan.motions for g in m.achieved]
+    achieved = plan.achieved
     motives = sorted({name for m in plan.motions for name in m.motives})
     if achieved or plan.positive_utility:
         via = f" (achievement motives: {', '.join(motives)})" if motives else ""
         goals = " ".join(achieved) if achieved else "no top-level goal"
+        if plan.goals_undone:
+            goals += f", and {' '.join(plan.goals_undone)}, later undone"
         yield "", f"    +{plan.positive_utility:g} achieving {goals}{via}"
+    yield from _outcome(plan)
     by_motive: dict[str, float] = {}
     for motion in plan.motions:
         for source in motion.negative:
@@ -102,6 +106,30 @@ def _plan(plan: RankedPlan) -> Iterator[Line]:
         yield "", f"    {total:g} from motive {motive}"
     if not by_motive:
         yield "", "    no negative utility"
+
+
+def _outcome(plan: RankedPlan) -> Iterator[Line]:
+    """What holds at the plan's end (nothing for a version-1 trace)."""
+    if plan.goals_held is None:
+        return
+    held = " ".join(plan.goals_held) or "none"
+    yield "", f"    top-level goals that hold at its end: {held}"
+    if plan.goals_unmet:
+        yield "yellow", f"    goals unmet at its end: {' '.join(plan.goals_unmet)}"
+    for goal in plan.goals_undone or ():
+        by = [str(n) for n, m in enumerate(plan.motions, 1) if goal in m.achieved]
+        where = f" by motion plan {', '.join(by)}" if by else ""
+        yield (
+            "yellow",
+            f"    {goal} was achieved{where} and later undone: it does not hold at "
+            "its end, so it is not counted as achieved",
+        )
+    if plan.negative_states:
+        yield (
+            "yellow",
+            f"    its trajectory has {plan.negative_states} state"
+            f"{'s' if plan.negative_states != 1 else ''} with negative utility",
+        )
 
 
 def _comparison(c: Comparison) -> str:
@@ -263,7 +291,10 @@ def _nodes(e: Explanation) -> Iterator[Line]:
 
 
 def _node(node: Node, table: dict[int, Node]) -> Iterator[Line]:
-    outcome = "solved" if succeeded(node, table) else "not solved"
+    if node.role == FORWARD:
+        outcome = "a forward-chaining step"
+    else:
+        outcome = "solved" if succeeded(node, table) else "not solved"
     where = "" if node.parent is None else f" of node {node.parent}"
     yield (
         "",
@@ -273,6 +304,8 @@ def _node(node: Node, table: dict[int, Node]) -> Iterator[Line]:
     yield "", f"    exists because {_cause(node)}"
     for reason in node.reasons:
         yield "", f"    failed: {reason}"
+    for reason in node.forward:
+        yield "yellow", f"    fell back on forward-chaining search: {reason}"
     for goal in node.unretrieved:
         yield "yellow", f"    no skill retrievable for {goal}"
     for candidate in node.candidates:
@@ -287,12 +320,21 @@ def _cause(node: Node) -> str:
     if node.role == "right":
         after = f" (motion plan {node.after_motion})" if node.after_motion else ""
         return f"{beliefs} still unmet after {node.for_intention}{after}"
+    if node.role == FORWARD:
+        return (
+            f"the forward-chaining search of node {node.parent} tried an intention "
+            "that applies in its state"
+        )
     unsatisfied = " ".join(node.unsatisfied) or "none"
     return f"they are the problem's goals; unsatisfied: {unsatisfied}"
 
 
 def _candidate(c: Candidate, table: dict[int, Node]) -> str:
-    parts = [f"{c.intention} retrieved for {c.goal}"]
+    owner = table.get(c.node)
+    if owner is not None and owner.role == FORWARD:
+        parts = [f"{c.intention} applies (target {c.goal})"]
+    else:
+        parts = [f"{c.intention} retrieved for {c.goal}"]
     if c.unmet:
         parts.append(
             f"needs {' '.join(c.unmet)}: down subproblem "
@@ -323,6 +365,14 @@ def _failures(e: Explanation) -> Iterator[Line]:
         where = f"node {failure.node}: " if failure.node is not None else ""
         subject = f"{failure.intention}: " if failure.intention else ""
         yield "", f"  {where}{subject}{failure.detail}"
+    if not any(p.complete for p in e.plans):
+        for node in e.nodes:
+            for reason in node.forward:
+                yield (
+                    "",
+                    f"  node {node.node}: the forward-chaining fallback ({reason}) "
+                    "found no complete plan either",
+                )
 
 
 def _simulations(e: Explanation) -> Iterator[Line]:
@@ -347,6 +397,7 @@ def explanation_json(explanation: Explanation) -> dict[str, Any]:
     for plan, values in zip(explanation.plans, data["plans"], strict=True):
         values["positive_utility"] = plan.positive_utility
         values["negative_utility"] = plan.negative_utility
+        values["achieved"] = list(plan.achieved)
     for node, values in zip(explanation.nodes, data["nodes"], strict=True):
         values["unretrieved"] = list(node.unretrieved)
         values["succeeded"] = succeeded(node, table)

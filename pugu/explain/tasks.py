@@ -6,9 +6,20 @@ intentions retrieved for its unsatisfied goals, in order, and ``failed`` and
 intention at that node. A down subproblem exists because its parent's
 latest candidate has conditions that do not hold (the candidate event's
 ``unmet``); a right subproblem because goals remain after the motion plan
-just built (the latest ``motion_plan`` before it). A motion plan belongs to
-the latest candidate whose intention is its primary one. A goal no
-candidate was retrieved for has no retrievable skill in that state.
+just built (its candidate's latest ``motion_plan``). A motion plan belongs to
+the latest candidate whose intention is its primary one, except that motion
+plans reported right after a node's ``expanded`` event, before any other
+task-node event, are the estimates utility-guided search makes to order the
+node's candidates (a motion plan is reported once, when first simulated):
+each belongs to the node's candidate with its primary intention, reported
+later. A goal no candidate was retrieved for has no retrievable skill in
+that state.
+
+A ``forward`` event (schema version 2) marks the node where the planner fell
+back on forward-chaining search, with the reason; each step of that search
+is a node of role ``forward`` whose only candidate is an intention that
+applies in the state (such nodes have no ``expanded`` event: the first event
+about one makes it).
 
 Entry point: `task_nodes`.
 """
@@ -19,6 +30,10 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 
 from pugu.trace.events import Event, MotionPlanned, TaskNode
+
+FORWARD = "forward"
+"""The role of a forward-chaining step, and the status of the event where the
+fallback starts (schema version 2)."""
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -43,7 +58,9 @@ class Node:
 
     `cause` holds the beliefs it exists for: the problem's goals (top), the
     unmet conditions of `for_intention` (down), or the goals left unmet by
-    the motion plan of `for_intention` (right).
+    the motion plan of `for_intention` (right), or its goals (a ``forward``
+    step of the forward-chaining search of node `parent`). `forward` holds
+    the reasons the planner fell back on forward-chaining search at it.
     """
 
     node: int
@@ -57,10 +74,17 @@ class Node:
     candidates: tuple[Candidate, ...] = ()
     solved: bool = False
     reasons: tuple[str, ...] = ()  # node failures: loops, no candidate succeeded
+    forward: tuple[str, ...] = ()  # why forward-chaining search started here
 
     @property
     def unretrieved(self) -> tuple[str, ...]:
-        """Unsatisfied goals that no skill was retrieved for."""
+        """Unsatisfied goals that no skill was retrieved for.
+
+        None for a forward step, whose intention applies rather than being
+        retrieved for a goal.
+        """
+        if self.role == FORWARD:
+            return ()
         tried = {c.goal for c in self.candidates}
         return tuple(g for g in self.unsatisfied if g not in tried)
 
@@ -74,6 +98,8 @@ class _Walk:
     by_intention: dict[str, tuple[int, int]] = field(default_factory=dict)
     motions: int = 0
     last_motion: MotionPlanned | None = None
+    expanded: int | None = None  # the node just expanded, until the next event
+    estimates: dict[int, dict[str, list[int]]] = field(default_factory=dict)
 
     def candidate(self, node: int, index: int) -> Candidate:
         return self.nodes[node].candidates[index]
@@ -92,12 +118,17 @@ def task_nodes(events: Iterable[Event]) -> tuple[Node, ...]:
         if isinstance(event, MotionPlanned):
             walk.motions += 1
             walk.last_motion = event
+            if walk.expanded is not None:
+                ahead = walk.estimates.setdefault(walk.expanded, {})
+                ahead.setdefault(event.primary, []).append(walk.motions)
+                continue
             owner = walk.by_intention.get(event.primary)
             if owner is not None:
                 old = walk.candidate(*owner)
                 walk.put(*owner, replace(old, motions=(*old.motions, walk.motions)))
         elif isinstance(event, TaskNode):
             _node_event(walk, event)
+            walk.expanded = event.node if event.status == "expanded" else None
     return tuple(walk.nodes[n] for n in sorted(walk.nodes))
 
 
@@ -105,7 +136,22 @@ def _node_event(walk: _Walk, event: TaskNode) -> None:
     if event.status == "expanded":
         _expanded(walk, event)
         return
+    if event.role == FORWARD and event.node not in walk.nodes:
+        walk.nodes[event.node] = Node(
+            node=event.node,
+            parent=event.parent,
+            role=FORWARD,
+            goals=event.goals,
+            unsatisfied=event.unsatisfied,
+            cause=event.goals,
+            for_intention=None,
+            after_motion=None,
+        )
     node = walk.nodes.get(event.node)
+    if node is not None and event.status == FORWARD:
+        why = event.reason or "forward-chaining search"
+        walk.nodes[event.node] = replace(node, forward=(*node.forward, why))
+        return
     if node is None:
         return  # a trace cut off before this node's expansion: nothing to add to
     if event.status == "candidate" and event.intention is not None:
@@ -119,6 +165,9 @@ def _node_event(walk: _Walk, event: TaskNode) -> None:
                     goal=event.goal,
                     conditions=event.conditions,
                     unmet=event.unmet,
+                    motions=tuple(
+                        walk.estimates.get(event.node, {}).pop(event.intention, ())
+                    ),
                 ),
             ),
         )
@@ -171,7 +220,7 @@ def _expanded(walk: _Walk, event: TaskNode) -> None:
             walk.put(parent.node, index, replace(owner, down=(*owner.down, event.node)))
         elif event.role == "right":
             cause = event.unsatisfied
-            after = walk.motions or None
+            after = owner.motions[-1] if owner.motions else walk.motions or None
             right = (*owner.right, event.node)
             walk.put(parent.node, index, replace(owner, right=right))
     walk.nodes[event.node] = Node(

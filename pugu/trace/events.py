@@ -153,14 +153,16 @@ class TaskNode(Event):
     `unsatisfied` are the node's goals that do not hold in its state. For a
     ``candidate`` event, `intention` was retrieved for `goal` (its target),
     and `unmet` are those of its belief `conditions` that do not hold: the
-    goals of the down subproblem that follows.
+    goals of the down subproblem that follows. A ``forward`` event marks the
+    node where the forward-chaining fallback starts, with its `reason`; the
+    fallback's steps are nodes of role ``forward`` (schema version 2).
     """
 
     kind: ClassVar[str] = "task_node"
     node: int
     parent: int | None
-    role: str  # top, down or right
-    status: str  # expanded, candidate, failed, solved
+    role: str  # top, down, right or forward
+    status: str  # expanded, candidate, failed, solved or forward
     goals: tuple[str, ...]
     unsatisfied: tuple[str, ...]
     intention: str | None
@@ -172,7 +174,13 @@ class TaskNode(Event):
 
 @record(kw_only=True)
 class PlansRanked(Event):
-    """The final ranking of task plans, with what each plan's utility is made of."""
+    """The final ranking of task plans, with what each plan's utility is made of.
+
+    Each plan also says which top-level goals hold at its end
+    (``goals_held``, ``goals_unmet``), which were achieved and then undone
+    (``goals_undone``) and how many of its states had negative utility
+    (``negative_states``); traces of schema version 1 lack these four.
+    """
 
     kind: ClassVar[str] = "ranking"
     plans: tuple[dict[str, Any], ...]

@@ -4,14 +4,17 @@ A task plan prints as nested blocks: ``Initial``, ``Goals``, ``Down`` (a
 nested block), ``Before``, ``Mplan``, ``After``, ``Right`` (a nested block)
 and ``Final``. Belief lists hold the beliefs at or above the satisfaction
 threshold, sorted by key; with ``detail`` each belief shows its veracity and
-attributes, and each motion plan its steps and utility.
+attributes, and each motion plan its steps and utility. What holds at a
+plan's end (which top-level goals, which were achieved and then undone, how
+many states had negative utility) is `outcome_lines` in text, for ``pugu plan
+--detail``, and `outcome_json` in JSON, for ``--json`` and the trace.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from pugu.mind.beliefs import Belief
+from pugu.mind.beliefs import Belief, key_text
 from pugu.mind.semantics import satisfied
 from pugu.mind.state import State
 from pugu.plans import MotionPlan, PlanNode, PlanResult, TaskPlan
@@ -91,6 +94,44 @@ def node_json(node: PlanNode, threshold: float) -> dict[str, Any]:
         "right": node_json(node.right, threshold) if node.right else None,
         "final": texts(node.final),
     }
+
+
+def outcome_json(plan: TaskPlan) -> dict[str, Any]:
+    """What holds at a plan's end: ``goals_held``, ``goals_unmet``, ...
+
+    ``goals_held`` and ``goals_unmet`` split the top-level goals (as goal
+    texts) by whether they hold in the final state; ``goals_undone`` are
+    goals a motion plan achieved that no longer hold there (belief texts);
+    ``negative_states`` counts the simulated states with negative utility.
+    The trace's ``ranking`` event (`pugu.ranking.rank`) writes the same.
+    """
+    return {
+        "goals_held": [g.text() for g in plan.held],
+        "goals_unmet": [g.text() for g in plan.unmet],
+        "goals_undone": [key_text(k) for k in plan.undone],
+        "negative_states": plan.negative_states,
+    }
+
+
+def outcome_lines(plan: TaskPlan) -> list[str]:
+    """What holds at a plan's end, as lines in the style of Table 3's fields.
+
+    ``Held:`` the top-level goals that hold in the final state; ``Unmet:``
+    those that do not (only when some do not); ``Undone:`` goals a motion
+    plan achieved that a later one undid (only when there are some);
+    ``Utility:`` how many simulated states had negative utility.
+    """
+    outcome = outcome_json(plan)
+    lines = [f"Held:    ({''.join(outcome['goals_held'])})"]
+    if plan.unmet:
+        lines.append(f"Unmet:   ({''.join(outcome['goals_unmet'])})")
+    if plan.undone:
+        undone = "".join(outcome["goals_undone"])
+        lines.append(f"Undone:  ({undone})  ; achieved, then undone")
+    negative = plan.negative_states
+    states = count(negative, "state") if negative else "no state"
+    lines.append(f"Utility: {states} with negative utility")
+    return lines
 
 
 def count(number: int, noun: str) -> str:

@@ -9,6 +9,7 @@ import pytest
 
 from pugu.cli import check as check_module
 from pugu.cli import main
+from pugu.cli.options import SCHEMA_VERSION
 from pugu.domains import shipped_files
 
 KNOWLEDGE = """
@@ -129,7 +130,7 @@ def test_json_output(folder: Path, capsys: pytest.CaptureFixture[str]) -> None:
     code, out = run(capsys, "--json", "bad.pug")
     body = json.loads(out)
     assert code == 1
-    assert body["schema_version"] == 1
+    assert body["schema_version"] == SCHEMA_VERSION
     assert (body["errors"], body["warnings"]) == (1, 1)
     first = body["diagnostics"][0]
     assert set(first) == {"file", "line", "column", "severity", "code", "message"}

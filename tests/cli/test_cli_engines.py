@@ -7,6 +7,7 @@ import json
 import pytest
 
 from pugu.cli import main
+from pugu.cli.options import SCHEMA_VERSION
 
 
 def run_json(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, dict]:  # type: ignore[type-arg]
@@ -18,7 +19,7 @@ def run_json(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, dict]
 def test_infer_json_lists_beliefs(capsys: pytest.CaptureFixture[str]) -> None:
     code, data = run_json(capsys, "infer", "rover/obstacles")
     assert code == 0
-    assert data["schema_version"] == 1
+    assert data["schema_version"] == SCHEMA_VERSION
     beliefs = {b["text"]: b for b in data["beliefs"]}
     at = beliefs["(robot-at ^id (R1 O1))"]
     assert at["predicate"] == "robot-at" and at["id"] == ["R1", "O1"]

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from pugu.cli import main
+from pugu.cli.options import SCHEMA_VERSION
 from pugu.domains import shipped_files
 from pugu.lang.printer import format_file
 from pugu.lang.reader import read_text
@@ -154,7 +155,7 @@ def test_fmt_json_reports_each_file(
     messy.write_text("(parameters   (gain 1.0))\n", encoding="utf-8")
     assert main(["fmt", "--check", "--json", str(messy), "rover/navigation"]) == 1
     data = json.loads(capsys.readouterr().out)
-    assert data["schema_version"] == 1
+    assert data["schema_version"] == SCHEMA_VERSION
     assert [f["canonical"] for f in data["files"]] == [False, True]
     assert all(len(f["sha256"]) == 64 for f in data["files"])
     assert main(["fmt", "--write", "--json", str(messy)]) == 0

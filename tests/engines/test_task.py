@@ -5,8 +5,11 @@ Most tests plan on a small line world written here: a robot ``R1`` on a line
 to a place once the robot is ``ready`` (warmed up by ``warm-up``);
 ``raise-flag`` needs the robot at the place. Raising a flag pays 10, being at
 a place 5 (achievement motives). Driving moves one unit a cycle, so the
-number of states of each motion plan is known. The last test checks how the
-plan trees of every shipped scenario fit together.
+number of states of each motion plan is known. The line world plans in the
+paper's mode (depth first in goal order, no forward-chaining fallback)
+unless a test asks otherwise, so that these tests pin the paper's search;
+tests of the utility-guided search and of the fallback set them. The last
+test checks how the plan trees of every shipped scenario fit together.
 """
 
 from __future__ import annotations
@@ -14,6 +17,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from helpers import LINE
 
 import pugu
 from pugu.domains import DOMAINS_DIR
@@ -22,50 +26,6 @@ from pugu.plans import PlanNode, PlanResult, PlanStatus, Role, TaskPlan
 from pugu.task import plan_task
 from pugu.trace.events import TaskNode
 from pugu.trace.tracer import ListTracer
-
-LINE = """
-(concepts
-  ((at ^id (?r ?p))
-   :elements ((robot ^id ?r ^x ?x) (place ^id ?p ^x ?px))
-   :veracity (cond ((< (abs (- ?px ?x)) 0.5) 1.0) (t 0.0)))
-  ((ready ^id ?r)
-   :elements ((robot ^id ?r ^warmth ?w))
-   :veracity (cond ((>= ?w 1.0) 1.0) (t 0.0)))
-  ((flagged ^id ?p)
-   :elements ((place ^id ?p ^flag ?f))
-   :veracity (cond ((>= ?f 1.0) 1.0) (t 0.0)))
-  ((lost ^id ?r)
-   :elements ((robot ^id ?r ^x ?x))
-   :veracity (cond ((> (abs ?x) 100.0) 1.0) (t 0.0))))
-(skills
-  ((go ?r ?p)
-   :elements ((robot ^id ?r ^x ?x) (place ^id ?p ^x ?px))
-   :conditions ((ready ^id ?r))
-   :control ((robot ^id ?r ^speed (* (sign (- ?px ?x)) $MISMATCH)))
-   :target (at ^id (?r ?p)))
-  ((warm-up ?r)
-   :elements ((robot ^id ?r))
-   :control ((robot ^id ?r ^heat $MISMATCH))
-   :target (ready ^id ?r))
-  ((raise-flag ?r ?p)
-   :elements ((robot ^id ?r) (place ^id ?p))
-   :conditions ((at ^id (?r ?p)))
-   :control ((place ^id ?p ^raise $MISMATCH))
-   :target (flagged ^id ?p)))
-(motives
-  ((flagged ^id ?p) :conditions ((flagged ^id ?p)) :function 10.0 :type achievement)
-  ((at ^id (?r ?p)) :conditions ((at ^id (?r ?p))) :function 5.0 :type achievement))
-(processes
-  ((drive ?r) :elements ((robot ^id ?r ^speed ?v)) :changes ((robot ^id ?r ^x ?v)))
-  ((heat ?r) :elements ((robot ^id ?r ^heat ?h)) :changes ((robot ^id ?r ^warmth ?h)))
-  ((raise ?p) :elements ((place ^id ?p ^raise ?u)) :changes ((place ^id ?p ^flag ?u))))
-(scenario line
-  :percepts ((robot ^id R1 ^x {x} ^warmth {warmth})
-             (place ^id P1 ^x 3.0 ^flag 0.0)
-             (place ^id P2 ^x -2.0 ^flag 0.0))
-  :controls ((robot ^speed (-1.0 1.0) ^heat (0.0 0.5)) (place ^raise (0.0 1.0)))
-  :goals ({goals}))
-"""
 
 BOTH_FLAGS = "(flagged ^id P1) (flagged ^id P2)"
 
@@ -77,10 +37,14 @@ def line(
     warmth: float = 1.0,
     **settings: int,
 ) -> Problem:
-    """The line world with these goals, start and settings."""
+    """The line world with these goals, start and settings (the paper's mode)."""
     path = folder / "line.pug"
     path.write_text(LINE.format(goals=goals, x=x, warmth=warmth), encoding="utf-8")
-    return pugu.load_scenario(path, **settings)
+    return pugu.load_scenario(path, **{**PAPER, **settings})
+
+
+PAPER = {"utility_guided": 0, "forward_search_depth": 0}
+"""The paper's search: depth first in goal order, no forward chaining."""
 
 
 def planned(problem: Problem) -> tuple[PlanResult, list[TaskNode]]:
@@ -306,7 +270,7 @@ LOOP = """
 def test_goal_loops_and_state_loops_fail(tmp_path: Path) -> None:
     path = tmp_path / "loop.pug"
     path.write_text(LOOP, encoding="utf-8")
-    result, nodes = planned(pugu.load_scenario(path))
+    result, nodes = planned(pugu.load_scenario(path, **PAPER))
     assert result.status is PlanStatus.NO_PLAN and result.plans == ()
     loops = [
         (n.node, n.parent, n.role, n.goals, n.reason)
@@ -347,7 +311,9 @@ def check_node(problem: Problem, node: PlanNode, complete: bool) -> int:
         assert node.down is None and node.right is None
         assert node.final == node.initial
         return 0
-    assert motion.target in node.goals and not holds(motion.target, node.initial)
+    # a motion plan of forward chaining need not be for one of the goals
+    assert node.forward or motion.target in node.goals
+    assert not holds(motion.target, node.initial)
     count = 1
     if node.down is None:
         assert motion.start == node.initial

@@ -9,6 +9,7 @@ from typing import Any
 import pytest
 
 from pugu.cli import main
+from pugu.cli.options import SCHEMA_VERSION
 from pugu.domains import DOMAINS_DIR
 from pugu.explain.about import canonical
 from pugu.explain.answers import explain
@@ -101,7 +102,7 @@ def test_obstacle_explanation_as_json(
     traces: Traces, capsys: pytest.CaptureFixture[str]
 ) -> None:
     data = run_json(capsys, str(traces("rover/obstacles")))
-    assert data["schema_version"] == 1 and data["status"] == "solved"
+    assert data["schema_version"] == SCHEMA_VERSION and data["status"] == "solved"
     assert [i["file"] for i in data["inputs"]] == ["rover.pug", "obstacles.pug"]
     assert data["settings"]["repair_depth"] == 2
     (search,) = data["searches"]
@@ -434,7 +435,7 @@ def test_a_newer_schema_version_is_refused(
     path = write_lines(tmp_path, json.dumps(start))
     code, _, err = run(capsys, str(path))
     assert code == 2
-    assert "trace schema version 99: this pugu reads version 1" in err
+    assert "trace schema version 99: this pugu reads versions 1, 2" in err
 
 
 @pytest.mark.parametrize("kind", ["missing", "folder", "binary"])

@@ -117,7 +117,7 @@ def test_unsolvable_problem_returns_no_plan_quickly(tmp_path: Path) -> None:
 
 
 def test_tight_node_limit_returns_plans_found_so_far() -> None:
-    result = plan_task(rover("selection", node_limit=8))
+    result = plan_task(rover("selection", node_limit=8, utility_guided=0))
     assert result.status is PlanStatus.LIMIT_REACHED
     assert result.limit == "node-limit"
     assert [p.steps for p in result.plans] == [153]

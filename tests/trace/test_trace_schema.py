@@ -70,7 +70,10 @@ def test_the_schema_describes_every_field_of_every_event() -> None:
 
 def test_the_schema_version_is_the_one_outputs_carry() -> None:
     started = trace_schema()["$defs"]["run_started"]["properties"]
-    assert started["schema_version"] == {"const": SCHEMA_VERSION}
+    assert SCHEMA_VERSION == 2
+    assert started["schema_version"]["enum"] == [1, 2]  # version 1 is still read
+    assert trace_schema()["$id"] == f"urn:pugu:trace-schema:{SCHEMA_VERSION}"
+    assert f"Version {SCHEMA_VERSION} " in trace_schema()["description"]
 
 
 @pytest.mark.parametrize("level", LEVELS)
@@ -257,3 +260,70 @@ def test_a_bad_trace_level_is_a_usage_error(
     )
     assert code == 2
     assert "--trace-level" in capsys.readouterr().err
+
+
+def test_the_ranking_says_what_holds_at_each_plans_end(
+    obstacles: dict[str, Path],
+) -> None:
+    (ranking,) = [e for e in events_of(obstacles["plan"]) if e["event"] == "ranking"]
+    (plan,) = ranking["plans"]
+    assert plan["goals_held"] == ["(robot-at ^id (R1 O3))"]
+    assert (plan["goals_unmet"], plan["goals_undone"]) == ([], [])
+    assert plan["negative_states"] == 0
+
+
+def ranked_plan(**more: object) -> dict[str, Any]:
+    plan: dict[str, Any] = {
+        "rank": 1,
+        "complete": False,
+        "average_utility": 0.8,
+        "utility": 8.0,
+        "steps": 10,
+        "motion_plans": [["(go R1 P1)"], ["(go R1 P2)"]],
+        "motion_details": [],
+    }
+    plan.update(more)
+    return {"event": "ranking", "plans": [plan]}
+
+
+def test_version_2_fields_of_a_ranked_plan_are_checked() -> None:
+    outcome = {
+        "goals_held": ["(at ^id (R1 P2))"],
+        "goals_unmet": ["(at ^id (R1 P1))"],
+        "goals_undone": ["(at ^id (R1 P1))"],
+        "negative_states": 2,
+    }
+    assert check_event(ranked_plan(**outcome)) is None
+    assert check_event(ranked_plan()) is None  # a version-1 ranking
+    problem = check_event(ranked_plan(**{**outcome, "negative_states": -1}))
+    assert problem is not None and "plans[0].negative_states" in problem
+    problem = check_event(ranked_plan(goals_undone="(at ^id (R1 P1))"))
+    assert problem is not None and "plans[0].goals_undone" in problem
+
+
+def test_the_forward_role_and_status_are_valid() -> None:
+    node = as_json(
+        TaskNode(
+            node=2,
+            parent=1,
+            role="forward",
+            status="forward",
+            goals=("(robot-at ^id (R1 O1))",),
+            unsatisfied=(),
+            intention=None,
+            goal=None,
+            conditions=(),
+            unmet=(),
+            reason="means-ends analysis found no complete plan",
+        ).to_json()
+    )
+    assert check_event(node) is None
+    assert check_event({**node, "role": "sideways"}) is not None
+
+
+@pytest.mark.parametrize(("version", "valid"), [(1, True), (2, True), (3, False)])
+def test_run_started_of_each_readable_version_is_valid(
+    obstacles: dict[str, Path], version: int, valid: bool
+) -> None:
+    first = {**events_of(obstacles["plan"])[0], "schema_version": version}
+    assert (check_event(first) is None) is valid
