@@ -28,11 +28,15 @@ from pugu.task import plan_task
 
 MODES: tuple[tuple[str, dict[str, Value]], ...] = (
     ("paper", {"utility-guided": 0, "forward-search-depth": 0}),
+    ("paper+fallback", {"utility-guided": 0}),
     ("guided", {"utility-guided": 1, "forward-search-depth": 0}),
     ("guided+fallback", {"utility-guided": 1}),
+    ("deepening", {"utility-guided": 2, "forward-search-depth": 0}),
+    ("deepening+forward", {"utility-guided": 2}),
     ("default", {}),
 )
-"""The search modes: a name and the settings it overrides."""
+"""The search modes: a name and the settings it overrides (the paper's order,
+utility-guided order, iterative deepening; with and without forward chaining)."""
 
 DISCRETE: tuple[str, ...] = tuple(strips.PROBLEMS)
 """The discrete problems, by shipped name (each has a STRIPS model)."""

@@ -7,34 +7,36 @@ conditions and tests all match it, bound to the entities they match. Each
 step is a motion plan checked by mental simulation (`pugu.motion`), so a
 step that does not reach its skill's target is no step.
 
-The search is best first over states, bounded in motion plans by the
-``forward-search-depth`` setting and by the problem's budget. A state is
-known by its satisfied beliefs (as the means-ends search's state loops
-are); each is reached once, by the fewest motion plans. Among the states
-that are open, the one with the fewest motion plans plus unmet goals comes
-first, then the fewest unmet goals, then the order found. Intentions whose
-target is one of the goals are tried first (means-ends relevance guiding
-the forward steps); a state where every goal holds is a solution, given as
-the chain of its motion plans (each a right subproblem of the one before).
+The search is breadth first over states, one motion plan deeper at a time
+(`Forward`, which utility-guided search deepens in step with means-ends
+analysis), bounded in motion plans by the ``forward-search-depth`` setting
+and by the problem's budget. A state is known by its satisfied beliefs (as
+the means-ends search's state loops are); each is reached once, by the
+fewest motion plans. From a state, the steps tried are the intentions
+means-ends analysis leads to that apply there (`helpful`: retrieved for an
+unmet goal, or for an unmet condition of what was retrieved, and so on,
+with every condition holding), which lets the search interleave goals that
+means-ends analysis takes one at a time; when there are none, every
+intention that applies (those for a goal first). A state where every
+goal holds is a solution, given as the chain of its motion plans (each a
+right subproblem of the one before).
 
-Entry point: `forward`.
+Entry points: `forward` (every layer), `Forward` (layer by layer).
 """
 
 from __future__ import annotations
 
-import heapq
 from collections.abc import Iterator
 from dataclasses import replace
 
 from pugu.match import Scene, match_rule
 from pugu.mind.beliefs import BeliefKey
-from pugu.mind.intentions import Intention, target_of
+from pugu.mind.intentions import Intention, Target, target_of
 from pugu.mind.state import State
 from pugu.plans import MotionPlan, PlanNode, Role
 from pugu.records import record
+from pugu.retrieval import retrieve
 from pugu.search import Focus, Search, Solution
-
-Entry = tuple[int, int, int, "_Reached"]
 
 
 @record
@@ -47,53 +49,99 @@ class _Reached:
 
 
 def forward(search: Search, focus: Focus) -> Iterator[Solution]:
-    """Plans for `focus`'s goals by forward search from its state, best first."""
-    depth = min(search.problem.settings.forward_search_depth, focus.budget)
-    if depth <= 0:
-        return
-    search.report(
-        focus,
-        FORWARD,
-        reason="means-ends analysis found no complete plan: forward-chaining "
-        f"search of at most {depth} motion plans",
-    )
-    start = _Reached(focus.state, focus.achieved, ())
-    seen = {search.satisfied_keys(focus.state)}
-    frontier: list[Entry] = []
-    count = 0
-    _push(frontier, search, focus, start, count)
-    while frontier:
-        reached = heapq.heappop(frontier)[3]
-        if len(reached.motions) >= depth:
-            continue
-        for intention in applicable(search, reached.state, focus):
-            step = _step(search, focus, reached, intention)
+    """Plans for `focus`'s goals by forward search from its state, shortest first."""
+    chaining = Forward(search, focus)
+    while chaining.open:
+        yield from chaining.deeper(focus)
+
+
+class Forward:
+    """Forward chaining from one focus problem, one motion plan deeper at a time.
+
+    Breadth first: `deeper` tries every applicable intention from each state
+    reached by the last layer's motion plans, and yields the solutions with
+    one motion plan more; a state (known by its satisfied beliefs) is
+    reached once, by the fewest motion plans, except that a state where the
+    goals hold may be reached by every path (each a plan). Within a layer,
+    states are taken in the order found.
+    """
+
+    def __init__(self, search: Search, focus: Focus) -> None:
+        self.search = search
+        self.focus = focus
+        self.limit = min(search.problem.settings.forward_search_depth, focus.budget)
+        self.layer = [_Reached(focus.state, focus.achieved, ())]
+        self.seen = {search.satisfied_keys(focus.state)}
+        self.depth = 0
+
+    @property
+    def open(self) -> bool:
+        """Whether a deeper layer may still hold solutions."""
+        return bool(self.layer) and self.depth < self.limit
+
+    def deeper(self, node: Focus) -> Iterator[Solution]:
+        """The solutions with one motion plan more, reported under `node`."""
+        self.depth += 1
+        step = f"forward-chaining search, step {self.depth} of at most {self.limit}"
+        if self.depth == 1:
+            step = f"means-ends analysis found no complete plan: {step}"
+        self.search.report(node, FORWARD, reason=step)
+        layer, self.layer = self.layer, []
+        for reached in layer:
+            for after in self._steps(reached, node):
+                if self.search.remaining(after.state, self.focus.goals) == 0:
+                    yield _solution(self.focus, after)
+                else:
+                    self.layer.append(after)
+
+    def _steps(self, reached: _Reached, node: Focus) -> Iterator[_Reached]:
+        """The states one motion plan from `reached` not reached before."""
+        search, focus = self.search, self.focus
+        state = reached.state
+        tried = helpful(search, state, focus) or applicable(search, state, focus)
+        for intention in tried:
+            step = _step(search, node, reached, intention)
             motion = search.motion(reached.state, intention, reached.achieved)
             if motion is None:
                 search.report(step, "failed", intention, UNREACHED, role=FORWARD)
                 continue
-            key = search.satisfied_keys(motion.final)
-            if key in seen:
-                continue
-            seen.add(key)
-            after = _Reached(
-                motion.final, motion.achieved_after, (*reached.motions, motion)
-            )
             if search.remaining(motion.final, focus.goals) == 0:
                 search.report(step, "solved", intention, role=FORWARD)
-                yield _solution(focus, after)
-                continue
-            count += 1
-            _push(frontier, search, focus, after, count)
+            else:
+                key = search.satisfied_keys(motion.final)
+                if key in self.seen:
+                    search.report(step, "failed", intention, SEEN, role=FORWARD)
+                    continue
+                self.seen.add(key)
+            yield _Reached(
+                motion.final, motion.achieved_after, (*reached.motions, motion)
+            )
 
 
-def _push(
-    frontier: list[Entry], search: Search, focus: Focus, reached: _Reached, count: int
-) -> None:
-    """Open `reached`, ordered by motion plans plus unmet goals, then unmet goals."""
-    left = search.remaining(reached.state, focus.goals)
-    entry: Entry = (len(reached.motions) + left, left, count, reached)
-    heapq.heappush(frontier, entry)
+def helpful(search: Search, state: State, focus: Focus) -> list[Intention]:
+    """The intentions means-ends analysis leads to that apply in `state` now.
+
+    Retrieval for each unmet goal, then for each unmet condition of what it
+    retrieved, and so on (each goal once): the intentions retrieved whose
+    conditions all hold, in the order found.
+    """
+    found: list[Intention] = []
+    asked: set[Target] = set()
+    pending = [g for g in focus.goals if not search.satisfied(state, g)]
+    while pending:
+        goal = pending.pop(0)
+        if goal in asked:
+            continue
+        asked.add(goal)
+        for intention, conditions in retrieve(
+            search.problem, state, goal, search.applicable
+        ):
+            unmet = [c for c in conditions if not search.satisfied(state, c)]
+            if unmet:
+                pending += unmet
+            elif intention not in found:
+                found.append(intention)
+    return found
 
 
 def applicable(search: Search, state: State, focus: Focus) -> list[Intention]:
@@ -147,6 +195,7 @@ FORWARD = "forward"
 """The role of a forward-chaining step in the trace."""
 
 UNREACHED = "motion plan did not reach target"
+SEEN = "state loop: its satisfied beliefs were reached before"
 
 
 def _solution(focus: Focus, reached: _Reached) -> Solution:

@@ -4,8 +4,10 @@ A `Focus` is a (sub)problem the search works on; a `Solution` a solved one,
 with its plan node and what it leaves achieved. `Search` holds what one
 planning call shares: the simulations, the tracer, the node count and the
 node and CPU-time limits (`LimitReached` unwinds the search when one is
-hit) and the motion plans made so far. Used by the means-ends search
-(`pugu.task`) and its forward-chaining fallback (`pugu.forward`).
+hit), whether a branch was cut by the motion-plan budget (iterative
+deepening goes on only then) and the motion plans made so far. Used by the
+means-ends search (`pugu.task`) and its forward-chaining fallback
+(`pugu.forward`).
 """
 
 from __future__ import annotations
@@ -77,6 +79,7 @@ class Search:
     started: float = field(default_factory=time.process_time)
     nodes: int = 0
     applicable: dict[str, Rule] = field(default_factory=dict)
+    cut: bool = False  # a branch was cut by the motion-plan budget
     motions: dict[
         tuple[Percepts, Intention, frozenset[BeliefKey]], MotionPlan | None
     ] = field(default_factory=dict)
@@ -84,12 +87,23 @@ class Search:
     def motion(
         self, state: State, intention: Intention, achieved: frozenset[BeliefKey]
     ) -> MotionPlan | None:
-        """The motion plan for `intention` from `state`, planned at most once."""
+        """The motion plan for `intention` from `state`, planned once a pass."""
         key = (state.percepts, intention, achieved)
         if key not in self.motions:
             result = plan_motion(self.problem, state, intention, achieved, self.sims)
             self.motions[key] = result.plan
         return self.motions[key]
+
+    def new_pass(self) -> None:
+        """Start a pass of iterative deepening: nothing cut yet.
+
+        A traced search plans its motion plans again in each pass (their
+        simulations stay memoised), so that each pass reports the motion
+        plans it uses.
+        """
+        self.cut = False
+        if self.tracer.active:
+            self.motions.clear()
 
     def new_node(self) -> int:
         """A fresh node number, or `LimitReached` past a limit."""

@@ -37,7 +37,7 @@ class Settings:
     max_solutions: int = 3
     positive_solutions: int = 1
     utility_guided: int = 1
-    forward_search_depth: int = 8
+    forward_search_depth: int = 100
     max_supporting_intentions: int = 6
     repair_depth: int = 2
     node_limit: int = 10_000
@@ -112,11 +112,13 @@ SETTINGS: dict[str, SettingSpec] = {
         "utility_guided",
         int,
         0,
-        1,
+        2,
         "0: the paper's depth-first search, trying intentions in goal order; "
         "1: depth first, trying first at each choice the intentions whose "
         "motion plan leaves the fewest goals unmet and scores the best "
-        "average utility (1)",
+        "average utility; 2: as 1, in passes that deepen the motion-plan "
+        "budget one plan at a time (fewest motion plans first, with forward "
+        "chaining beside means-ends once a pass finds no complete plan) (1)",
     ),
     "forward-search-depth": SettingSpec(
         "forward_search_depth",
@@ -125,7 +127,7 @@ SETTINGS: dict[str, SettingSpec] = {
         1e6,
         "most motion plans of the forward-chaining search the task planner "
         "falls back on when means-ends analysis finds no complete plan for a "
-        "problem; 0: no fallback (8)",
+        "problem (also bounded by max-motion-plans); 0: no fallback (100)",
     ),
     "max-supporting-intentions": SettingSpec(
         "max_supporting_intentions",

@@ -23,7 +23,7 @@ import time
 from collections.abc import Iterator
 from dataclasses import replace
 
-from pugu.forward import forward
+from pugu.forward import Forward, forward
 from pugu.inference import infer
 from pugu.kb.load import Problem
 from pugu.mind.beliefs import BeliefKey
@@ -101,27 +101,75 @@ class _Found:
         return self.counted >= self.settings.max_solutions
 
 
+DEEPENING = 2
+"""The ``utility-guided`` value that deepens the budget pass by pass."""
+
+
 def _solutions(search: Search, state: State) -> Iterator[Solution]:
-    """Solutions of the top problem by means-ends, then forward chaining if none."""
+    """Solutions of the top problem, in the order the search mode gives.
+
+    Below `DEEPENING`: one depth-first search within the motion-plan
+    budget, then forward chaining if it found no complete plan. At
+    `DEEPENING`, the budget deepens one motion plan at a time (iterative
+    deepening), and each pass yields the solutions with that many motion
+    plans: means-ends analysis's, then, from the first pass that finds no
+    complete plan on, forward chaining's one layer deeper. A pass where no
+    branch was cut by the budget leaves nothing to means-ends analysis in
+    deeper passes; the search stops then once forward chaining is done, or
+    at the budget.
+    """
     problem = search.problem
     budget = problem.settings.max_motion_plans
-    root = Focus(
-        state,
-        problem_goals(problem),
-        Role.TOP,
-        frozenset(),
-        budget,
-        True,
-        (),
-        search.new_node(),
-        None,
-    )
+    goals = problem_goals(problem)
+    if problem.settings.utility_guided < DEEPENING:
+        yield from _top(search, state, goals, budget)
+        return
+    chaining: Forward | None = None
+    complete = exhausted = False
+    for depth in range(1, budget + 1):
+        search.new_pass()
+        root = _root(search, state, goals, depth)
+        search.report(root, "pass", reason=f"pass {depth}: {_plans(depth)}")
+        for solution in () if exhausted else _solve(search, root):
+            if solution.motion_plans == depth or depth == 1:
+                complete = complete or solution.complete
+                yield solution
+        exhausted = exhausted or not search.cut  # deeper passes find no more
+        if not complete and chaining is None:
+            chaining = Forward(search, replace(root, budget=budget))
+        if chaining is not None and chaining.open:
+            for solution in chaining.deeper(root):
+                complete = True
+                yield solution
+        if exhausted and (chaining is None or not chaining.open):
+            return
+
+
+def _plans(count: int) -> str:
+    """``at most N motion plans`` (one plan, several)."""
+    return f"at most {count} motion plan{'' if count == 1 else 's'}"
+
+
+def _top(
+    search: Search, state: State, goals: tuple[Target, ...], budget: int
+) -> Iterator[Solution]:
+    """The top problem's solutions by means-ends, then forward chaining if none."""
+    root = _root(search, state, goals, budget)
     complete = False
     for solution in _solve(search, root):
         complete = complete or solution.complete
         yield solution
     if not complete:
         yield from forward(search, root)
+
+
+def _root(
+    search: Search, state: State, goals: tuple[Target, ...], budget: int
+) -> Focus:
+    """The top problem with `budget` motion plans, a new node."""
+    return Focus(
+        state, goals, Role.TOP, frozenset(), budget, True, (), search.new_node(), None
+    )
 
 
 def _status(
@@ -270,6 +318,7 @@ def _after_down(
     before = down.node.final if down else focus.state
     achieved = down.achieved if down else focus.achieved
     if used + 1 > focus.budget:
+        search.cut = True
         search.report(focus, "failed", intention, "motion-plan limit")
         return
     motion = search.motion(before, intention, achieved)

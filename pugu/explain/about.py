@@ -7,6 +7,9 @@ motion plans use or reach it; the motion searches whose primary intention
 or target it is (whole), or the repair attempts that added it or repaired
 it as a source; the task nodes with it as a goal or cause, or the
 candidates that are it, serve it or need it; the failures that name it.
+For a search in passes, each of which plans its motion plans anew,
+the motion searches kept are those of the last pass (whose nodes are shown)
+and those of the ranked plans kept.
 """
 
 from __future__ import annotations
@@ -37,9 +40,12 @@ def about(explanation: Explanation, subject: str) -> Explanation | None:
     name = canonical(subject)
     plans = tuple(p for p in explanation.plans if _plan_mentions(p, name))
     ranks = {p.rank for p in plans}
+    first = explanation.passes[-1].first_search if explanation.passes else 1
+    used = {m.search for p in plans for m in p.motions}
     searches = tuple(
         kept
         for search in explanation.searches
+        if search.number >= first or search.number in used
         if (kept := _search_about(search, name)) is not None
     )
     nodes = tuple(

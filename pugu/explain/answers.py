@@ -6,6 +6,8 @@ skill order; with what each plan's utility is made of), why each supporting
 intention of its motion plans was added (`pugu.explain.motions`), why each
 subproblem exists and why each skill was chosen for a goal
 (`pugu.explain.tasks`), and, when there is no plan, why not (`Failure`).
+For a search in passes (iterative deepening over the motion-plan budget),
+the passes are named and the nodes and failures are those of the last pass.
 `about` narrows an explanation to the parts that mention one structure
 (an intention or a belief), for ``--why``.
 """
@@ -18,7 +20,7 @@ from typing import Any
 
 from pugu.explain.motions import MotionSearch, Source, motion_searches, sources
 from pugu.explain.reading import Trace
-from pugu.explain.tasks import Node, task_nodes
+from pugu.explain.tasks import Node, Pass, last_pass, search_passes, task_nodes
 from pugu.trace.events import PlansRanked, SimulationFinished, source_summary
 
 
@@ -137,14 +139,16 @@ class Explanation:
     failures: tuple[Failure, ...]
     simulations: tuple[SimulationRun, ...]  # only for runs that are not planning
     subject: str | None = None  # the structure ``--why`` asked about
+    passes: tuple[Pass, ...] = ()  # of utility-guided search; `nodes`: the last's
 
 
 def explain(trace: Trace) -> Explanation:
     """Every answer the trace supports."""
     searches = motion_searches(trace.events)
-    nodes = task_nodes(trace.events)
+    passes = search_passes(trace.events)
+    nodes = last_pass(task_nodes(trace.events), passes)
     ranking = trace.of(PlansRanked)
-    plans = _plans(ranking[-1], searches) if ranking else ()
+    plans = _plans(ranking[-1], searches, passes) if ranking else ()
     finished = trace.finished
     status = finished.status if finished else None
     stats = dict(finished.stats) if finished else {}
@@ -163,8 +167,9 @@ def explain(trace: Trace) -> Explanation:
         comparisons=tuple(_compare(plans[0], p) for p in plans[1:]),
         searches=searches,
         nodes=nodes,
-        failures=_failures(status, stats, plans, nodes, searches, trace),
+        failures=_failures(status, stats, plans, nodes, searches, passes, trace),
         simulations=() if trace.started.command == "plan" else _simulations(trace),
+        passes=passes,
     )
 
 
@@ -184,7 +189,7 @@ def _simulations(trace: Trace) -> tuple[SimulationRun, ...]:
 
 
 def _plans(
-    ranking: PlansRanked, searches: tuple[MotionSearch, ...]
+    ranking: PlansRanked, searches: tuple[MotionSearch, ...], passes: tuple[Pass, ...]
 ) -> tuple[RankedPlan, ...]:
     return tuple(
         RankedPlan(
@@ -193,7 +198,7 @@ def _plans(
             average_utility=plan["average_utility"],
             utility=plan["utility"],
             steps=plan["steps"],
-            motions=_motions(plan, searches),
+            motions=_motions(plan, searches, passes),
             goals_held=_texts(plan.get("goals_held")),
             goals_unmet=_texts(plan.get("goals_unmet")),
             goals_undone=_texts(plan.get("goals_undone")),
@@ -209,25 +214,25 @@ def _texts(value: list[str] | None) -> tuple[str, ...] | None:
 
 
 def _motions(
-    plan: dict[str, Any], searches: tuple[MotionSearch, ...]
+    plan: dict[str, Any], searches: tuple[MotionSearch, ...], passes: tuple[Pass, ...]
 ) -> tuple[RankedMotion, ...]:
     """The plan's motion plans, each matched to the search that built it.
 
     A plan's motion plans were built in execution order, so they are matched
     to the searches in order, each to the first later search with the same
-    intentions, target, steps and utility.
+    intentions, target, steps and utility. Utility-guided search plans its
+    motion plans anew in each pass, so they are matched within the latest
+    pass that made them all, when one did (the last pass, whose nodes are
+    shown, for a plan it found), else over the whole trace.
     """
+    details = list(zip(plan["motion_plans"], plan["motion_details"], strict=True))
+    keys: list[tuple[object, ...]] = [
+        (tuple(intentions), detail["target"], detail["steps"], detail["utility"])
+        for intentions, detail in details
+    ]
+    numbers = _in_a_pass(keys, searches, passes) or _in_order(keys, searches)
     motions: list[RankedMotion] = []
-    after = 0
-    for intentions, detail in zip(
-        plan["motion_plans"], plan["motion_details"], strict=True
-    ):
-        key = (tuple(intentions), detail["target"], detail["steps"], detail["utility"])
-        found = next(
-            (s.number for s in searches[after:] if _key(s) == key),
-            next((s.number for s in searches if _key(s) == key), None),
-        )
-        after = found if found is not None else after
+    for (intentions, detail), found in zip(details, numbers, strict=True):
         motions.append(
             RankedMotion(
                 intentions=tuple(intentions),
@@ -243,6 +248,38 @@ def _motions(
             )
         )
     return tuple(motions)
+
+
+def _in_a_pass(
+    keys: list[tuple[object, ...]],
+    searches: tuple[MotionSearch, ...],
+    passes: tuple[Pass, ...],
+) -> list[int | None] | None:
+    """The searches of the latest pass that match every key in order, if any."""
+    if not passes:
+        return None
+    starts = [p.first_search for p in passes]
+    ends = [*starts[1:], len(searches) + 1]
+    for start, end in reversed(list(zip(starts, ends, strict=True))):
+        numbers = _in_order(keys, searches[start - 1 : end - 1])
+        if keys and all(n is not None for n in numbers):
+            return numbers
+    return None
+
+
+def _in_order(
+    keys: list[tuple[object, ...]], searches: tuple[MotionSearch, ...]
+) -> list[int | None]:
+    """For each key, the first later search with it, else the first with it."""
+    numbers: list[int | None] = []
+    after = 0
+    for key in keys:
+        later = (i for i, s in enumerate(searches) if i >= after and _key(s) == key)
+        anywhere = (i for i, s in enumerate(searches) if _key(s) == key)
+        index = next(later, next(anywhere, None))
+        after = index + 1 if index is not None else after
+        numbers.append(searches[index].number if index is not None else None)
+    return numbers
 
 
 def _key(search: MotionSearch) -> tuple[object, ...]:
@@ -293,9 +330,14 @@ def _failures(
     plans: tuple[RankedPlan, ...],
     nodes: tuple[Node, ...],
     searches: tuple[MotionSearch, ...],
+    passes: tuple[Pass, ...],
     trace: Trace,
 ) -> tuple[Failure, ...]:
-    """Why no plan achieves every goal; empty when one does or the run goes on."""
+    """Why no plan achieves every goal; empty when one does or the run goes on.
+
+    The failed nodes are walked from the top node of the last pass (`nodes`
+    are that pass's), and the motion-plan limit is that pass's budget.
+    """
     if status is None or trace.started.command != "plan":
         return ()
     if any(p.complete for p in plans) and status != "limit_reached":
@@ -316,10 +358,16 @@ def _failures(
     if any(p.complete for p in plans):
         return tuple(found)
     table = {n.node: n for n in nodes}
-    root = next((n for n in nodes if n.parent is None), None)
+    root = (
+        table.get(passes[-1].node)
+        if passes
+        else next((n for n in nodes if n.parent is None), None)
+    )
     if root is not None:
         found.extend(_node_failures(root, table, searches, set()))
-    most = trace.started.settings.get("max_motion_plans")
+    most = (
+        passes[-1].budget if passes else trace.started.settings.get("max_motion_plans")
+    )
     return tuple(
         replace(f, detail=f"{f.detail}: it would need more than {most} motion plans")
         if f.kind == "motion_limit"

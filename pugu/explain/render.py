@@ -3,11 +3,12 @@
 `render_lines` turns an `Explanation` into ``(style, text)`` lines: a
 header on the run, the ranking, the top plan's motion plans with the reason
 for each supporting intention and every alternative tried, the task nodes
-(why each exists, what was retrieved for which goal and what became of it),
-and the reasons there is no plan. Narrowed by ``--why``, every motion
+(why each exists, what was retrieved for which goal and what became of it;
+for utility-guided search, how many passes it made, and the last pass's
+nodes), and the reasons there is no plan. Narrowed by ``--why``, every motion
 search and node left is shown. `explanation_json` is the same content as
 JSON values, with the derived answers (plan utility parts, chosen sets,
-unretrieved goals) written out.
+unretrieved goals) written out and the passes as their reasons.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from typing import Any
 
 from pugu.explain.answers import Comparison, Explanation, RankedPlan, succeeded
 from pugu.explain.motions import Alternative, MotionSearch, Repair, Source
-from pugu.explain.tasks import FORWARD, Candidate, Node
+from pugu.explain.tasks import FORWARD, Candidate, Node, Pass
 
 Line = tuple[str, str]
 """A style name (``""``, ``"bold"``, ``"dim"``, ``"yellow"``) and a text."""
@@ -286,8 +287,24 @@ def _nodes(e: Explanation) -> Iterator[Line]:
             "target names the goal and its :elements and :tests match the state"
         ),
     )
+    if e.passes:
+        yield "", f"  {_passes(e.passes)}"
     for node in e.nodes:
         yield from _node(node, table)
+
+
+def _passes(passes: tuple[Pass, ...]) -> str:
+    """How many passes utility-guided search made, and their budgets."""
+    last = passes[-1].budget
+    if len(passes) == 1:
+        return (
+            f"utility-guided search: 1 pass, with a budget of at most {last} "
+            f"motion plan{'' if last == 1 else 's'}"
+        )
+    return (
+        f"utility-guided search: {len(passes)} passes, deepening the motion-plan "
+        f"budget from {passes[0].budget} to {last}; the last pass is shown"
+    )
 
 
 def _node(node: Node, table: dict[int, Node]) -> Iterator[Line]:
@@ -403,4 +420,5 @@ def explanation_json(explanation: Explanation) -> dict[str, Any]:
         values["succeeded"] = succeeded(node, table)
     for search, values in zip(explanation.searches, data["searches"], strict=True):
         values["average_utility"] = search.average_utility
+    data["passes"] = [p.reason for p in explanation.passes]
     return data

@@ -21,11 +21,22 @@ is a node of role ``forward`` whose only candidate is an intention that
 applies in the state (such nodes have no ``expanded`` event: the first event
 about one makes it).
 
-Entry point: `task_nodes`.
+Utility-guided search in passes (schema version 2) is iterative deepening
+over the motion-plan budget: each pass starts a new top node with a ``pass`` event
+whose reason names its budget (``pass K: at most K motion plans``), then
+that pass's nodes follow, numbered on from it, its forward-chaining steps
+(one motion plan deeper each pass) among them as nodes whose parent is the
+pass's top node. Node numbers grow through the trace, so the nodes of a pass
+are those from its top node up to the next pass's. A trace of a single
+depth-first search (the paper's, or one ordered by utility without passes)
+has no ``pass`` event.
+
+Entry points: `task_nodes`, `search_passes` and `last_pass`.
 """
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 
@@ -34,6 +45,26 @@ from pugu.trace.events import Event, MotionPlanned, TaskNode
 FORWARD = "forward"
 """The role of a forward-chaining step, and the status of the event where the
 fallback starts (schema version 2)."""
+
+PASS = "pass"
+"""The status of the event that starts a pass of utility-guided search."""
+
+_BUDGET = re.compile(r"at most (\d+) motion plans?\b")
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Pass:
+    """One pass of utility-guided search, as its ``pass`` event reports it.
+
+    `budget` is the most motion plans the pass allows (read from `reason`;
+    pass K's is K if the reason does not say), and `first_search` the number
+    its first motion search has, or would have, in trace order.
+    """
+
+    node: int  # the pass's top node
+    reason: str
+    budget: int
+    first_search: int
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -133,6 +164,8 @@ def task_nodes(events: Iterable[Event]) -> tuple[Node, ...]:
 
 
 def _node_event(walk: _Walk, event: TaskNode) -> None:
+    if event.status == PASS:
+        return  # the pass's top node is made by its expanded event, next
     if event.status == "expanded":
         _expanded(walk, event)
         return
@@ -233,3 +266,32 @@ def _expanded(walk: _Walk, event: TaskNode) -> None:
         for_intention=for_intention,
         after_motion=after,
     )
+
+
+def search_passes(events: Iterable[Event]) -> tuple[Pass, ...]:
+    """The passes of a deepening search, in order; empty for a single search."""
+    found: list[Pass] = []
+    motions = 0
+    for event in events:
+        if isinstance(event, MotionPlanned):
+            motions += 1
+        elif isinstance(event, TaskNode) and event.status == PASS:
+            reason = event.reason or f"pass {len(found) + 1}"
+            match = _BUDGET.search(reason)
+            found.append(
+                Pass(
+                    node=event.node,
+                    reason=reason,
+                    budget=int(match[1]) if match else len(found) + 1,
+                    first_search=motions + 1,
+                )
+            )
+    return tuple(found)
+
+
+def last_pass(nodes: tuple[Node, ...], passes: tuple[Pass, ...]) -> tuple[Node, ...]:
+    """The nodes of the last pass (from its top node on); all without passes."""
+    if not passes:
+        return nodes
+    start = passes[-1].node
+    return tuple(n for n in nodes if n.node >= start)

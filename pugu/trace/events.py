@@ -154,15 +154,17 @@ class TaskNode(Event):
     ``candidate`` event, `intention` was retrieved for `goal` (its target),
     and `unmet` are those of its belief `conditions` that do not hold: the
     goals of the down subproblem that follows. A ``forward`` event marks the
-    node where the forward-chaining fallback starts, with its `reason`; the
-    fallback's steps are nodes of role ``forward`` (schema version 2).
+    node where forward-chaining search starts or goes one motion plan
+    deeper, with its `reason`; its steps are nodes of role ``forward``. A
+    ``pass`` event opens each pass of utility-guided search at its top node,
+    the pass's budget in `reason` (schema version 2).
     """
 
     kind: ClassVar[str] = "task_node"
     node: int
     parent: int | None
     role: str  # top, down, right or forward
-    status: str  # expanded, candidate, failed, solved or forward
+    status: str  # expanded, candidate, failed, solved, forward or pass
     goals: tuple[str, ...]
     unsatisfied: tuple[str, ...]
     intention: str | None

@@ -15,6 +15,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import pugu
+from pugu.domains import DOMAINS_DIR
 from pugu.kb.load import Problem
 from pugu.plans import PlanResult, PlanStatus
 from pugu.task import plan_task
@@ -74,10 +75,43 @@ def test_forward_chaining_reaches_a_goal_no_skill_targets(tmp_path: Path) -> Non
     assert best.complete and best.root.forward and best.root.right is not None
     assert best.root.right.forward
     assert best.held == best.root.goals and best.unmet == ()
-    started = [n for n in nodes if n.status == "forward"]
-    assert len(started) == 1 and started[0].role == "top"
-    assert started[0].reason is not None and "forward-chaining" in started[0].reason
+    started = [n for n in nodes if n.status == "forward"]  # one a motion plan
+    assert started and all(n.role == "top" and n.node == 1 for n in started)
+    first = "means-ends analysis found no complete plan: "
+    assert [n.reason for n in started] == [
+        f"{first if step == 1 else ''}forward-chaining search, step {step} of at most 8"
+        for step in range(1, len(started) + 1)
+    ]
+    # a step closes solved, or failed with its reason, or stays open as a
+    # state the next step starts from
+    tried = {n.node for n in nodes if n.role == "forward" and n.status == "candidate"}
+    closed = [n for n in nodes if n.role == "forward" and n.status != "candidate"]
+    assert {n.node for n in closed} <= tried
+    assert {n.reason for n in closed if n.status == "failed"} <= {
+        "motion plan did not reach target",
+        "state loop: its satisfied beliefs were reached before",
+    }
+    assert any(n.status == "solved" for n in closed)
     assert any(n.role == "forward" and n.status == "candidate" for n in nodes)
+    assert not any(n.status == "pass" for n in nodes)  # one depth-first search
+
+
+def test_deepening_search_plans_in_passes(tmp_path: Path) -> None:
+    result, nodes = planned(world(tmp_path, "(bright ^id P1)", utility_guided=2))
+    assert signatures(result)[0] == ("(go R1 P1)", "(raise-flag R1 P1)")
+    passes = [(n.node, n.reason) for n in nodes if n.status == "pass"]
+    assert [reason for _, reason in passes[:2]] == [
+        "pass 1: at most 1 motion plan",
+        "pass 2: at most 2 motion plans",
+    ]
+    # means-ends analysis has nothing to try, so only the first pass expands
+    # the top problem; forward chaining goes one motion plan deeper in each
+    # pass, under its top node
+    tops = [node for node, _ in passes]
+    expanded = [n.node for n in nodes if n.parent is None and n.status == "expanded"]
+    assert expanded == tops[:1]
+    forward = [n.node for n in nodes if n.status == "forward"]
+    assert forward == tops
 
 
 def test_without_the_fallback_means_ends_finds_nothing(tmp_path: Path) -> None:
@@ -132,6 +166,35 @@ def test_a_plan_says_which_goals_hold_at_its_end(tmp_path: Path) -> None:
         assert plan.undone == () and plan.negative_states == 0
 
 
+GOALS = st.sampled_from(
+    [
+        "(flagged ^id P1) (flagged ^id P2)",
+        "(flagged ^id P2) (flagged ^id P1)",
+        "(at ^id (R1 P1)) (flagged ^id P2)",
+        "(bright ^id P2) (at ^id (R1 P1))",
+    ]
+)
+
+
+def complete(result: PlanResult) -> set[tuple[str, ...]]:
+    """The signatures of the complete plans."""
+    return {
+        tuple(m.primary.text() for m in p.motion_plans)
+        for p in result.plans
+        if p.complete
+    }
+
+
+def never_worse(small: PlanResult, large: PlanResult) -> None:
+    """`large` keeps every complete plan of `small`, and a best as good."""
+    assert small.limit is None and large.limit is None
+    assert complete(small) <= complete(large)
+    if small.plans and large.plans[0].complete == small.plans[0].complete:
+        assert large.plans[0].average_utility >= small.plans[0].average_utility
+    if small.plans:
+        assert large.plans[0].complete or not small.plans[0].complete
+
+
 @settings(
     max_examples=25,
     deadline=None,
@@ -141,15 +204,8 @@ def test_a_plan_says_which_goals_hold_at_its_end(tmp_path: Path) -> None:
     x=st.sampled_from([-1.0, 0.0, 1.0]),
     p1=st.sampled_from([2.0, 3.0, 5.0]),
     p2=st.sampled_from([-4.0, -2.0]),
-    goals=st.sampled_from(
-        [
-            "(flagged ^id P1) (flagged ^id P2)",
-            "(flagged ^id P2) (flagged ^id P1)",
-            "(at ^id (R1 P1)) (flagged ^id P2)",
-            "(bright ^id P2) (at ^id (R1 P1))",
-        ]
-    ),
-    guided=st.sampled_from([0, 1]),
+    goals=GOALS,
+    guided=st.sampled_from([0, 1, 2]),
     fewer=st.integers(1, 3),
     more=st.integers(1, 3),
 )
@@ -164,7 +220,6 @@ def test_more_solutions_wanted_only_add_plans(
     more: int,
 ) -> None:
     """Raising ``max-solutions`` keeps every plan found with fewer, and the best."""
-    low, high = sorted((fewer, fewer + more))
 
     def run(count: int) -> PlanResult:
         problem = world(
@@ -172,9 +227,138 @@ def test_more_solutions_wanted_only_add_plans(
         )
         return plan_task(problem)
 
-    small, large = run(low), run(high)
-    assert small.limit is None and large.limit is None
+    small, large = run(fewer), run(fewer + more)
     assert set(signatures(small)) <= set(signatures(large))
-    if small.plans:
-        best = small.plans[0].average_utility
-        assert large.plans[0].average_utility >= best
+    never_worse(small, large)
+
+
+@settings(
+    max_examples=25,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
+@given(
+    x=st.sampled_from([-1.0, 0.0, 1.0]),
+    p1=st.sampled_from([2.0, 3.0, 5.0]),
+    p2=st.sampled_from([-4.0, -2.0]),
+    goals=GOALS,
+    count=st.integers(1, 3),
+    budget=st.integers(1, 4),
+    more=st.integers(1, 3),
+)
+def test_a_larger_motion_plan_budget_never_loses_a_plan(
+    tmp_path: Path,
+    x: float,
+    p1: float,
+    p2: float,
+    goals: str,
+    count: int,
+    budget: int,
+    more: int,
+) -> None:
+    """Deepening search: raising ``max-motion-plans`` keeps every complete plan.
+
+    Depth-first search (the paper's order, or utility-guided) does not have
+    this property (a larger budget can change which plans it meets first);
+    iterative deepening (``utility-guided`` 2) does.
+    """
+
+    def run(plans: int) -> PlanResult:
+        problem = world(
+            tmp_path,
+            goals,
+            x,
+            p1=p1,
+            p2=p2,
+            max_solutions=count,
+            max_motion_plans=plans,
+            utility_guided=2,
+        )
+        return plan_task(problem)
+
+    never_worse(run(budget), run(budget + more))
+
+
+BLOCKS = ("A", "B", "C")
+
+
+@st.composite
+def towers(draw: st.DrawFn) -> dict[str, str]:
+    """A random arrangement of three blocks: what each block stands on."""
+    order = draw(st.permutations(BLOCKS))
+    cuts = draw(st.lists(st.booleans(), min_size=2, max_size=2))
+    below: dict[str, str] = {order[0]: "T"}
+    for lower, upper, cut in zip(order[:-1], order[1:], cuts, strict=True):
+        below[upper] = "T" if cut else lower
+    return below
+
+
+def blocks(
+    folder: Path, below: dict[str, str], goals: list[str], **overrides: int
+) -> Problem:
+    """The shipped blocks world with this arrangement and these goals."""
+    links = []
+    for top in BLOCKS:
+        for base in (*BLOCKS, "T"):
+            if base != top:
+                level = 1.0 if below[top] == base else 0.0
+                links.append(
+                    f"(link ^id {top}{base} ^top {top} ^base {base} ^level {level})"
+                )
+    knowledge = DOMAINS_DIR / "blocks" / "blocks.pug"
+    text = f"""(scenario random
+  :knowledge ("{knowledge}")
+  :percepts ((block ^id A) (block ^id B) (block ^id C) (table ^id T)
+             {" ".join(links)})
+  :controls ((link ^rate (0.0 1.0)))
+  :goals ({" ".join(goals)}))
+"""
+    path = folder / "random.pug"
+    path.write_text(text, encoding="utf-8")
+    return pugu.load_scenario(path, **overrides)
+
+
+@settings(
+    max_examples=30,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
+@given(
+    start=towers(),
+    end=towers(),
+    guided=st.sampled_from([0, 1, 2]),
+    count=st.integers(1, 3),
+    budget=st.integers(1, 4),
+    more=st.integers(1, 3),
+)
+def test_random_blocks_worlds_never_lose_a_plan(
+    tmp_path: Path,
+    start: dict[str, str],
+    end: dict[str, str],
+    guided: int,
+    count: int,
+    budget: int,
+    more: int,
+) -> None:
+    """Raising either limit only adds plans on random three-block problems.
+
+    Raising ``max-solutions`` in every mode; raising ``max-motion-plans``
+    in deepening search only (depth-first search has no such promise).
+    """
+    goals = [f"(on ^id ({top} {base}))" for top, base in sorted(end.items())]
+
+    def run(solutions: int, plans: int) -> PlanResult:
+        problem = blocks(
+            tmp_path,
+            start,
+            goals,
+            max_solutions=solutions,
+            max_motion_plans=plans,
+            utility_guided=guided,
+        )
+        return plan_task(problem)
+
+    base = run(count, budget)
+    never_worse(base, run(count + more, budget))
+    if guided == 2:
+        never_worse(base, run(count, budget + more))

@@ -14,9 +14,19 @@ from pugu.domains import DOMAINS_DIR
 from pugu.explain.about import canonical
 from pugu.explain.answers import explain
 from pugu.explain.reading import read_trace
+from pugu.settings import SETTINGS
 from pugu.trace.schema import check_trace_file
 
 ROVER = DOMAINS_DIR / "rover" / "rover.pug"
+DEEPENING = ("--set", f"utility-guided={SETTINGS['utility-guided'].high:g}")
+"""The utility-guided search that deepens the motion-plan budget in passes."""
+PAPER = ("--set", "utility-guided=0")
+"""The paper's single depth-first search."""
+SEARCHES = pytest.mark.parametrize(
+    "search", [(), DEEPENING], ids=["default search", "deepening search"]
+)
+"""A test run on the default search and on the one in passes (the same when
+the default deepens)."""
 
 
 class Traces:
@@ -77,6 +87,33 @@ def line_with(text: str, *words: str) -> str:
     return lines[0]
 
 
+def top_node(data: dict[str, Any]) -> int:
+    """The one top node of an explanation (the last pass's, for utility-guided)."""
+    (top,) = [n["node"] for n in data["nodes"] if n["parent"] is None]
+    return int(top)
+
+
+def node_of(
+    data: dict[str, Any], role: str, parent: int, intention: str
+) -> dict[str, Any]:
+    """The one node of that role and parent that exists for that intention."""
+    found: list[dict[str, Any]] = [
+        n
+        for n in data["nodes"]
+        if (n["role"], n["parent"], n["for_intention"]) == (role, parent, intention)
+    ]
+    (node,) = found
+    return node
+
+
+def trace_events(trace: Path) -> list[dict[str, Any]]:
+    return [json.loads(line) for line in trace.read_text().splitlines()]
+
+
+def budget_text(count: int) -> str:
+    return f"at most {count} motion plan{'' if count == 1 else 's'}"
+
+
 # The obstacle scenario: (move-to R1 O3) alone collides with O1 from step 5.
 
 
@@ -126,9 +163,14 @@ def test_obstacle_explanation_as_json(
 
 
 def test_a_plan_level_trace_explains_as_much_as_a_full_one(traces: Traces) -> None:
-    for name in ("rover/obstacles", "rover/selection"):
-        small = explain(read_trace(traces(name, level="plan")))
-        full = explain(read_trace(traces(name, level="sim")))
+    for name, *args in (
+        ("rover/obstacles",),
+        ("rover/selection",),
+        ("rover/selection", *DEEPENING),
+    ):
+        small = explain(read_trace(traces(name, *args, level="plan")))
+        full = explain(read_trace(traces(name, *args, level="sim")))
+        assert small.passes == full.passes
         assert small.plans == full.plans
         assert small.searches == full.searches
         assert small.nodes == full.nodes
@@ -152,31 +194,86 @@ def test_selection_says_why_the_top_plan_wins(
     assert "(achievement motives: sensor-at)" in out
 
 
+@SEARCHES
 def test_selection_says_why_each_subproblem_exists(
-    traces: Traces, capsys: pytest.CaptureFixture[str]
+    traces: Traces, capsys: pytest.CaptureFixture[str], search: tuple[str, ...]
 ) -> None:
-    data = run_json(capsys, str(traces("rover/selection")))
+    data = run_json(capsys, str(traces("rover/selection", *search)))
+    top = top_node(data)
     nodes = {n["node"]: n for n in data["nodes"]}
-    down = nodes[2]
-    assert (down["role"], down["parent"]) == ("down", 1)
-    assert down["for_intention"] == "(deposit R1 S1 O1)"
+    down = node_of(data, "down", top, "(deposit R1 S1 O1)")
     assert down["cause"] == ["(robot-at ^id (R1 O1))"]
-    right = nodes[4]
-    assert (right["role"], right["for_intention"]) == ("right", "(deposit R1 S1 O1)")
+    right = node_of(data, "right", top, "(deposit R1 S1 O1)")
     assert right["cause"] == ["(sensor-at ^id (S2 O2))"]
-    first = nodes[1]["candidates"][0]
+    first = nodes[top]["candidates"][0]
     assert (first["intention"], first["goal"]) == (
         "(deposit R1 S1 O1)",
         "(sensor-at ^id (S1 O1))",
     )
-    assert first["down"] == [2] and first["right"] == [4]
+    assert first["down"] == [down["node"]] and first["right"] == [right["node"]]
     assert all(n["succeeded"] for n in data["nodes"])
-    _, out, _ = run(capsys, str(traces("rover/selection")))
+    _, out, _ = run(capsys, str(traces("rover/selection", *search)))
     assert (
         "exists because (deposit R1 S1 O1) needs (robot-at ^id (R1 O1)), which does "
         "not hold" in out
     )
     assert "exists because (sensor-at ^id (S2 O2)) still unmet after" in out
+
+
+# Utility-guided search deepens the motion-plan budget, one pass a budget.
+
+
+def test_utility_guided_search_names_its_passes_and_shows_the_last(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    trace = traces("rover/selection", *DEEPENING)
+    data = run_json(capsys, str(trace))
+    count = len(data["passes"])
+    assert count > 1
+    assert data["passes"] == [
+        f"pass {k}: {budget_text(k)}" for k in range(1, count + 1)
+    ]
+    # no plan of the ranking has more motion plans than the last pass allowed
+    assert max(len(p["motions"]) for p in data["plans"]) <= count
+    _, out, _ = run(capsys, str(trace))
+    assert (
+        f"  utility-guided search: {count} passes, deepening the motion-plan budget "
+        f"from 1 to {count}; the last pass is shown"
+    ) in out.splitlines()
+    # the nodes shown are those from the last pass's top node on
+    events = [e for e in trace_events(trace) if e["event"] == "task_node"]
+    passes = [e for e in events if e["status"] == "pass"]
+    assert [e["reason"] for e in passes] == data["passes"]
+    last = passes[-1]["node"]
+    assert top_node(data) == last
+    assert [n["node"] for n in data["nodes"]] == sorted(
+        {e["node"] for e in events if e["node"] >= last}
+    )
+    shown = [int(x.split()[1]) for x in out.splitlines() if x.startswith("  node ")]
+    assert shown == [n["node"] for n in data["nodes"]]
+    # forward-chaining steps shown are this pass's, under its top node
+    steps = [n for n in data["nodes"] if n["role"] == "forward"]
+    assert all(n["parent"] == last for n in steps)
+    (top,) = [n for n in data["nodes"] if n["node"] == last]
+    assert len(top["forward"]) <= 1
+    # the top plan's motion plans are matched to the searches of the last pass
+    cited = {m for n in data["nodes"] for c in n["candidates"] for m in c["motions"]}
+    assert {m["search"] for m in data["plans"][0]["motions"]} <= cited
+    for motion in data["plans"][0]["motions"]:
+        assert f"Motion plan {motion['search']}: " in out
+
+
+def test_a_paper_mode_trace_has_no_passes(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    trace = traces("rover/selection", *PAPER)
+    data = run_json(capsys, str(trace))
+    assert data["passes"] == []
+    assert top_node(data) == 1  # one search: every node is shown
+    events = [e for e in trace_events(trace) if e["event"] == "task_node"]
+    assert len(data["nodes"]) == len({e["node"] for e in events})
+    _, out, _ = run(capsys, str(trace))
+    assert "utility-guided search" not in out and "last pass" not in out
 
 
 # Runs without a complete plan say why.
@@ -227,6 +324,41 @@ def test_the_motion_plan_limit_explains_a_partial_plan(
     data = run_json(capsys, str(trace))
     kinds = {f["kind"] for f in data["failures"]}
     assert kinds == {"condition", "motion_limit"}
+
+
+def test_the_last_pass_explains_a_partial_plan(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    trace = traces("rover/selection", *DEEPENING, "--set", "max-motion-plans=4")
+    code, out, _ = run(capsys, str(trace))
+    assert code == 0 and "Why no plan achieves every goal" in out
+    assert "motion-plan limit: it would need more than 4 motion plans" in out
+    data = run_json(capsys, str(trace))
+    kinds = {f["kind"] for f in data["failures"]}
+    assert kinds == {"condition", "motion_limit"}
+    # the search deepened the budget up to the limit: the failures are the
+    # last pass's, the one that allowed 4 motion plans
+    assert data["passes"] == [f"pass {k}: {budget_text(k)}" for k in range(1, 5)]
+    assert "deepening the motion-plan budget from 1 to 4" in out
+    top = top_node(data)
+    assert all(f["node"] is None or f["node"] >= top for f in data["failures"])
+
+
+def test_a_search_stopped_in_a_pass_names_that_pass_budget(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # the node limit stops the second pass, which allowed 2 motion plans
+    trace = traces("rover/selection", *DEEPENING, "--set", "node-limit=12")
+    data = run_json(capsys, str(trace))
+    budget = len(data["passes"])
+    most = data["settings"]["max_motion_plans"]
+    assert 1 < budget < most
+    assert data["passes"][-1] == f"pass {budget}: {budget_text(budget)}"
+    assert "motion_limit" in {f["kind"] for f in data["failures"]}
+    _, out, _ = run(capsys, str(trace))
+    assert "the search stopped at the node-limit after 12 nodes" in out
+    assert f"it would need more than {budget} motion plans" in out
+    assert f"more than {most} motion plans" not in out
 
 
 def test_a_node_limit_is_named(
@@ -295,16 +427,26 @@ def test_why_answers_about_one_intention(
     ]
 
 
+@SEARCHES
 def test_why_answers_about_a_belief(
-    traces: Traces, capsys: pytest.CaptureFixture[str]
+    traces: Traces, capsys: pytest.CaptureFixture[str], search: tuple[str, ...]
 ) -> None:
-    trace = str(traces("rover/selection"))
+    trace = str(traces("rover/selection", *search))
+    full = run_json(capsys, trace)
+    top = top_node(full)
+    right = node_of(full, "right", top, "(deposit R1 S1 O1)")["node"]
+    under_top = node_of(full, "down", top, "(deposit R1 S2 O2)")["node"]
+    under_right = node_of(full, "down", right, "(deposit R1 S2 O2)")["node"]
     data = run_json(capsys, trace, "--why", "(robot-at ^id (R1 O2))")
     nodes = {n["node"]: n for n in data["nodes"]}
-    assert set(nodes) == {1, 4, 5, 7}  # 1 and 4: deposit R1 S2 O2 needs it
-    assert [c["intention"] for c in nodes[1]["candidates"]] == ["(deposit R1 S2 O2)"]
-    assert nodes[5]["cause"] == ["(robot-at ^id (R1 O2))"]
+    # top and right: deposit R1 S2 O2 needs it; the down nodes have it as a goal
+    assert set(nodes) == {top, right, under_top, under_right}
+    assert [c["intention"] for c in nodes[top]["candidates"]] == ["(deposit R1 S2 O2)"]
+    assert nodes[under_right]["cause"] == ["(robot-at ^id (R1 O2))"]
     assert {s["target"] for s in data["searches"]} == {"(robot-at ^id (R1 O2))"}
+    # the motion searches kept are those of the last pass, whose nodes are shown
+    cited = {m for n in full["nodes"] for c in n["candidates"] for m in c["motions"]}
+    assert {s["number"] for s in data["searches"]} <= cited
 
 
 def test_why_about_something_the_trace_lacks_exits_1(

@@ -10,6 +10,8 @@ must be at two places at once, where being left of 0 costs 1 a state.
 from __future__ import annotations
 
 import json
+from dataclasses import replace
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -19,7 +21,7 @@ from pugu.cli import main
 from pugu.cli.options import SCHEMA_VERSION
 from pugu.explain.answers import explain
 from pugu.explain.reading import Trace
-from pugu.explain.render import render_lines
+from pugu.explain.render import explanation_json, render_lines
 from pugu.explain.tasks import task_nodes
 from pugu.trace.events import RunFinished, RunStarted, TaskNode
 
@@ -118,11 +120,10 @@ def as_version_1(trace: Path, folder: Path) -> Path:
             for plan in event["plans"]:
                 for name in NEW_FIELDS:
                     del plan[name]
-        if event["event"] == "task_node" and "forward" in (
-            event["role"],
-            event["status"],
+        if event["event"] == "task_node" and (
+            "forward" in (event["role"], event["status"]) or event["status"] == "pass"
         ):
-            continue  # version 1 had no forward-chaining fallback
+            continue  # version 1 had no forward-chaining fallback and no passes
         lines.append(json.dumps(event, sort_keys=True))
     path = folder / "version-1.jsonl"  # checked against the schema (conftest)
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
@@ -200,7 +201,13 @@ def test_a_version_1_trace_of_a_shipped_scenario_explains(
     old = explained(capsys, as_version_1(trace, tmp_path))
     added = "    top-level goals that hold at its end: (robot-at ^id (R1 O3))"
     assert added in new.splitlines()
-    assert [x for x in new.splitlines() if x != added][1:] == old.splitlines()[1:]
+    # version 1 had no passes either (a deepening search makes one here)
+    kept = [
+        x
+        for x in new.splitlines()
+        if x != added and not x.startswith("  utility-guided search: ")
+    ]
+    assert kept[1:] == old.splitlines()[1:]
 
 
 def test_a_plan_with_collisions_says_how_many_states_had_negative_utility(
@@ -264,6 +271,86 @@ def forward_trace() -> Trace:
         states=0,
         cut=False,
     )
+
+
+def one_pass(top: int, budget: int, *steps: tuple[int, str, str]) -> list[TaskNode]:
+    """A pass of utility-guided search with that budget: its top node's only
+    candidate is cut by the budget, then forward chaining tries `steps`
+    (node, intention, target) one motion plan deeper."""
+    plans = f"at most {budget} motion plan{'' if budget == 1 else 's'}"
+    go = {"intention": "(go R1 P1)", "goal": AT_P1}
+    top_event = partial(node_event, top, None, "top", unsatisfied=(AT_P1,))
+    return [
+        top_event("pass", reason=f"pass {budget}: {plans}"),
+        top_event("expanded"),
+        top_event("candidate", **go),
+        top_event("failed", **go, reason="motion-plan limit"),
+        top_event("failed", reason="no candidate intention succeeded"),
+        top_event("forward", reason=f"{WHY}, step {budget} of at most 8"),
+        *(
+            node_event(node, top, "forward", "candidate", intention=i, goal=g)
+            for node, i, g in steps
+        ),
+    ]
+
+
+def passes_trace() -> Trace:
+    """Two passes of utility-guided search without a complete plan: the
+    second pass (nodes 4 and 5) allows 2 motion plans."""
+    events = (
+        *one_pass(1, 1, (2, "(go R1 P1)", AT_P1), (3, "(go R1 P2)", AT_P2)),
+        *one_pass(4, 2, (5, "(go R1 P2)", AT_P2)),
+    )
+    return replace(forward_trace(), path="passes.jsonl", events=events)
+
+
+def test_utility_guided_passes_are_named_and_the_last_is_explained() -> None:
+    trace = passes_trace()
+    explanation = explain(trace)
+    assert [p.reason for p in explanation.passes] == [
+        "pass 1: at most 1 motion plan",
+        "pass 2: at most 2 motion plans",
+    ]
+    assert [(p.node, p.budget) for p in explanation.passes] == [(1, 1), (4, 2)]
+    top, step = explanation.nodes  # the last pass: its top node and its step
+    assert (top.node, top.parent, step.node, step.parent) == (4, None, 5, 4)
+    assert top.forward == (f"{WHY}, step 2 of at most 8",)
+    (failure,) = explanation.failures
+    assert (failure.kind, failure.node) == ("motion_limit", 4)
+    assert failure.detail == "motion-plan limit: it would need more than 2 motion plans"
+    text = [line for _, line in render_lines(explanation)]
+    assert (
+        "  utility-guided search: 2 passes, deepening the motion-plan budget from 1 "
+        "to 2; the last pass is shown"
+    ) in text
+    nodes = [line for line in text if line.startswith("  node ")]
+    assert [line.split(",")[0] for line in nodes] == [
+        "  node 4 (top)",
+        "  node 5 (forward of node 4)",
+        "  node 4: (go R1 P1): motion-plan limit: it would need more than 2 motion "
+        "plans",
+        f"  node 4: the forward-chaining fallback ({WHY}",
+    ]
+    assert (
+        f"  node 4: the forward-chaining fallback ({WHY}, step 2 of at most 8) found "
+        "no complete plan either"
+    ) in text
+    assert explanation_json(explanation)["passes"] == [
+        "pass 1: at most 1 motion plan",
+        "pass 2: at most 2 motion plans",
+    ]
+    # without the pass events, every node shows, and the first top's failures
+    unpassed = (
+        e for e in trace.events if not (isinstance(e, TaskNode) and e.status == "pass")
+    )
+    paper = explain(replace(trace, events=tuple(unpassed)))
+    assert paper.passes == () and [n.node for n in paper.nodes] == [1, 2, 3, 4, 5]
+    assert paper.failures[0].node == 1
+    assert paper.failures[0].detail.endswith("more than 8 motion plans")
+    assert "utility-guided search" not in "".join(
+        line for _, line in render_lines(paper)
+    )
+    assert explanation_json(paper)["passes"] == []
 
 
 def test_forward_chaining_steps_are_nodes_of_their_own() -> None:
