@@ -11,7 +11,8 @@ The blocks world is the move model: ``move(x, from, to)`` moves a clear block
 off ``from`` onto ``to``, a clear block or the table (always clear, so the
 model has no ``clear`` fact for it). The gripper task is the competition's:
 ``move(from, to)``, ``pick(ball, room, gripper)``, ``drop(ball, room,
-gripper)``.
+gripper)``. The blocks world with a hand (``pugu/domains/blocks-hand``) is
+in `benchmarks.strips_hand`; its problems are in this module's table.
 
 Entry points: `PROBLEMS`, `solve`, `replay`, `facts_of_beliefs`.
 """
@@ -22,6 +23,8 @@ from collections import deque
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from itertools import permutations
+
+from benchmarks import strips_hand
 
 Fact = tuple[str, ...]
 State = frozenset[Fact]
@@ -191,6 +194,7 @@ def _problems() -> dict[str, StripsProblem]:
         gripper_problem("gripper/two-balls", 2),
         gripper_problem("gripper/three-balls", 3),
         gripper_problem("gripper/four-balls", 4),
+        *strips_hand.hand_problems(),
     ]
     return {p.name: p for p in table}
 
@@ -267,6 +271,7 @@ def _gripper_action(state: State, skill: str, args: tuple[str, ...]) -> Fact | N
 MAPPINGS: dict[str, Callable[[State, str, tuple[str, ...]], Fact | None]] = {
     "blocks": _blocks_action,
     "gripper": _gripper_action,
+    "blocks-hand": strips_hand.hand_action,
 }
 """Each domain's map from a pugu intention (in a state) to a STRIPS action."""
 

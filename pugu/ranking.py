@@ -25,11 +25,13 @@ from pugu.trace.tracer import Tracer
 def rank(
     problem: Problem, tracer: Tracer, solutions: Sequence[tuple[PlanNode, bool]]
 ) -> tuple[TaskPlan, ...]:
-    """Distinct plans, best average utility first, with a `PlansRanked` event.
+    """Distinct plans, best first, with a `PlansRanked` event.
 
     Each solution is a plan tree and whether it is complete. Plans with the
-    same motion plans are counted once; ties go to fewer steps, then to the
-    skills' order in the knowledge file.
+    same motion plans are counted once. A plan whose end holds more of the
+    top-level goals ranks first (every complete plan holds them all, so
+    this orders partial plans only), then the best average utility; ties go
+    to fewer steps, then to the skills' order in the knowledge file.
     """
     seen: set[tuple[tuple[Intention, ...], ...]] = set()
     plans: list[TaskPlan] = []
@@ -42,6 +44,7 @@ def rank(
         plans.append(_plan(problem, node, motions, complete))
     plans.sort(
         key=lambda p: (
+            -len(p.held),  # all the same for complete plans
             -p.average_utility,
             p.steps,
             [_intention_order(problem, m.primary) for m in p.motion_plans],
@@ -87,7 +90,9 @@ def _plan(
     final = node.final
     held = tuple(g for g in goals if final.satisfied(g.key, threshold, g.negated))
     achieved = {k for m in motions for k in m.achieved_after - m.achieved_before}
-    undone = tuple(g.key for g in goals if g.key in achieved and g not in held)
+    undone = tuple(
+        g.key for g in goals if not g.negated and g.key in achieved and g not in held
+    )
     return TaskPlan(
         root=node,
         utility=sum(m.utility for m in motions),

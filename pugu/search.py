@@ -79,7 +79,9 @@ class Search:
     started: float = field(default_factory=time.process_time)
     nodes: int = 0
     applicable: dict[str, Rule] = field(default_factory=dict)
-    cut: bool = False  # a branch was cut by the motion-plan budget
+    cut: bool = False  # a branch was cut by the motion-plan budget (this pass)
+    cuts: int = 0  # branches cut by the budget so far
+    deeper: bool = False  # a later pass will search with a larger budget
     motions: dict[
         tuple[Percepts, Intention, frozenset[BeliefKey]], MotionPlan | None
     ] = field(default_factory=dict)
@@ -94,14 +96,15 @@ class Search:
             self.motions[key] = result.plan
         return self.motions[key]
 
-    def new_pass(self) -> None:
-        """Start a pass of iterative deepening: nothing cut yet.
+    def new_pass(self, deeper: bool) -> None:
+        """Start a pass of iterative deepening (`deeper`: not the last one).
 
         A traced search plans its motion plans again in each pass (their
         simulations stay memoised), so that each pass reports the motion
         plans it uses.
         """
         self.cut = False
+        self.deeper = deeper
         if self.tracer.active:
             self.motions.clear()
 

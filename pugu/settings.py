@@ -118,7 +118,8 @@ SETTINGS: dict[str, SettingSpec] = {
         "motion plan leaves the fewest goals unmet and scores the best "
         "average utility; 2: as 1, in passes that deepen the motion-plan "
         "budget one plan at a time (fewest motion plans first, with forward "
-        "chaining beside means-ends once a pass finds no complete plan) (1)",
+        "chaining beside means-ends unless the first pass finds a complete "
+        "plan) (1)",
     ),
     "forward-search-depth": SettingSpec(
         "forward_search_depth",

@@ -2,19 +2,24 @@
 
 The search walks an OR tree of partial plans depth first. The focus problem
 (a state and goals) is solved by retrieving skills whose target unifies with
-one of its unsatisfied goals (in goal order; the skill's ``:elements`` and
-``:tests`` must match the state); when the intention's conditions do not
-hold, a down subproblem whose goals are all of those conditions is solved
-first; then the motion planner builds a motion plan; if goals remain, a
-right subproblem starts from the motion plan's final state. Goal loops are
-checked on down subproblems only; any subproblem is rejected on a state loop
-(the same goals and set of satisfied beliefs as an ancestor). Candidates
-with more motion plans than the limit are dropped; the search stops after
-enough solutions, or at the node or CPU-time limit. Plans are ranked by
+one of its unsatisfied goals (the skill's ``:elements`` and ``:tests`` must
+match the state), tried in goal order (the paper's, ``utility-guided`` 0) or,
+by default, those whose conditions hold first, best motion plan first; when
+the intention's conditions do not hold, a down subproblem whose goals are
+all of those conditions is solved first; then the motion planner builds a
+motion plan; if goals remain, a right subproblem starts from the motion
+plan's final state. Goal loops are checked on down subproblems only; any
+subproblem is rejected on a state loop (the same goals and set of satisfied
+beliefs as an ancestor). Candidates with more motion plans than the limit
+are dropped. ``utility-guided`` 2 runs the search in passes that deepen the
+motion-plan budget one plan at a time. When means-ends analysis finds no
+complete plan, forward chaining (`pugu.forward`) takes over. The search
+stops after enough distinct solutions with positive utility, or at the node
+or CPU-time limit. Plans are ranked by goals held at their end, then
 average utility (utility over the sum of motion-plan steps).
 
-Skill retrieval is `pugu.retrieval`, ranking `pugu.ranking`. Entry point:
-`plan_task`.
+The bookkeeping is `pugu.search`, skill retrieval `pugu.retrieval`, ranking
+`pugu.ranking`. Entry point: `plan_task`.
 """
 
 from __future__ import annotations
@@ -112,9 +117,12 @@ def _solutions(search: Search, state: State) -> Iterator[Solution]:
     budget, then forward chaining if it found no complete plan. At
     `DEEPENING`, the budget deepens one motion plan at a time (iterative
     deepening), and each pass yields the solutions with that many motion
-    plans: means-ends analysis's, then, from the first pass that finds no
-    complete plan on, forward chaining's one layer deeper. A pass where no
-    branch was cut by the budget leaves nothing to means-ends analysis in
+    plans: means-ends analysis's, then forward chaining's one layer deeper
+    (forward chaining runs in every pass unless the first pass found a
+    complete plan). A pass before the last keeps no partial plan whose
+    right subproblem was cut by the budget (a later pass goes on there);
+    the last keeps every partial plan, as depth-first search would. A
+    pass where no branch was cut leaves nothing to means-ends analysis in
     deeper passes; the search stops then once forward chaining is done, or
     at the budget.
     """
@@ -127,11 +135,12 @@ def _solutions(search: Search, state: State) -> Iterator[Solution]:
     chaining: Forward | None = None
     complete = exhausted = False
     for depth in range(1, budget + 1):
-        search.new_pass()
+        search.new_pass(deeper=depth < budget)
         root = _root(search, state, goals, depth)
         search.report(root, "pass", reason=f"pass {depth}: {_plans(depth)}")
         for solution in () if exhausted else _solve(search, root):
-            if solution.motion_plans == depth or depth == 1:
+            last = not search.deeper and not solution.complete  # as depth first
+            if solution.motion_plans == depth or depth == 1 or last:
                 complete = complete or solution.complete
                 yield solution
         exhausted = exhausted or not search.cut  # deeper passes find no more
@@ -246,6 +255,8 @@ def _estimate(
 ) -> tuple[int, int, float]:
     """How promising a candidate looks: its class, unmet goals, -average utility."""
     intention, conditions = candidate
+    if focus.budget < 1:  # cut whatever it is: no motion plan needed
+        return (1, 0, 0.0)
     if not all(search.satisfied(focus.state, c) for c in conditions):
         return (1, 0, 0.0)
     motion = search.motion(focus.state, intention, focus.achieved)
@@ -319,6 +330,7 @@ def _after_down(
     achieved = down.achieved if down else focus.achieved
     if used + 1 > focus.budget:
         search.cut = True
+        search.cuts += 1
         search.report(focus, "failed", intention, "motion-plan limit")
         return
     motion = search.motion(before, intention, achieved)
@@ -348,6 +360,7 @@ def _after_down(
         focus.budget - used - 1,
     )
     found = False
+    cuts = search.cuts
     for solution in _solve(search, right):
         found = True
         yield Solution(
@@ -356,5 +369,6 @@ def _after_down(
             used + 1 + solution.motion_plans,
             solution.complete,
         )
-    if not found and focus.partial_ok:
+    deeper = search.deeper and search.cuts > cuts  # a later pass goes on here
+    if not found and focus.partial_ok and not deeper:
         yield Solution(node, motion.achieved_after, used + 1, False)

@@ -20,7 +20,7 @@ from pugu.processing import initial_percepts
 
 SCENARIOS = sorted(
     f"{domain}/{path.stem}"
-    for domain in ("blocks", "gripper", "waypoints")
+    for domain in ("blocks", "blocks-hand", "gripper", "waypoints")
     for path in (DOMAINS_DIR / domain / "scenarios").glob("*.pug")
 )
 """Every scenario of the benchmark's domains, by shipped name."""
@@ -150,6 +150,64 @@ def test_the_harness_replays_pugus_plan_of_sussman() -> None:
         if row.result is not None and row.result.plans[0].complete:
             assert row.valid == "valid"
     assert len(tasks.rows(rows)[0]) == len(tasks.HEADER)
+
+
+HAND_SUSSMAN = [
+    ("unstack-off", ("A", "C")),
+    ("put-away", ("H", "C")),
+    ("pick-up", ("B",)),
+    ("stack", ("B", "C")),
+    ("pick-up", ("A",)),
+    ("stack", ("A", "B")),
+]
+"""The hand Sussman's optimal plan as pugu's intentions (unstack C from A
+as the way to clear A, put-down as the way to empty the hand)."""
+
+
+def test_the_hand_sussman_optimum_is_six_actions() -> None:
+    plan = strips.solve(strips.PROBLEMS["blocks-hand/sussman"])
+    assert plan is not None
+    assert [a.text() for a in plan] == [
+        "(unstack C A)",
+        "(put-down C)",
+        "(pick-up B)",
+        "(stack B C)",
+        "(pick-up A)",
+        "(stack A B)",
+    ]
+    assert _optimum("blocks-hand/reverse-3") == 6
+    assert _optimum("blocks-hand/reverse-4") == 8
+
+
+def test_replay_accepts_the_optimal_hand_plan() -> None:
+    model = strips.PROBLEMS["blocks-hand/sussman"]
+    assert strips.replay(model, HAND_SUSSMAN) == strips.Replay(True, 6, None)
+    # the first names of the same actions replay alike
+    plain = [("unstack", ("C", "A")), ("put-down", ("C",)), *HAND_SUSSMAN[2:]]
+    assert strips.replay(model, plain).valid
+
+
+def test_replay_rejects_wrong_hand_plans() -> None:
+    model = strips.PROBLEMS["blocks-hand/sussman"]
+    # A is covered (C is on it) and on the table: it cannot be picked up
+    check = strips.replay(model, [("pick-up", ("A",))])
+    assert not check.valid and check.steps == 0
+    assert check.reason is not None and "lacks [('clear', 'A')]" in check.reason
+    # the hand holds C: it cannot pick up B before putting C down
+    check = strips.replay(model, [HAND_SUSSMAN[0], HAND_SUSSMAN[2]])
+    assert not check.valid and check.steps == 1
+    assert check.reason is not None and "('hand-empty', 'H')" in check.reason
+    # A on B first leaves B on C unmet
+    check = strips.replay(model, [*HAND_SUSSMAN[:2], *HAND_SUSSMAN[4:]])
+    assert check.reason == "goals unmet at the end: [('on', 'B', 'C')]"
+    assert not strips.replay(model, [("put-away", ("C",))]).valid
+
+
+def test_the_harness_replays_pugus_plan_of_the_hand_sussman() -> None:
+    rows = tasks.discrete_rows("blocks-hand/sussman")
+    assert {r.reference for r in rows} == {"6"}
+    default = next(r for r in rows if r.mode == "default")
+    assert default.valid == "valid" and default.length == 6
 
 
 @pytest.mark.slow

@@ -333,9 +333,13 @@ def check_node(problem: Problem, node: PlanNode, complete: bool) -> int:
     return count
 
 
+@pytest.mark.parametrize("guided", [0, 1, 2])
 @pytest.mark.parametrize("name", SHIPPED)
-def test_the_plan_trees_of_every_shipped_scenario_fit_together(name: str) -> None:
-    problem = pugu.load_scenario(name)
+def test_the_plan_trees_of_every_shipped_scenario_fit_together(
+    name: str, guided: int
+) -> None:
+    """In each search mode (``utility-guided``), at the other defaults."""
+    problem = pugu.load_scenario(name, utility_guided=guided)
     result = plan_task(problem)
     assert result.status is PlanStatus.SOLVED
     settings = problem.settings

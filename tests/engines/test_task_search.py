@@ -128,8 +128,10 @@ def test_the_fallback_is_bounded_by_its_depth(tmp_path: Path) -> None:
 
 
 def test_the_fallback_is_bounded_by_the_motion_plan_budget(tmp_path: Path) -> None:
-    result = plan_task(world(tmp_path, "(bright ^id P1)", max_motion_plans=1))
-    assert result.status is PlanStatus.NO_PLAN
+    one = plan_task(world(tmp_path, "(bright ^id P1)", max_motion_plans=1))
+    assert one.status is PlanStatus.NO_PLAN
+    two = plan_task(world(tmp_path, "(bright ^id P1)", max_motion_plans=2))
+    assert two.status is PlanStatus.SOLVED and two.plans[0].root.forward
 
 
 def test_solutions_are_counted_once_each(tmp_path: Path) -> None:
@@ -186,13 +188,16 @@ def complete(result: PlanResult) -> set[tuple[str, ...]]:
 
 
 def never_worse(small: PlanResult, large: PlanResult) -> None:
-    """`large` keeps every complete plan of `small`, and a best as good."""
+    """`large` keeps every complete plan of `small`, and a best as good.
+
+    Partial plans are prefixes cut where the search stopped, so a larger
+    limit may replace them by their extensions; only complete plans count.
+    """
     assert small.limit is None and large.limit is None
     assert complete(small) <= complete(large)
-    if small.plans and large.plans[0].complete == small.plans[0].complete:
+    if small.plans and small.plans[0].complete:
+        assert large.plans[0].complete
         assert large.plans[0].average_utility >= small.plans[0].average_utility
-    if small.plans:
-        assert large.plans[0].complete or not small.plans[0].complete
 
 
 @settings(
@@ -362,3 +367,38 @@ def test_random_blocks_worlds_never_lose_a_plan(
     never_worse(base, run(count + more, budget))
     if guided == 2:
         never_worse(base, run(count, budget + more))
+
+
+def test_a_partial_plan_that_holds_more_goals_ranks_first(tmp_path: Path) -> None:
+    """Among partial plans, the goals held at the end come before utility."""
+    goals = "(flagged ^id P2) (at ^id (R1 P1)) (flagged ^id P1)"
+    # being at P2 (left of 0) pays 50 a state: the plan there scores best
+    problem = world(tmp_path, goals, cost=50.0, max_motion_plans=2)
+    result = plan_task(problem)
+    assert result.status is PlanStatus.PARTIAL
+    by_goals = [(len(p.held), p.average_utility) for p in result.plans]
+    assert by_goals[0][0] == 2 and by_goals[-1][0] == 1
+    assert by_goals[-1][1] > by_goals[0][1]  # the better score ranks lower
+    assert signatures(result)[0] == ("(go R1 P1)", "(raise-flag R1 P1)")
+
+
+def test_duplicate_solutions_do_not_stop_the_search() -> None:
+    """Reversing four blocks: depth-first search meets the same plans again.
+
+    Counted once each, the three plans wanted are distinct, and the 4-move
+    plan is among them (counting repeats, the search stops with fewer).
+    """
+    result = plan_task(pugu.load_scenario("blocks/reverse-4"))
+    found = signatures(result)
+    assert len(found) == len(set(found)) == 3  # max-solutions
+    assert [len(p.motion_plans) for p in result.plans][0] == 4
+
+
+def test_deepening_keeps_no_prefix_cut_by_a_pass(tmp_path: Path) -> None:
+    """Passes before the last keep no partial plan cut by their own budget."""
+    both = "(flagged ^id P1) (flagged ^id P2)"
+    deep = plan_task(world(tmp_path, both, max_motion_plans=3, utility_guided=2))
+    flat = plan_task(world(tmp_path, both, max_motion_plans=3, utility_guided=1))
+    assert deep.status is flat.status is PlanStatus.PARTIAL
+    # the same partial plans as depth-first search: the longest prefixes
+    assert sorted(signatures(deep)) == sorted(signatures(flat))
