@@ -15,6 +15,7 @@ Entry points: `run`, `rows`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 from benchmarks import orders, strips
@@ -88,26 +89,19 @@ def discrete_rows(name: str) -> list[Row]:
     model = strips.PROBLEMS[name]
     optimum = strips.solve(model)
     reference = "none" if optimum is None else str(len(optimum))
-    problem = load_problem(resolve(name))
-    found: list[Row] = []
-    for mode, overrides in MODES:
-        moded = with_mode(problem, overrides)
-        if moded is None:
-            found.append(Row(name, mode, reference, None, "-", None))
-            continue
-        result = plan_task(moded)
-        length = len(result.plans[0].motion_plans) if result.plans else None
-        found.append(
-            Row(name, mode, reference, result, _verdict(model, result), length)
-        )
-    return found
+    return _rows(name, reference, lambda result: _verdict(model, result))
 
 
 def ordering_rows(name: str) -> list[Row]:
     """One ordering problem in every mode, against its best goal order."""
-    problem = load_problem(resolve(name))
-    best = orders.best_order(problem)
+    best = orders.best_order(load_problem(resolve(name)))
     reference = f"{best.average_utility:.4f} (best order)"
+    return _rows(name, reference, lambda result: "no model")
+
+
+def _rows(name: str, reference: str, verdict: Callable[[PlanResult], str]) -> list[Row]:
+    """One problem planned in every mode, each result with its verdict."""
+    problem = load_problem(resolve(name))
     found: list[Row] = []
     for mode, overrides in MODES:
         moded = with_mode(problem, overrides)
@@ -116,7 +110,7 @@ def ordering_rows(name: str) -> list[Row]:
             continue
         result = plan_task(moded)
         length = len(result.plans[0].motion_plans) if result.plans else None
-        found.append(Row(name, mode, reference, result, "no model", length))
+        found.append(Row(name, mode, reference, result, verdict(result), length))
     return found
 
 

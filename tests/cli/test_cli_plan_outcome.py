@@ -15,35 +15,9 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from helpers import TWO_PLACES
 
 from pugu.cli import main
-
-TWO_PLACES = """
-(concepts
-  ((at ^id (?r ?p))
-   :elements ((robot ^id ?r ^x ?x) (place ^id ?p ^x ?px))
-   :veracity (cond ((< (abs (- ?px ?x)) 0.5) 1.0) (t 0.0)))
-  ((below ^id ?r)
-   :elements ((robot ^id ?r ^x ?x))
-   :veracity (cond ((< ?x 0.0) 1.0) (t 0.0))))
-(skills
-  ((go ?r ?p)
-   :elements ((robot ^id ?r ^x ?x) (place ^id ?p ^x ?px))
-   :control ((robot ^id ?r ^speed (* (sign (- ?px ?x)) $MISMATCH)))
-   :target (at ^id (?r ?p))))
-(motives
-  ((at ^id (?r ?p)) :conditions ((at ^id (?r ?p))) :function 5.0 :type achievement)
-  ((below ^id ?r)
-   :conditions ((robot ^id ?r ^x ?x))
-   :function (cond ((< ?x 0.0) -1.0) (t 0.0))
-   :type maintenance))
-(processes
-  ((drive ?r) :elements ((robot ^id ?r ^speed ?v)) :changes ((robot ^id ?r ^x ?v))))
-(scenario two-places
-  :percepts ((robot ^id R1 ^x 0.0) (place ^id P1 ^x 3.0) (place ^id P2 ^x -2.0))
-  :controls ((robot ^speed (-1.0 1.0)))
-  :goals ((at ^id (R1 P1)) (at ^id (R1 P2))))
-"""
 
 AT_P1 = "(at ^id (R1 P1))"
 AT_P2 = "(at ^id (R1 P2))"

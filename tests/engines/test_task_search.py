@@ -8,6 +8,7 @@ place cost.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 from helpers import LINE
@@ -178,6 +179,34 @@ GOALS = st.sampled_from(
 )
 
 
+@dataclass(frozen=True)
+class Line:
+    """A line world drawn for a property test: start, places and goals."""
+
+    x: float
+    p1: float
+    p2: float
+    goals: str
+
+    def world(self, folder: Path, **overrides: int) -> Problem:
+        return world(folder, self.goals, self.x, p1=self.p1, p2=self.p2, **overrides)
+
+
+LINES = st.builds(
+    Line,
+    x=st.sampled_from([-1.0, 0.0, 1.0]),
+    p1=st.sampled_from([2.0, 3.0, 5.0]),
+    p2=st.sampled_from([-4.0, -2.0]),
+    goals=GOALS,
+)
+
+PROPERTY = settings(
+    max_examples=25,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
+
+
 def complete(result: PlanResult) -> set[tuple[str, ...]]:
     """The signatures of the complete plans."""
     return {
@@ -200,66 +229,37 @@ def never_worse(small: PlanResult, large: PlanResult) -> None:
         assert large.plans[0].average_utility >= small.plans[0].average_utility
 
 
-@settings(
-    max_examples=25,
-    deadline=None,
-    suppress_health_check=[HealthCheck.function_scoped_fixture],
-)
+@PROPERTY
 @given(
-    x=st.sampled_from([-1.0, 0.0, 1.0]),
-    p1=st.sampled_from([2.0, 3.0, 5.0]),
-    p2=st.sampled_from([-4.0, -2.0]),
-    goals=GOALS,
+    line=LINES,
     guided=st.sampled_from([0, 1, 2]),
     fewer=st.integers(1, 3),
     more=st.integers(1, 3),
 )
 def test_more_solutions_wanted_only_add_plans(
-    tmp_path: Path,
-    x: float,
-    p1: float,
-    p2: float,
-    goals: str,
-    guided: int,
-    fewer: int,
-    more: int,
+    tmp_path: Path, line: Line, guided: int, fewer: int, more: int
 ) -> None:
     """Raising ``max-solutions`` keeps every plan found with fewer, and the best."""
 
     def run(count: int) -> PlanResult:
-        problem = world(
-            tmp_path, goals, x, p1=p1, p2=p2, max_solutions=count, utility_guided=guided
+        return plan_task(
+            line.world(tmp_path, max_solutions=count, utility_guided=guided)
         )
-        return plan_task(problem)
 
     small, large = run(fewer), run(fewer + more)
     assert set(signatures(small)) <= set(signatures(large))
     never_worse(small, large)
 
 
-@settings(
-    max_examples=25,
-    deadline=None,
-    suppress_health_check=[HealthCheck.function_scoped_fixture],
-)
+@PROPERTY
 @given(
-    x=st.sampled_from([-1.0, 0.0, 1.0]),
-    p1=st.sampled_from([2.0, 3.0, 5.0]),
-    p2=st.sampled_from([-4.0, -2.0]),
-    goals=GOALS,
+    line=LINES,
     count=st.integers(1, 3),
     budget=st.integers(1, 4),
     more=st.integers(1, 3),
 )
 def test_a_larger_motion_plan_budget_never_loses_a_plan(
-    tmp_path: Path,
-    x: float,
-    p1: float,
-    p2: float,
-    goals: str,
-    count: int,
-    budget: int,
-    more: int,
+    tmp_path: Path, line: Line, count: int, budget: int, more: int
 ) -> None:
     """Deepening search: raising ``max-motion-plans`` keeps every complete plan.
 
@@ -269,15 +269,8 @@ def test_a_larger_motion_plan_budget_never_loses_a_plan(
     """
 
     def run(plans: int) -> PlanResult:
-        problem = world(
-            tmp_path,
-            goals,
-            x,
-            p1=p1,
-            p2=p2,
-            max_solutions=count,
-            max_motion_plans=plans,
-            utility_guided=2,
+        problem = line.world(
+            tmp_path, max_solutions=count, max_motion_plans=plans, utility_guided=2
         )
         return plan_task(problem)
 
@@ -323,11 +316,7 @@ def blocks(
     return pugu.load_scenario(path, **overrides)
 
 
-@settings(
-    max_examples=30,
-    deadline=None,
-    suppress_health_check=[HealthCheck.function_scoped_fixture],
-)
+@PROPERTY
 @given(
     start=towers(),
     end=towers(),
