@@ -162,7 +162,8 @@ def node_html(node: PlanNode, threshold: float = THRESHOLD) -> str:
     if node.motion is not None:
         motion = node.motion
         intentions = " ".join(_code(i.text()) for i in motion.intentions)
-        note = escape(f"{motion.steps} states, utility {motion.utility:g}")
+        forward = ", by forward chaining" if node.forward else ""
+        note = escape(f"{motion.steps} states, utility {motion.utility:g}{forward}")
         rows += [
             ("Before", _beliefs_html(node.before, threshold)),
             ("Mplan", f'{intentions} <span class="dim">{note}</span>'),

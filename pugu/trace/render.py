@@ -40,11 +40,16 @@ def _beliefs_line(state: State, threshold: float, detail: bool) -> str:
     return f"({''.join(items)})"
 
 
-def _mplan_line(motion: MotionPlan, detail: bool) -> str:
+def _mplan_line(motion: MotionPlan, detail: bool, forward: bool) -> str:
     text = f"({''.join(i.text() for i in motion.intentions)})"
-    if detail:
-        text += f"  ; {motion.steps} states, utility {motion.utility:g}"
-    return text
+    notes = [f"{motion.steps} states, utility {motion.utility:g}"] if detail else []
+    if forward:
+        notes.append(FORWARD_NOTE)
+    return f"{text}  ; {', '.join(notes)}" if notes else text
+
+
+FORWARD_NOTE = "by forward chaining"
+"""How Table 3 marks a motion plan the forward-chaining fallback chose."""
 
 
 def render_node(
@@ -63,7 +68,7 @@ def render_node(
     if node.motion is not None:
         lines += [
             f"{pad}Before:  {line(node.before, threshold, detail)}",
-            f"{pad}Mplan:   {_mplan_line(node.motion, detail)}",
+            f"{pad}Mplan:   {_mplan_line(node.motion, detail, node.forward)}",
             f"{pad}After:   {line(node.after, threshold, detail)}",
         ]
     if node.right is not None:
@@ -93,6 +98,7 @@ def node_json(node: PlanNode, threshold: float) -> dict[str, Any]:
         "after": texts(node.after),
         "right": node_json(node.right, threshold) if node.right else None,
         "final": texts(node.final),
+        "forward": node.forward,
     }
 
 

@@ -151,7 +151,9 @@ def test_plan_json_fields(capsys: pytest.CaptureFixture[str]) -> None:
         "after",
         "right",
         "final",
+        "forward",
     }
+    assert tree["forward"] is False  # retrieved by means-ends analysis
     assert tree["mplan"] == ["(deposit R1 S1 O1)"] and tree["right"] is None
     assert tree["down"]["down"]["mplan"] == ["(turn-to-oblique R1 O1)"]
     assert set(data["stats"]) >= {"nodes", "simulations", "seconds"}

@@ -191,3 +191,23 @@ def test_the_trace_ranking_says_the_same_as_json(
     assert [{k: p[k] for k in OUTCOME} for p in ranking["plans"]] == [
         {k: p[k] for k in OUTCOME} for p in data["plans"]
     ]
+
+
+def test_table_3_and_json_mark_forward_chaining(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """The pick-and-put Sussman anomaly is solved by the fallback: it says so."""
+    data = plan_json(capsys, "blocks-hand/sussman")
+    tree = data["plans"][0]["tree"]
+    marks = []
+    while tree is not None:
+        marks.append(tree["forward"])
+        tree = tree["right"]
+    assert marks == [True] * 6  # six actions, each chosen by forward chaining
+    capsys.readouterr()
+    assert main(["plan", "blocks-hand/sussman"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("  ; by forward chaining") == 6
+    capsys.readouterr()
+    assert main(["plan", "rover/selection"]) == 0
+    assert "forward chaining" not in capsys.readouterr().out
