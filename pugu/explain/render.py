@@ -321,12 +321,20 @@ def _node(node: Node, table: dict[int, Node]) -> Iterator[Line]:
     yield "", f"    exists because {_cause(node)}"
     for reason in node.reasons:
         yield "", f"    failed: {reason}"
-    for reason in node.forward:
-        yield "yellow", f"    fell back on forward-chaining search: {reason}"
+    yield from _forward(node.forward)
     for goal in node.unretrieved:
         yield "yellow", f"    no skill retrievable for {goal}"
     for candidate in node.candidates:
         yield "", f"    {_candidate(candidate, table)}"
+
+
+def _forward(reasons: tuple[str, ...]) -> Iterator[Line]:
+    """Why forward chaining started at a node, and how deep it went."""
+    if not reasons:
+        return
+    yield "yellow", f"    fell back on forward-chaining search: {reasons[0]}"
+    if len(reasons) > 1:
+        yield "", f"    then went on, one motion plan deeper each time: {reasons[-1]}"
 
 
 def _cause(node: Node) -> str:

@@ -363,3 +363,20 @@ def test_explain_says_when_and_why_forward_chaining_was_used() -> None:
     assert (
         f"  node 1: the forward-chaining fallback ({WHY}) found no complete plan either"
     ) in text
+
+
+def test_forward_chaining_of_a_real_run_is_said_once_with_its_depth(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The pick-and-put Sussman anomaly: means-ends fails, forward chaining solves."""
+    out = explained(capsys, traced(tmp_path, "blocks-hand/sussman"))
+    started = [line for line in out.splitlines() if "fell back on" in line]
+    assert started == [
+        "    fell back on forward-chaining search: means-ends analysis found no "
+        "complete plan: forward-chaining search, step 1 of at most 8"
+    ]
+    deeper = [line for line in out.splitlines() if "then went on" in line]
+    assert deeper == [
+        "    then went on, one motion plan deeper each time: forward-chaining "
+        "search, step 6 of at most 8"
+    ]
