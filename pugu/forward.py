@@ -48,9 +48,13 @@ class _Reached:
     motions: tuple[MotionPlan, ...]
 
 
-def forward(search: Search, focus: Focus) -> Iterator[Solution]:
+NO_PLAN = "means-ends analysis found no complete plan"
+UNDOES = "means-ends analysis's first plan undoes a goal it achieved"
+
+
+def forward(search: Search, focus: Focus, why: str = NO_PLAN) -> Iterator[Solution]:
     """Plans for `focus`'s goals by forward search from its state, shortest first."""
-    chaining = Forward(search, focus)
+    chaining = Forward(search, focus, why)
     while chaining.open:
         yield from chaining.deeper(focus)
 
@@ -66,9 +70,10 @@ class Forward:
     states are taken in the order found.
     """
 
-    def __init__(self, search: Search, focus: Focus) -> None:
+    def __init__(self, search: Search, focus: Focus, why: str = NO_PLAN) -> None:
         self.search = search
         self.focus = focus
+        self.why = why
         self.limit = min(search.problem.settings.forward_search_depth, focus.budget)
         self.layer = [_Reached(focus.state, focus.achieved, ())]
         self.seen = {search.satisfied_keys(focus.state)}
@@ -84,7 +89,7 @@ class Forward:
         self.depth += 1
         step = f"forward-chaining search, step {self.depth} of at most {self.limit}"
         if self.depth == 1:
-            step = f"means-ends analysis found no complete plan: {step}"
+            step = f"{self.why}: {step}"
         self.search.report(node, FORWARD, reason=step)
         layer, self.layer = self.layer, []
         for reached in layer:

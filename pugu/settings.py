@@ -128,7 +128,8 @@ SETTINGS: dict[str, SettingSpec] = {
         1e6,
         "most motion plans of the forward-chaining search the task planner "
         "falls back on when means-ends analysis finds no complete plan for a "
-        "problem (also bounded by max-motion-plans); 0: no fallback (100)",
+        "problem, or its first plan undoes a goal it achieved (also bounded "
+        "by max-motion-plans); 0: no fallback (100)",
     ),
     "max-supporting-intentions": SettingSpec(
         "max_supporting_intentions",

@@ -13,7 +13,8 @@ subproblem is rejected on a state loop (the same goals and set of satisfied
 beliefs as an ancestor). Candidates with more motion plans than the limit
 are dropped. ``utility-guided`` 2 runs the search in passes that deepen the
 motion-plan budget one plan at a time. When means-ends analysis finds no
-complete plan, forward chaining (`pugu.forward`) takes over. The search
+complete plan, or its first plan undoes a goal it achieved, forward
+chaining (`pugu.forward`) searches too. The search
 stops after enough distinct solutions with positive utility, or at the node
 or CPU-time limit. Plans are ranked by goals held at their end, then
 average utility (utility over the sum of motion-plan steps).
@@ -28,7 +29,7 @@ import time
 from collections.abc import Iterator
 from dataclasses import replace
 
-from pugu.forward import Forward, forward
+from pugu.forward import UNDOES, Forward, forward
 from pugu.inference import infer
 from pugu.kb.load import Problem
 from pugu.mind.beliefs import BeliefKey
@@ -114,7 +115,7 @@ def _solutions(search: Search, state: State) -> Iterator[Solution]:
     """Solutions of the top problem, in the order the search mode gives.
 
     Below `DEEPENING`: one depth-first search within the motion-plan
-    budget, then forward chaining if it found no complete plan. At
+    budget, with forward chaining where `_top` says. At
     `DEEPENING`, the budget deepens one motion plan at a time (iterative
     deepening), and each pass yields the solutions with that many motion
     plans: means-ends analysis's, then forward chaining's one layer deeper
@@ -162,14 +163,33 @@ def _plans(count: int) -> str:
 def _top(
     search: Search, state: State, goals: tuple[Target, ...], budget: int
 ) -> Iterator[Solution]:
-    """The top problem's solutions by means-ends, then forward chaining if none."""
+    """The top problem's solutions by means-ends, and by forward chaining.
+
+    Forward chaining runs when means-ends analysis finds no complete plan,
+    or, first, when the first complete plan it finds undoes a goal it had
+    achieved (the goals interact): then for plans with fewer motion plans.
+    """
     root = _root(search, state, goals, budget)
     complete = False
     for solution in _solve(search, root):
+        if solution.complete and not complete and _undoes(search, solution, goals):
+            shorter = replace(root, budget=solution.motion_plans - 1)
+            yield from forward(search, shorter, UNDOES)
         complete = complete or solution.complete
         yield solution
     if not complete:
         yield from forward(search, root)
+
+
+def _undoes(search: Search, solution: Solution, goals: tuple[Target, ...]) -> bool:
+    """Whether a goal held after a motion plan of `solution` fails after a later one."""
+    held: set[Target] = set()
+    for motion in solution.node.motion_plans():
+        now = {g for g in goals if search.satisfied(motion.final, g)}
+        if held - now:
+            return True
+        held |= now
+    return False
 
 
 def _root(

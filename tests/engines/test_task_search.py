@@ -391,3 +391,28 @@ def test_deepening_keeps_no_prefix_cut_by_a_pass(tmp_path: Path) -> None:
     assert deep.status is flat.status is PlanStatus.PARTIAL
     # the same partial plans as depth-first search: the longest prefixes
     assert sorted(signatures(deep)) == sorted(signatures(flat))
+
+
+def test_a_plan_that_undoes_its_own_goal_starts_forward_chaining() -> None:
+    """Sussman's anomaly with move actions: means-ends analysis puts A on B,
+    then takes it off again for B on C; forward chaining, started because
+    its first plan undoes a goal it achieved, finds the 3 moves."""
+    problem = pugu.load_scenario("blocks/sussman")
+    tracer = ListTracer()
+    result = plan_task(problem, tracer)
+    best = result.plans[0]
+    assert len(best.motion_plans) == 3 and best.root.forward
+    lengths = sorted(len(p.motion_plans) for p in result.plans)
+    assert 5 in lengths  # means-ends analysis's plan is still there
+    started = [
+        e.reason
+        for e in tracer.events
+        if isinstance(e, TaskNode) and e.status == "forward" and e.reason
+    ]
+    assert started[0].startswith(
+        "means-ends analysis's first plan undoes a goal it achieved: "
+        "forward-chaining search, step 1 of at most "  # fewer than that plan's
+    )
+    alone = plan_task(pugu.load_scenario("blocks/sussman", forward_search_depth=0))
+    assert [len(m.motion_plans) for m in alone.plans][0] == 5
+    assert not alone.plans[0].root.forward
