@@ -35,7 +35,7 @@ from pugu.mind.intentions import Intention, Target, target_of
 from pugu.mind.state import State
 from pugu.plans import MotionPlan, PlanNode, Role
 from pugu.records import record
-from pugu.retrieval import retrieve
+from pugu.retrieval import bound, retrieve
 from pugu.search import Focus, Search, Solution
 
 
@@ -93,14 +93,17 @@ class Forward:
         self.search.report(node, FORWARD, reason=step)
         layer, self.layer = self.layer, []
         for reached in layer:
-            for after in self._steps(reached, node):
-                if self.search.remaining(after.state, self.focus.goals) == 0:
+            for after, solved in self._steps(reached, node):
+                if solved:
                     yield _solution(self.focus, after)
                 else:
                     self.layer.append(after)
 
-    def _steps(self, reached: _Reached, node: Focus) -> Iterator[_Reached]:
-        """The states one motion plan from `reached` not reached before."""
+    def _steps(self, reached: _Reached, node: Focus) -> Iterator[tuple[_Reached, bool]]:
+        """The states one motion plan from `reached` not reached before.
+
+        Each with whether the goals hold there.
+        """
         search, focus = self.search, self.focus
         state = reached.state
         tried = helpful(search, state, focus) or applicable(search, state, focus)
@@ -110,7 +113,8 @@ class Forward:
             if motion is None:
                 search.report(step, "failed", intention, UNREACHED, role=FORWARD)
                 continue
-            if search.remaining(motion.final, focus.goals) == 0:
+            solved = search.remaining(motion.final, focus.goals) == 0
+            if solved:
                 search.report(step, "solved", intention, role=FORWARD)
             else:
                 key = search.satisfied_keys(motion.final)
@@ -118,9 +122,8 @@ class Forward:
                     search.report(step, "failed", intention, SEEN, role=FORWARD)
                     continue
                 self.seen.add(key)
-            yield _Reached(
-                motion.final, motion.achieved_after, (*reached.motions, motion)
-            )
+            after = (*reached.motions, motion)
+            yield _Reached(motion.final, motion.achieved_after, after), solved
 
 
 def helpful(search: Search, state: State, focus: Focus) -> list[Intention]:
@@ -163,17 +166,10 @@ def applicable(search: Search, state: State, focus: Focus) -> list[Intention]:
     relevant: list[Intention] = []
     others: list[Intention] = []
     for skill in problem.kb.skills:
-        for match in match_rule(skill.rule, scene):
-            args = tuple(str(match.get(p, "")) for p in skill.params)
-            if "" in args:
-                continue
-            intention = Intention(skill.name, args)
-            target = target_of(skill, args)
-            if intention in relevant or intention in others:
-                continue
-            if search.satisfied(state, target):
-                continue
-            (relevant if target.key in goals else others).append(intention)
+        for intention, _ in bound(skill, match_rule(skill.rule, scene)):
+            target = target_of(skill, intention.args)
+            if not search.satisfied(state, target):
+                (relevant if target.key in goals else others).append(intention)
     return relevant + others
 
 

@@ -27,21 +27,17 @@ def rank(
 ) -> tuple[TaskPlan, ...]:
     """Distinct plans, best first, with a `PlansRanked` event.
 
-    Each solution is a plan tree and whether it is complete. Plans with the
-    same motion plans are counted once. A plan whose end holds more of the
-    top-level goals ranks first (every complete plan holds them all, so
-    this orders partial plans only), then the best average utility; ties go
-    to fewer steps, then to the skills' order in the knowledge file.
+    Each solution is a plan tree and whether it is complete; no two have
+    the same motion plans (`pugu.task` keeps one of each). A plan whose end
+    holds more of the top-level goals ranks first (every complete plan holds
+    them all, so this orders partial plans only), then the best average
+    utility; ties go to fewer steps, then to the skills' order in the
+    knowledge file.
     """
-    seen: set[tuple[tuple[Intention, ...], ...]] = set()
-    plans: list[TaskPlan] = []
-    for node, complete in solutions:
-        motions = node.motion_plans()
-        signature = tuple(m.intentions for m in motions)
-        if signature in seen:
-            continue
-        seen.add(signature)
-        plans.append(_plan(problem, node, motions, complete))
+    plans = [
+        _plan(problem, node, node.motion_plans(), complete)
+        for node, complete in solutions
+    ]
     plans.sort(
         key=lambda p: (
             -len(p.held),  # all the same for complete plans

@@ -11,7 +11,7 @@ Entry point: `retrieve`.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import replace
 
 from pugu.kb.load import Problem
@@ -40,14 +40,27 @@ def retrieve(
         env = _unify(skill.target, goal.key[1])
         if env is None:
             continue
-        seen: list[Intention] = []
-        for match in match_rule(_applicability(applicable, skill), scene, env):
-            args = tuple(str(match.get(p, "")) for p in skill.params)
-            intention = Intention(skill.name, args)
-            if "" in args or intention in seen:
-                continue
-            seen.append(intention)
+        matches = match_rule(_applicability(applicable, skill), scene, env)
+        for intention, match in bound(skill, matches):
             yield intention, _conditions(skill, match)
+
+
+def bound(
+    skill: Skill, matches: Iterable[Mapping[str, Value]]
+) -> Iterator[tuple[Intention, Mapping[str, Value]]]:
+    """Each distinct intention of `skill` the matches bind every parameter of.
+
+    With the match that first bound it (matches that leave a parameter
+    unbound are skipped).
+    """
+    seen: set[Intention] = set()
+    for match in matches:
+        args = tuple(str(match.get(p, "")) for p in skill.params)
+        intention = Intention(skill.name, args)
+        if "" in args or intention in seen:
+            continue
+        seen.add(intention)
+        yield intention, match
 
 
 def _unify(pattern: BeliefPattern, ids: tuple[str, ...]) -> dict[str, Value] | None:

@@ -79,8 +79,7 @@ class Search:
     started: float = field(default_factory=time.process_time)
     nodes: int = 0
     applicable: dict[str, Rule] = field(default_factory=dict)
-    cut: bool = False  # a branch was cut by the motion-plan budget (this pass)
-    cuts: int = 0  # branches cut by the budget so far
+    cuts: int = 0  # branches cut by the motion-plan budget so far
     deeper: bool = False  # a later pass will search with a larger budget
     motions: dict[
         tuple[Percepts, Intention, frozenset[BeliefKey]], MotionPlan | None
@@ -103,7 +102,6 @@ class Search:
         simulations stay memoised), so that each pass reports the motion
         plans it uses.
         """
-        self.cut = False
         self.deeper = deeper
         if self.tracer.active:
             self.motions.clear()

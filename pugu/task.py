@@ -139,12 +139,13 @@ def _solutions(search: Search, state: State) -> Iterator[Solution]:
         search.new_pass(deeper=depth < budget)
         root = _root(search, state, goals, depth)
         search.report(root, "pass", reason=f"pass {depth}: {_plans(depth)}")
+        cuts = search.cuts
         for solution in () if exhausted else _solve(search, root):
             last = not search.deeper and not solution.complete  # as depth first
             if solution.motion_plans == depth or depth == 1 or last:
                 complete = complete or solution.complete
                 yield solution
-        exhausted = exhausted or not search.cut  # deeper passes find no more
+        exhausted = exhausted or search.cuts == cuts  # deeper passes find no more
         if not complete and chaining is None:
             chaining = Forward(search, replace(root, budget=budget))
         if chaining is not None and chaining.open:
@@ -349,7 +350,6 @@ def _after_down(
     before = down.node.final if down else focus.state
     achieved = down.achieved if down else focus.achieved
     if used + 1 > focus.budget:
-        search.cut = True
         search.cuts += 1
         search.report(focus, "failed", intention, "motion-plan limit")
         return
