@@ -314,28 +314,20 @@ def test_a_motion_plan_that_never_reaches_its_target_is_the_reason(
     assert "none reached the target, which an improvement must" in out
 
 
+@SEARCHES
 def test_the_motion_plan_limit_explains_a_partial_plan(
-    traces: Traces, capsys: pytest.CaptureFixture[str]
+    traces: Traces, capsys: pytest.CaptureFixture[str], search: tuple[str, ...]
 ) -> None:
-    trace = traces("rover/selection", "--set", "max-motion-plans=4")
+    trace = traces("rover/selection", *search, "--set", "max-motion-plans=4")
     code, out, _ = run(capsys, str(trace))
     assert code == 0 and "Why no plan achieves every goal" in out
     assert "motion-plan limit: it would need more than 4 motion plans" in out
     data = run_json(capsys, str(trace))
     kinds = {f["kind"] for f in data["failures"]}
     assert kinds == {"condition", "motion_limit"}
-
-
-def test_the_last_pass_explains_a_partial_plan(
-    traces: Traces, capsys: pytest.CaptureFixture[str]
-) -> None:
-    trace = traces("rover/selection", *DEEPENING, "--set", "max-motion-plans=4")
-    code, out, _ = run(capsys, str(trace))
-    assert code == 0 and "Why no plan achieves every goal" in out
-    assert "motion-plan limit: it would need more than 4 motion plans" in out
-    data = run_json(capsys, str(trace))
-    kinds = {f["kind"] for f in data["failures"]}
-    assert kinds == {"condition", "motion_limit"}
+    if not search:
+        assert data["passes"] == []
+        return
     # the search deepened the budget up to the limit: the failures are the
     # last pass's, the one that allowed 4 motion plans
     assert data["passes"] == [f"pass {k}: {budget_text(k)}" for k in range(1, 5)]
