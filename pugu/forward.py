@@ -50,6 +50,7 @@ class _Reached:
 
 NO_PLAN = "means-ends analysis found no complete plan"
 UNDOES = "means-ends analysis's first plan undoes a goal it achieved"
+NOTHING_RETRIEVED = "no skill is retrieved for an unmet goal"
 
 
 def forward(search: Search, focus: Focus, why: str = NO_PLAN) -> Iterator[Solution]:

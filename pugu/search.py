@@ -1,7 +1,8 @@
 """The task planner's bookkeeping (paper 4.1): problems in focus, solutions, limits.
 
 A `Focus` is a (sub)problem the search works on; a `Solution` a solved one,
-with its plan node and what it leaves achieved. `Search` holds what one
+with its plan node and what it leaves achieved; `Found` the distinct
+solutions so far and the rule that stops the search. `Search` holds what one
 planning call shares: the simulations, the tracer, the node count and the
 node and CPU-time limits (`LimitReached` unwinds the search when one is
 hit), whether a branch was cut by the motion-plan budget (iterative
@@ -49,6 +50,7 @@ class Focus:
     ancestors: tuple[tuple[frozenset[Target], frozenset[BeliefKey]], ...]
     node: int
     parent: int | None
+    bridged: int = 0  # forward steps in a row that led here (`pugu.task` bridges)
 
 
 @record
@@ -212,3 +214,33 @@ class Search:
     def remaining(self, state: State, goals: tuple[Target, ...]) -> int:
         """How many of `goals` do not hold in `state`."""
         return sum(1 for g in goals if not self.satisfied(state, g))
+
+
+class Found:
+    """The distinct solutions found so far, and the stopping rule.
+
+    Solutions with the same motion plans count once. The search stops after
+    ``max-solutions`` complete ones, counting (with ``positive-solutions``,
+    as the paper says) only those whose utility is positive.
+    """
+
+    def __init__(self, problem: Problem) -> None:
+        self.settings = problem.settings
+        self.seen: set[tuple[tuple[Intention, ...], ...]] = set()
+        self.complete: list[Solution] = []
+        self.partial: list[Solution] = []
+        self.counted = 0
+
+    def enough(self, solution: Solution) -> bool:
+        """Keep `solution` unless seen; whether the search may stop now."""
+        signature = solution.signature()
+        if signature in self.seen:
+            return False
+        self.seen.add(signature)
+        if not solution.complete:
+            self.partial.append(solution)
+            return False
+        self.complete.append(solution)
+        if not self.settings.positive_solutions or solution.utility() > 0:
+            self.counted += 1
+        return self.counted >= self.settings.max_solutions

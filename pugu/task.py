@@ -14,7 +14,9 @@ beliefs as an ancestor). Candidates with more motion plans than the limit
 are dropped. ``utility-guided`` 2 runs the search in passes that deepen the
 motion-plan budget one plan at a time. When means-ends analysis finds no
 complete plan, or its first plan undoes a goal it achieved, forward
-chaining (`pugu.forward`) searches too. The search
+chaining (`pugu.forward`) searches too; a subproblem for which nothing is
+retrieved takes one forward step (an intention that applies) and goes on by
+means-ends analysis from where it leads (`_bridge`). The search
 stops after enough distinct solutions with positive utility, or at the node
 or CPU-time limit. Plans are ranked by goals held at their end, then
 average utility (utility over the sum of motion-plan steps).
@@ -29,7 +31,14 @@ import time
 from collections.abc import Iterator
 from dataclasses import replace
 
-from pugu.forward import UNDOES, Forward, forward
+from pugu.forward import (
+    FORWARD,
+    NOTHING_RETRIEVED,
+    UNDOES,
+    Forward,
+    applicable,
+    forward,
+)
 from pugu.inference import infer
 from pugu.kb.load import Problem
 from pugu.mind.beliefs import BeliefKey
@@ -46,7 +55,7 @@ from pugu.plans import (
 from pugu.processing import initial_percepts
 from pugu.ranking import rank
 from pugu.retrieval import retrieve
-from pugu.search import Focus, LimitReached, Search, Solution
+from pugu.search import Focus, Found, LimitReached, Search, Solution
 from pugu.simulation import problem_goals
 from pugu.trace.tracer import NullTracer, Tracer
 
@@ -56,7 +65,7 @@ def plan_task(problem: Problem, tracer: Tracer | None = None) -> PlanResult:
     tracer = tracer or NullTracer()
     search = Search(problem, Simulations(problem, tracer), tracer)
     state = infer(problem.kb, initial_percepts(problem), problem.settings)
-    found = _Found(problem)
+    found = Found(problem)
     limit: str | None = None
     try:
         for solution in _solutions(search, state):
@@ -75,36 +84,6 @@ def plan_task(problem: Problem, tracer: Tracer | None = None) -> PlanResult:
         seconds=time.process_time() - search.started,
     )
     return PlanResult(status=status, plans=plans, stats=stats, limit=limit)
-
-
-class _Found:
-    """The distinct solutions found so far, and the stopping rule.
-
-    Solutions with the same motion plans count once. The search stops after
-    ``max-solutions`` complete ones, counting (with ``positive-solutions``,
-    as the paper says) only those whose utility is positive.
-    """
-
-    def __init__(self, problem: Problem) -> None:
-        self.settings = problem.settings
-        self.seen: set[tuple[tuple[Intention, ...], ...]] = set()
-        self.complete: list[Solution] = []
-        self.partial: list[Solution] = []
-        self.counted = 0
-
-    def enough(self, solution: Solution) -> bool:
-        """Keep `solution` unless seen; whether the search may stop now."""
-        signature = solution.signature()
-        if signature in self.seen:
-            return False
-        self.seen.add(signature)
-        if not solution.complete:
-            self.partial.append(solution)
-            return False
-        self.complete.append(solution)
-        if not self.settings.positive_solutions or solution.utility() > 0:
-            self.counted += 1
-        return self.counted >= self.settings.max_solutions
 
 
 DEEPENING = 2
@@ -233,13 +212,45 @@ def _solve(search: Search, focus: Focus) -> Iterator[Solution]:
     if reason is not None:
         search.report(focus, "failed", reason=reason)
         return
-    found = False
+    found = retrieved = False
     for intention, conditions in _candidates(search, focus):
+        retrieved = True
         for solution in _try(search, focus, intention, conditions):
+            found = True
+            yield solution
+    if not retrieved and _bridges(search, focus):
+        for solution in _bridge(search, focus):
             found = True
             yield solution
     if not found:
         search.report(focus, "failed", reason="no candidate intention succeeded")
+
+
+BRIDGE = "one forward step, then means-ends analysis again"
+
+
+def _bridges(search: Search, focus: Focus) -> bool:
+    """Whether a subproblem with nothing retrievable takes a forward step.
+
+    Not the top problem (forward chaining searches it as a whole, `_top`),
+    and no more steps in a row than ``forward-search-depth`` (0: never).
+    """
+    depth = search.problem.settings.forward_search_depth
+    return focus.role is not Role.TOP and focus.bridged < depth
+
+
+def _bridge(search: Search, focus: Focus) -> Iterator[Solution]:
+    """One forward step from a subproblem nothing is retrieved for, then means-ends.
+
+    Each intention that applies in the focus state (`pugu.forward.applicable`)
+    is tried as the subproblem's motion plan; the right subproblem after it
+    is searched by means-ends analysis again, so the search rejoins it as
+    soon as a goal becomes retrievable (paper section 7).
+    """
+    search.report(focus, FORWARD, reason=f"{NOTHING_RETRIEVED}: {BRIDGE}")
+    for intention in applicable(search, focus.state, focus):
+        search.report(focus, "candidate", intention, role=FORWARD)
+        yield from _after_down(search, focus, intention, None, bridged=True)
 
 
 Candidate = tuple[Intention, tuple[Target, ...]]
@@ -295,6 +306,7 @@ def _child(
     role: Role,
     achieved: frozenset[BeliefKey],
     budget: int,
+    bridged: int = 0,
 ) -> Focus:
     ancestry = (frozenset(focus.goals), search.satisfied_keys(focus.state))
     return Focus(
@@ -307,6 +319,7 @@ def _child(
         (*focus.ancestors, ancestry),
         search.new_node(),
         focus.node,
+        bridged,
     )
 
 
@@ -333,7 +346,11 @@ def _try(
 
 
 def _after_down(
-    search: Search, focus: Focus, intention: Intention, down: Solution | None
+    search: Search,
+    focus: Focus,
+    intention: Intention,
+    down: Solution | None,
+    bridged: bool = False,
 ) -> Iterator[Solution]:
     used = down.motion_plans if down else 0
     before = down.node.final if down else focus.state
@@ -354,6 +371,7 @@ def _after_down(
         motion=motion,
         right=None,
         final=motion.final,
+        forward=bridged,
     )
     if all(search.satisfied(motion.final, g) for g in focus.goals):
         search.report(focus, "solved", intention)
@@ -367,6 +385,7 @@ def _after_down(
         Role.RIGHT,
         motion.achieved_after,
         focus.budget - used - 1,
+        focus.bridged + 1 if bridged else 0,
     )
     found = False
     cuts = search.cuts

@@ -356,7 +356,7 @@ def _cause(node: Node) -> str:
 
 def _candidate(c: Candidate, table: dict[int, Node]) -> str:
     owner = table.get(c.node)
-    if owner is not None and owner.role == FORWARD:
+    if c.applies or (owner is not None and owner.role == FORWARD):
         parts = [f"{c.intention} applies (target {c.goal})"]
     else:
         parts = [f"{c.intention} retrieved for {c.goal}"]

@@ -69,7 +69,11 @@ class Pass:
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class Candidate:
-    """An intention retrieved for a node's goal, and what became of it."""
+    """An intention retrieved for a node's goal, and what became of it.
+
+    `applies`: a forward step's intention (role ``forward``), tried because it
+    applies in the node's state, not retrieved for one of its goals.
+    """
 
     node: int
     intention: str
@@ -78,6 +82,7 @@ class Candidate:
     unmet: tuple[str, ...]  # conditions that did not hold: the down goals
     down: tuple[int, ...] = ()  # down subproblems it needed
     right: tuple[int, ...] = ()  # right subproblems after its motion plans
+    applies: bool = False
     motions: tuple[int, ...] = ()  # motion searches (numbers) for it
     solved: bool = False
     reasons: tuple[str, ...] = ()  # failures reported for it
@@ -198,6 +203,7 @@ def _node_event(walk: _Walk, event: TaskNode) -> None:
                     goal=event.goal,
                     conditions=event.conditions,
                     unmet=event.unmet,
+                    applies=event.role == FORWARD,
                     motions=tuple(
                         walk.estimates.get(event.node, {}).pop(event.intention, ())
                     ),
