@@ -14,6 +14,7 @@ value means (which fields, which kinds) is the caller's schema to check.
 from __future__ import annotations
 
 import json
+import os
 from typing import Any
 
 MAX_INT = 2**63 - 1
@@ -121,9 +122,23 @@ def _where(text: str, literal: str) -> tuple[int, int]:
 
 
 def is_file_name(text: str) -> bool:
-    """Whether `text` is one path component: no folder, not ``.`` or ``..``."""
+    r"""Whether `text` is one path component: no folder, not ``.`` or ``..``.
+
+    It must also be a name the file system can hold: a lone surrogate that
+    no undecodable byte stands for (``\ud800``) is not.
+    """
     return (
         0 < len(text) <= MAX_NAME
         and text not in (".", "..")
         and not any(c in text for c in "/\\\0")
+        and _encodable(text)
     )
+
+
+def _encodable(name: str) -> bool:
+    """Whether `name` encodes as a file name (`os.fsencode`)."""
+    try:
+        os.fsencode(name)
+    except UnicodeError:
+        return False
+    return True

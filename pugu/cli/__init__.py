@@ -22,6 +22,7 @@ from pugu.start import guard_start_up, stopped_message
 
 guard_start_up()  # first: before click and the engines are imported (issue 23)
 
+import contextlib
 import sys
 
 import click
@@ -52,6 +53,7 @@ def cli(ctx: click.Context, debug: bool) -> None:
 def main(argv: list[str] | None = None) -> int:
     """Run the command line with `argv` and return the exit code."""
     args = sys.argv[1:] if argv is None else argv
+    _escaping_output()
     try:
         with stop_signals():
             try:
@@ -62,6 +64,19 @@ def main(argv: list[str] | None = None) -> int:
     except PugInterrupted as stop:  # a signal between the command and its end
         click.echo(stopped_message(stop.signum), err=True)
         return stop.exit_code
+
+
+def _escaping_output() -> None:
+    r"""Print what standard output cannot encode as escapes, not as a crash.
+
+    A name read from a trace or a file system may hold a lone surrogate
+    (an undecodable byte of a file name, or ``\ud800`` in JSON); it prints
+    as ``\udcff``. Streams that cannot be reconfigured (a test's) stay.
+    """
+    reconfigure = getattr(sys.stdout, "reconfigure", None)
+    if reconfigure is not None:
+        with contextlib.suppress(ValueError, OSError):
+            reconfigure(errors="backslashreplace")
 
 
 def _run(args: list[str]) -> int:

@@ -145,3 +145,36 @@ def test_the_reader_bounds_numbers_and_strings() -> None:
         assert (error.value.line, error.value.column) == where
     with pytest.raises(DataError, match="nested too deeply"):
         loads("[" * 100_000 + "]" * 100_000)
+
+
+@pytest.mark.parametrize(
+    "command",
+    [("explain",), ("plot",), ("view", "--export")],
+    ids=["explain", "plot", "view"],
+)
+def test_a_trace_naming_a_lone_surrogate_is_no_internal_error(
+    crafted_dir: Path,
+    capsys: pytest.CaptureFixture[str],
+    source_trace: str,
+    command: tuple[str, ...],
+) -> None:
+    """A JSON string may hold ``\\ud800``, which no file name can (found by
+    the ``data`` fuzz target: ``pugu view --export`` looked the name up and
+    failed to encode it). The name is not looked up as a file, and printed
+    as an escape."""
+    crafted = crafted_dir / "surrogate.jsonl"
+    crafted.write_text(_name("\\ud800")(source_trace), encoding="utf-8")
+    out = crafted_dir / ("out.html" if command[0] == "view" else "out.png")
+    extra = [] if command[0] == "explain" else [*command[1:], str(out)]
+    if command[0] == "plot":
+        extra = ["-o", str(out)]
+    capsys.readouterr()
+    code = main([command[0], str(crafted), *extra])
+    printed, err = capsys.readouterr()
+    assert "internal error" not in err and "Traceback" not in err, err[:400]
+    if command[0] == "plot":  # a plot needs the traced problem: not found
+        assert code == 2 and "a file name (no folder) for the traced problem" in err
+    else:
+        assert code == 0
+    if command[0] == "explain":
+        assert "inputs: navigation.pug" not in printed and "\\ud800 " in printed
