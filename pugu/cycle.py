@@ -2,7 +2,8 @@
 
 A cycle scores the state with the motives, tests the primary target,
 computes the intentions' controls, predicts the next state
-(`pugu.prediction`) and infers its beliefs. `reference_cycle` does that by
+(`pugu.prediction`) and infers its beliefs; the next state carries what
+PID skills' intentions remember (`pugu.pid`). `reference_cycle` does that by
 the reference engines, which report every error where it arises.
 
 `cycles` is the door to the fast tier for a simulated run: it runs cycles
@@ -26,6 +27,7 @@ from pugu.mind.intentions import Target
 from pugu.mind.state import Changes, Percepts, State
 from pugu.mind.steps import ActiveIntention, UtilityEvent
 from pugu.mind.steps import Step as Step  # engines use it here
+from pugu.pid import remembered
 from pugu.prediction import Prediction, predict
 from pugu.processing import Processing
 from pugu.settings import Settings
@@ -54,7 +56,9 @@ def reference_cycle(
     step = _step(index, state, utilities, active, prediction, record)
     if prediction.percepts is None:
         return step, None
-    return step, infer(problem.kb, prediction.percepts, settings, since=state)
+    after = infer(problem.kb, prediction.percepts, settings, since=state)
+    memory = remembered(active, sums, processing.caps)
+    return step, State(after.percepts, after.beliefs, memory) if memory else after
 
 
 def _ends(state: State, index: int, target: Target, settings: Settings) -> bool:

@@ -31,11 +31,13 @@ from pugu.lang.syntax import ControlSpec, Value
 from pugu.match import Env, Scene, ground_ids, match_rule, pattern_veracity
 from pugu.mind.beliefs import Percept
 from pugu.mind.intentions import Intention, bind_skill
+from pugu.mind.pid import Memory, PidTerms, recalled
 from pugu.mind.semantics import added, capped, mismatch
 from pugu.mind.state import EntityAttr as EntityAttr  # re-exported: engines use it
 from pugu.mind.state import Percepts, State
 from pugu.mind.steps import ActiveIntention as ActiveIntention  # engines use it here
 from pugu.mind.steps import Caps, Found
+from pugu.pid import pid_values
 from pugu.records import record
 
 
@@ -89,9 +91,9 @@ class Processing:
         sums: dict[EntityAttr, float] = {}
         active: list[ActiveIntention] = []
         for intention, skill in self.skills:
-            found = _skill_by_matching(skill, scene, intention)
-            if found is not None:
-                add_controls(intention, found, sums, active)
+            applied = _skill_by_matching(skill, scene, intention, state.memory)
+            if applied is not None:
+                add_controls(intention, applied[0], sums, active, applied[1])
         return sums, tuple(active)
 
     def write(
@@ -137,12 +139,13 @@ def add_controls(
     found: Found,
     sums: dict[EntityAttr, float],
     active: list[ActiveIntention],
+    pid: PidTerms | None = None,
 ) -> None:
     """Add an applying intention's control values to `sums`; note it in `active`."""
     mismatch, values = found
     for entity_attr, value in values:
         sums[entity_attr] = added(sums.get(entity_attr, 0.0), value)
-    active.append(ActiveIntention(intention, mismatch, values))
+    active.append(ActiveIntention(intention, mismatch, values, pid))
 
 
 def compute_controls(
@@ -174,8 +177,9 @@ def apply_changes(percepts: Percepts, deltas: Mapping[EntityAttr, float]) -> Per
 
 
 def _skill_by_matching(
-    skill: Skill, scene: Scene, intention: Intention
-) -> Found | None:
+    skill: Skill, scene: Scene, intention: Intention, memory: Memory
+) -> tuple[Found, PidTerms | None] | None:
+    """The mismatch and controls of the skill's first match (and its PID terms)."""
     env = next(match_rule(skill.rule, scene, bind_skill(skill, intention.args)), None)
     if env is None:
         return None
@@ -185,7 +189,17 @@ def _skill_by_matching(
         (skill.target.predicate, ids), skill.target.negated, scene.beliefs
     )
     found = mismatch(veracity)
-    return found, tuple(_evaluate_updates(skill.control, env, found))
+    values = tuple(_evaluate_updates(skill.control, env, found))
+    if not skill.pid:
+        return (found, values), None
+    values, terms = pid_values(
+        values,
+        _evaluate_updates(skill.integral, env, found),
+        _evaluate_updates(skill.derivative, env, found),
+        found,
+        recalled(memory, intention),
+    )
+    return (found, values), terms
 
 
 def _evaluate_updates(

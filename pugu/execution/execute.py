@@ -4,7 +4,9 @@ Teleoreactive execution of the best plan's motion plans in order. Each cycle
 the agent perceives the world, infers beliefs, stops if every top-level goal
 holds, moves on to the next motion plan when the current target is
 satisfied, and otherwise runs the current intentions through state
-processing and sends the capped controls to the world. Monitoring compares
+processing and sends the capped controls to the world (PID intentions keep
+their memory from cycle to cycle, as in mental simulation, and start afresh
+with each motion plan and after replanning, `pugu.pid`). Monitoring compares
 the perceived percepts with the predicted ones at the same cycle index
 within the motion plan; when they diverge beyond the tolerance, or a
 maintenance motive fires unexpectedly, or a motion plan runs past its
@@ -27,14 +29,11 @@ from pugu.execution.replanning import perceived_problem, plan_motions
 from pugu.inference import infer
 from pugu.kb.load import Problem
 from pugu.lang.syntax import MotiveKind
+from pugu.mind.pid import Memory
 from pugu.mind.state import Percepts, State
 from pugu.plans import MotionPlan
-from pugu.processing import (
-    EntityAttr,
-    compute_controls,
-    initial_percepts,
-    write_controls,
-)
+from pugu.pid import remembered
+from pugu.processing import EntityAttr, Processing, initial_percepts
 from pugu.simulation import Step, problem_goals
 from pugu.trace.events import CycleExecuted, DivergenceFound, Replanned
 from pugu.trace.tracer import NullTracer, Tracer
@@ -86,6 +85,7 @@ class _Run:
     index: int = 0
     replans: int = 0
     since: int = 0  # cycles since the last planning attempt
+    memory: Memory = ()  # what PID intentions remember (pugu.pid); reset on changes
     plans: list[tuple[tuple[Step, ...], ...]] = field(default_factory=list)
     divergences: list[tuple[int, Divergence]] = field(default_factory=list)
 
@@ -98,6 +98,7 @@ class _Run:
             self.options.before_planning()
         self.motions = plan_motions(problem)[1]
         self.current = self.index = 0
+        self.memory = ()
         self.plans.append(tuple(steps for _, steps in self.motions))
         if percepts is not None and self.tracer.active:
             texts = tuple(
@@ -165,6 +166,7 @@ def _monitor(run: _Run, state: State, cycle: int) -> bool:
             break
         run.current += 1
         run.index = 0
+        run.memory = ()  # the next motion plan's intentions start afresh
     found = _divergence(run, state)
     if found is None:
         return True
@@ -240,8 +242,11 @@ def _better(new: tuple[Motion, ...], kept: tuple[tuple[Motion, ...], int]) -> bo
 def _act(run: _Run, state: State, cycle: int) -> None:
     """The current intentions' capped controls, sent to the world."""
     motion = run.motions[run.current][0]
-    sums, _ = compute_controls(run.problem, state, motion.intentions)
-    _, written = write_controls(run.problem, state.percepts, sums)
+    processing = Processing.of(run.problem, motion.intentions)
+    remembering = State(state.percepts, state.beliefs, run.memory)
+    sums, active = processing.controls(remembering)
+    _, written = processing.write(state.percepts, sums)
+    run.memory = remembered(active, sums, processing.caps)
     if run.tracer.active:
         run.tracer.emit(_cycle_event(run, state, cycle, written))
     run.world.act(written)

@@ -83,13 +83,19 @@ class Compiled:
         return fused_concepts([c.name for c in simple], texts, span)
 
     def skill(self, skill: Skill) -> SkillBinder | None:
-        """The skill's binder (`pugu.fast.rulebody.skill_code`), or None."""
+        """The skill's binder (`pugu.fast.rulebody.skill_code`), or None.
+
+        None also for a PID skill (``:integral`` or ``:derivative`` gains),
+        which the tier declines (`pugu.pid`, docs/language.md).
+        """
         order = skill.rule.order
         if order not in self._skills:
             self._skills[order] = self._binder(skill)
         return self._skills[order]
 
     def _binder(self, skill: Skill) -> SkillBinder | None:
+        if skill.pid:  # PID skills keep memory across cycles: the reference runs them
+            return None
         kb = self.kb
         try:
             made = skill_code(

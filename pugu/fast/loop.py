@@ -204,7 +204,7 @@ def _inference(
     return [
         *lines,
         f"        _g_beliefs = {beliefs}(_g_bt)",
-        "        _g_following = _tnew(_State, (_g_percepts, _g_beliefs))",
+        "        _g_following = _tnew(_State, (_g_percepts, _g_beliefs, ()))",
         "        _g_first = False",
     ]
 

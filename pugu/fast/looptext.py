@@ -113,7 +113,7 @@ ENDS = """\
                 _g_mm, _g_values = _g_found
                 for _g_ea, _g_x in _g_values:
                     _g_sums[_g_ea] = @SUM@
-                _g_active.append(_tnew(_AI, (_g_intention, _g_mm, _g_values)))
+                _g_active.append(_tnew(_AI, (_g_intention, _g_mm, _g_values, None)))
         _g_active = _tuple(_g_active)
         for _g_x in _g_sums.values():
             if _g_x - _g_x != 0.0:

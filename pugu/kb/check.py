@@ -36,6 +36,7 @@ E107  unknown-concept        ``:conditions``, ``:target``, a goal or a
                              motive naming no concept
 E108  concept-in-elements    ``:elements`` naming a concept, not a type
 E109  misplaced-mismatch     ``$MISMATCH`` outside a skill's ``:control``
+                             (a gain may not use it)
 E110  unknown-parameter      ``$name`` that no parameter declares
 E111  symbol-as-number       arithmetic on a symbol constant
 E112  negation-cycle         a concept depending on its own negation
@@ -46,6 +47,9 @@ E116  id-count               a belief pattern with the wrong number of ids
 E117  expression-depth       an expression nested past the compiler's limit
 E118  call-depth             a chain of function calls past the compiler's
                              limit of 100
+E119  gain-without-control   a skill's ``:integral`` or ``:derivative`` gain
+                             for an attribute its ``:control`` does not set,
+                             or a second gain for one attribute in one field
 W201  unbound-parameter      a skill or process parameter no pattern binds
 W202  missing-attribute      a pattern needing an attribute no percept has
 W203  unknown-type           an ``:elements`` type nothing else mentions
@@ -76,6 +80,7 @@ from pugu.errors import (
     PugSyntaxError,
 )
 from pugu.expr.builtins import BUILTINS, SPECIAL_FORMS
+from pugu.kb.check_gains import check_gains
 from pugu.kb.check_graph import (
     check_call_depth,
     check_negation_cycles,
@@ -134,6 +139,7 @@ def check_documents(documents: Sequence[Document]) -> list[Diagnostic]:
         *check_call_depth(index),
         *check_negation_cycles(index),
         *check_unused(index),
+        *check_gains(index),
     ]
     for label, rule in index.rules():
         found.extend(check_rule_scope(label, rule, index))

@@ -106,9 +106,9 @@ def elements_of(rule: RuleDef) -> tuple[Pattern, ...]:
 
 
 def updates_of(rule: RuleDef) -> tuple[Update, ...]:
-    """A skill's ``:control`` or a process's ``:changes`` clauses."""
+    """A skill's ``:control`` (and gains) or a process's ``:changes`` clauses."""
     if isinstance(rule, SkillDef):
-        return rule.control
+        return rule.control + rule.integral + rule.derivative
     if isinstance(rule, ProcessDef):
         return rule.changes
     return ()

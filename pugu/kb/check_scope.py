@@ -14,7 +14,7 @@ variables. A function body sees its parameters and its earlier binds.
 Expressions are checked node by node: every call names a builtin or a
 function of the knowledge file with the right number of arguments, no
 arithmetic takes a symbol constant, ``$MISMATCH`` appears only in a skill's
-``:control``, every other ``$name`` is a declared parameter, and no
+``:control`` (not in its ``:integral`` or ``:derivative`` gains), every other ``$name`` is a declared parameter, and no
 expression nests deeper than the compiler's limit.
 """
 
@@ -148,6 +148,10 @@ def _check_rule_fields(
         case SkillDef(control=control, target=target):
             for update in control:
                 out.extend(_check_update(update, ":control", bound, place, index))
+            for gain in rule.integral:
+                out.extend(_check_update(gain, ":integral", bound, place, index))
+            for gain in rule.derivative:
+                out.extend(_check_update(gain, ":derivative", bound, place, index))
             out.extend(_check_pattern(target, ":target", bound, place))
         case ProcessDef(changes=changes):
             for update in changes:

@@ -216,9 +216,13 @@ class _Unit:
     def skill(self, s: syn.SkillDef, order: int) -> Skill:
         label = f"skill {s.name}"
         control = tuple(self.update(u, f"{label} :control") for u in s.control)
+        integral = tuple(self.update(u, f"{label} :integral") for u in s.integral)
+        derivative = tuple(
+            self.update(u, f"{label} :derivative") for u in s.derivative
+        )
         params = tuple(p.name for p in s.params)
         rule, target = self.rule(label, order, s), self.belief(s.target)
-        return Skill(s.name, params, rule, control, target, s)
+        return Skill(s.name, params, rule, control, target, s, integral, derivative)
 
     def motive(self, m: syn.MotiveDef, order: int) -> Motive:
         label = f"motive {m.name}"

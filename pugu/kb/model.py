@@ -100,6 +100,15 @@ class Skill:
     control: tuple[Update, ...]
     target: BeliefPattern
     form: syn.SkillDef = field(compare=False, repr=False)
+    integral: tuple[Update, ...] = ()
+    """Integral gains (``:integral``) beside the proportional `control`."""
+    derivative: tuple[Update, ...] = ()
+    """Derivative gains (``:derivative``) beside the proportional `control`."""
+
+    @property
+    def pid(self) -> bool:
+        """Whether the skill gives integral or derivative gains (PID control)."""
+        return bool(self.integral or self.derivative)
 
 
 @record

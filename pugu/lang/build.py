@@ -78,6 +78,8 @@ _RULE_FIELDS: dict[str, FieldBuilder] = {
     "tests": _many(build_expr),
     "veracity": build_expr,
     "control": _many(build_update),
+    "integral": _many(build_update),
+    "derivative": _many(build_update),
     "target": _target,
     "function": build_expr,
     "type": _motive_kind,
@@ -101,7 +103,16 @@ _SPECS = {
     ),
     Section.SKILLS: _FormSpec(
         "skill",
-        ("elements", "conditions", "binds", "tests", "control", "target"),
+        (
+            "elements",
+            "conditions",
+            "binds",
+            "tests",
+            "control",
+            "integral",
+            "derivative",
+            "target",
+        ),
         ("target",),
     ),
     Section.MOTIVES: _FormSpec(

@@ -154,6 +154,10 @@ class SkillDef:
     control: tuple[Update, ...] = ()
     target: Pattern
     span: Span = field(compare=False, repr=False)
+    integral: tuple[Update, ...] = ()
+    """Integral gains beside `control`, one value per controlled attribute."""
+    derivative: tuple[Update, ...] = ()
+    """Derivative gains beside `control`, one value per controlled attribute."""
 
 
 class MotiveKind(StrEnum):

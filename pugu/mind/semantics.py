@@ -24,7 +24,15 @@ The rules (paper 3.1, 4.3, 4.4):
   intentions, changes over processes, a change onto its attribute);
 * `still`: a change smaller than `STILL` in size is no change;
 * `same_value`: two values are the same when equal, of one type, and zeros
-  of one sign.
+  of one sign;
+* `grown`, `integrated`, `changed`, `pid_control`: a skill's PID terms
+  (docs/language.md, "PID control"): the integral grows by gain times
+  mismatch each cycle unless the summed control it drives is capped in the
+  direction it grows (anti-windup), the derivative is the change of the
+  mismatch since the previous cycle (0 on the first), and the control is
+  the proportional value plus the integral plus derivative gain times
+  change. The fast tier writes no code for PID skills (it declines them,
+  `pugu.fast.compiled`), so these four have no text.
 """
 
 from __future__ import annotations
@@ -138,3 +146,35 @@ SAME_FLOAT = (
 )
 """`same_value` of two floats (the generated loop's values always are),
 with ``_copysign`` in the namespace."""
+
+
+def grown(gain: float, mismatch: float) -> float:
+    """What an intention's integral for one attribute grows by on one cycle."""
+    return gain * mismatch
+
+
+def integrated(
+    integral: float, growth: float, summed: float, low: float, high: float
+) -> float:
+    """An intention's integral after a cycle (anti-windup).
+
+    `growth` is added unless the summed control of the attribute, `summed`
+    (every intention's value, before the cap), lies beyond the cap range
+    [`low`, `high`] on the side the growth pushes it: a capped control's
+    integral does not grow, and may still shrink.
+    """
+    if (growth > 0.0 and summed > high) or (growth < 0.0 and summed < low):
+        return integral
+    return added(integral, growth)
+
+
+def changed(mismatch: float, previous: float | None) -> float:
+    """The mismatch's change since the previous cycle; 0 when it starts."""
+    return 0.0 if previous is None else mismatch - previous
+
+
+def pid_control(
+    proportional: float, integral: float, gain: float, change: float
+) -> float:
+    """A PID skill's control: proportional + integral + derivative gain * change."""
+    return proportional + integral + gain * change

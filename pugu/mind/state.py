@@ -33,6 +33,7 @@ from pugu.mind.beliefs import (
     new_percept,
     same_value,
 )
+from pugu.mind.pid import Memory
 from pugu.mind.semantics import held, satisfied
 from pugu.mind.semantics import negated as negation
 
@@ -313,10 +314,15 @@ _NEW = object.__new__
 
 
 class State(NamedTuple):
-    """One cycle's percepts and the beliefs inferred from them."""
+    """One cycle's percepts and the beliefs inferred from them.
+
+    `memory` is what PID skills' intentions remember from the cycle before
+    (`pugu.mind.pid`); it is empty unless a PID skill applied.
+    """
 
     percepts: Percepts
     beliefs: Beliefs
+    memory: Memory = ()
 
     def satisfied(
         self, key: BeliefKey, threshold: float, negated: bool = False

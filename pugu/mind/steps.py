@@ -14,6 +14,7 @@ from typing import NamedTuple
 from pugu.lang.syntax import MotiveKind
 from pugu.mind.beliefs import BeliefKey, key_text
 from pugu.mind.intentions import Intention
+from pugu.mind.pid import PidTerms
 from pugu.mind.state import EntityAttr, State
 from pugu.trace.events import StateSimulated
 
@@ -51,6 +52,8 @@ class ActiveIntention(NamedTuple):
     intention: Intention
     mismatch: float
     controls: tuple[tuple[EntityAttr, float], ...]
+    pid: PidTerms | None = None
+    """A PID skill's integrals before the cap (`pugu.mind.pid`); None otherwise."""
 
 
 class Step(NamedTuple):
