@@ -11,7 +11,7 @@ percepts, so reloading the scenario is what gives the positions and radii.
 intention sets simulated from the initial state, as the paper's Figure 1
 sets the planned motion plan against ``(move-to R1 O3)`` alone. ``--series``
 draws veracities, controls and utility over time instead of the world
-picture; ``--animate OUT.gif`` also writes an animation of the run. The
+picture (with ``--compare``, every run on the same rows, one colour each); ``--animate OUT.gif`` also writes an animation of the run. The
 output format follows the extension (.png, .svg, .pdf). Matplotlib is
 imported only when a picture is drawn, so other commands start fast.
 """
@@ -127,8 +127,6 @@ def plot_command(
     Exit 0 when the pictures are written, 1 when there is no plan to draw,
     2 on bad input.
     """
-    if series and compare:
-        raise click.UsageError("--series draws one run: leave out --compare")
     _check_destinations(output, animation)  # before any work
     drawing = _drawing(source, sets, plan_path, rank)
     name = drawing.problem.name
@@ -251,12 +249,15 @@ def draw_files(
     """Draw and write the pictures; what was written, for the report."""
     from pugu.plots.figure import draw_trajectory
     from pugu.plots.save import save_figure
-    from pugu.plots.series import draw_series
+    from pugu.plots.series import draw_compared_series, draw_series
     from pugu.plots.world import series_beliefs
 
     problem = drawing.problem
     title = f"{problem.name}: {drawing.label}"
-    if series:
+    if series and len(runs) > 1:
+        beliefs = series_beliefs(problem, drawing.motions)
+        save_figure(draw_compared_series(runs, beliefs, title), output)
+    elif series:
         beliefs = series_beliefs(problem, drawing.motions)
         save_figure(draw_series(runs[0], beliefs, title), output)
     else:

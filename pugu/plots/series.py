@@ -9,7 +9,12 @@ break there), and at the bottom the utility: each non-zero motive value as a
 stem (green positive, red negative) and the running total. Dotted lines mark
 where each numbered motion plan starts; the numbers are spelled out below.
 
-Entry point: `draw_series`.
+`draw_compared_series` sets several runs side by side on the same rows
+(``pugu plot --series --compare``): one colour per run, the veracities and
+controls as above and each run's running utility, with every run's states
+and utility spelled out below (docs/images/mooring-pid.png).
+
+Entry points: `draw_series`, `draw_compared_series`.
 """
 
 from __future__ import annotations
@@ -51,6 +56,66 @@ def draw_series(run: Run, beliefs: Sequence[BeliefKey], title: str) -> Figure:
         mark_motion_plans(axes, [len(segment.steps) for segment in run.segments])
     figure.suptitle(title, fontsize="medium")
     figure.supxlabel(_caption(run), fontsize="small")
+    return figure
+
+
+def draw_compared_series(
+    runs: Sequence[Run], beliefs: Sequence[BeliefKey], title: str
+) -> Figure:
+    """The veracities, controls and running utility of each of `runs`, overlaid."""
+    steps = [[step for s in run.segments for step in s.steps] for run in runs]
+    controls = sorted({key for run in steps for key in _controls(run)})
+    attributes = sorted({attr for (_, _, attr) in controls})
+    rows = 2 + len(attributes)
+    figure = new_figure(8.0, 1.2 + 1.55 * rows)
+    axes: list[Axes] = list(figure.subplots(rows, 1, sharex=True, squeeze=False)[:, 0])
+    styles = ("-", "--", ":", "-.")
+    for number, (run, run_steps) in enumerate(zip(runs, steps, strict=True)):
+        colour = PATH_COLOURS[number % len(PATH_COLOURS)]
+        xs = list(range(len(run_steps)))
+        for index, key in enumerate(beliefs):
+            axes[0].plot(
+                xs,
+                [step.state.beliefs.veracity(key) for step in run_steps],
+                color=colour,
+                linestyle=styles[index % len(styles)],
+                linewidth=1.4,
+                label=f"{run.label}: {key_text(key)}",
+            )
+        for ax, attr in zip(axes[1:-1], attributes, strict=True):
+            for index, key in enumerate(c for c in controls if c[2] == attr):
+                values = [dict(step.controls).get(key, math.nan) for step in run_steps]
+                ax.step(
+                    xs,
+                    values,
+                    where="post",
+                    color=colour,
+                    linestyle=styles[index % len(styles)],
+                    linewidth=1.4,
+                    label=f"{run.label}: {key[1]} ^{attr}",
+                )
+        running: list[float] = []
+        total = 0.0
+        for step in run_steps:
+            total += sum(e.value for e in step.utilities)
+            running.append(total)
+        axes[-1].step(
+            xs, running, where="post", color=colour, linewidth=1.4, label=run.label
+        )
+    axes[0].set_ylabel("veracity")
+    axes[0].set_ylim(-0.05, 1.05)
+    for ax, attr in zip(axes[1:-1], attributes, strict=True):
+        ax.axhline(0.0, color="#aab7b8", linewidth=0.6)
+        ax.set_ylabel(attr)
+    axes[-1].axhline(0.0, color="#aab7b8", linewidth=0.6)
+    axes[-1].set_ylabel("utility (running)")
+    for ax in axes:
+        _legend(ax)
+    figure.suptitle(title, fontsize="medium")
+    lines = [
+        f"{run.label}: {run.states} states, utility {run.utility:g}" for run in runs
+    ]
+    figure.supxlabel("simulated state; " + "; ".join(lines), fontsize="small")
     return figure
 
 

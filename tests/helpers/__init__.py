@@ -1,7 +1,8 @@
 """Helpers shared by test modules (test modules do not import each other).
 
 One module per subject: `helpers.rover` (the shipped rover domain),
-`helpers.strategies` (random knowledge and scenes), `helpers.faults` (a
+`helpers.strategies` (random knowledge and scenes), `helpers.mooring` (the
+shipped PID domain), `helpers.faults` (a
 scenario whose expressions fail numerically), `helpers.worlds` (worlds and
 executions), `helpers.sweeps`, `helpers.tasks` (the task planner's line
 worlds), `helpers.processes` (programs in subprocesses) and `helpers.lsp`
@@ -13,6 +14,7 @@ from __future__ import annotations
 
 from helpers.faults import FAULTY_DEFAULTS, FAULTY_KNOWLEDGE, faulty_scenario
 from helpers.lsp import LspClient
+from helpers.mooring import THRUST, ProcessWorld, boat_x, holding, mooring
 from helpers.processes import FAR, KILLED_WRITE, bounded_run
 from helpers.rover import intention, primary_target, rover, run, start_state
 from helpers.strategies import (
@@ -31,6 +33,11 @@ from helpers.tasks import LINE, TWO_PLACES
 from helpers.worlds import MOVE, TURN, number, straight_scenario
 
 __all__ = [
+    "THRUST",
+    "ProcessWorld",
+    "boat_x",
+    "holding",
+    "mooring",
     "rover",
     "start_state",
     "intention",
