@@ -83,6 +83,14 @@ def test_plans_and_traces_are_the_same_on_both_paths(name: str) -> None:
     assert fast == slow  # reprs, which tell -0.0 from 0.0
 
 
+def test_a_pid_scenario_plans_alike_whether_its_other_skills_run_fast_or_not() -> None:
+    """The tier declines the PID skill; its proportional sibling runs fast."""
+    loaded = load_problem(resolve("mooring/hold-pid"))
+    fast, slow = both(lambda: planned(loaded))
+    assert dict(fast[0])["the plan"].startswith("(<PlanStatus.SOLVED: 'solved'>")
+    assert fast == slow
+
+
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_no_cycle_of_a_shipped_scenario_falls_back(
     name: str, monkeypatch: pytest.MonkeyPatch, general_cycles: list[int]
