@@ -81,14 +81,15 @@ def remembered(
     `sums` are the summed controls before the cap; an integral does not
     grow while its attribute's sum is beyond the cap it grows toward.
     """
-    ranges = {(kind, attr): (low, high) for kind, specs in caps for attr, low, high in specs}
+    pid = [(applied, applied.pid) for applied in active if applied.pid is not None]
+    if not pid:  # no PID skill applied: nothing to remember, nothing to look up
+        return ()
+    ranges = {(k, attr): (low, high) for k, specs in caps for attr, low, high in specs}
     memory: list[PidMemory] = []
-    for applied in active:
-        if applied.pid is None:
-            continue
+    for applied, terms in pid:
         integrals = tuple(
-            (slot, integrated(old, growth, sums[slot], *_range(ranges, slot)))
-            for slot, old, growth in applied.pid.integrals
+            (slot, integrated(old, growth, sums.get(slot, 0.0), *_range(ranges, slot)))
+            for slot, old, growth in terms.integrals
         )
         memory.append(PidMemory(applied.intention, applied.mismatch, integrals))
     return tuple(memory)

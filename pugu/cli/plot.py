@@ -11,7 +11,8 @@ percepts, so reloading the scenario is what gives the positions and radii.
 intention sets simulated from the initial state, as the paper's Figure 1
 sets the planned motion plan against ``(move-to R1 O3)`` alone. ``--series``
 draws veracities, controls and utility over time instead of the world
-picture (with ``--compare``, every run on the same rows, one colour each); ``--animate OUT.gif`` also writes an animation of the run. The
+picture (with ``--compare``, every run on the same rows, one colour
+each); ``--animate OUT.gif`` also writes an animation of the run. The
 output format follows the extension (.png, .svg, .pdf). Matplotlib is
 imported only when a picture is drawn, so other commands start fast.
 """

@@ -31,8 +31,8 @@ from pugu.kb.load import Problem
 from pugu.lang.syntax import MotiveKind
 from pugu.mind.pid import Memory
 from pugu.mind.state import Percepts, State
-from pugu.plans import MotionPlan
 from pugu.pid import remembered
+from pugu.plans import MotionPlan
 from pugu.processing import EntityAttr, Processing, initial_percepts
 from pugu.simulation import Step, problem_goals
 from pugu.trace.events import CycleExecuted, DivergenceFound, Replanned

@@ -31,7 +31,10 @@ def check_gains(index: Index) -> list[Diagnostic]:
 
 def _skill_gains(label: str, skill: SkillDef) -> Iterator[Diagnostic]:
     controlled = {slot for update in skill.control for slot, _ in _slots(update)}
-    for field, gains in ((":integral", skill.integral), (":derivative", skill.derivative)):
+    for field, gains in (
+        (":integral", skill.integral),
+        (":derivative", skill.derivative),
+    ):
         seen: set[Slot] = set()
         for update in gains:
             for slot, text in _slots(update):

@@ -14,8 +14,9 @@ variables. A function body sees its parameters and its earlier binds.
 Expressions are checked node by node: every call names a builtin or a
 function of the knowledge file with the right number of arguments, no
 arithmetic takes a symbol constant, ``$MISMATCH`` appears only in a skill's
-``:control`` (not in its ``:integral`` or ``:derivative`` gains), every other ``$name`` is a declared parameter, and no
-expression nests deeper than the compiler's limit.
+``:control`` (not in its ``:integral`` or ``:derivative`` gains), every
+other ``$name`` is a declared parameter, and no expression nests deeper
+than the compiler's limit.
 """
 
 from __future__ import annotations

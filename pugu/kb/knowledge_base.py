@@ -217,9 +217,7 @@ class _Unit:
         label = f"skill {s.name}"
         control = tuple(self.update(u, f"{label} :control") for u in s.control)
         integral = tuple(self.update(u, f"{label} :integral") for u in s.integral)
-        derivative = tuple(
-            self.update(u, f"{label} :derivative") for u in s.derivative
-        )
+        derivative = tuple(self.update(u, f"{label} :derivative") for u in s.derivative)
         params = tuple(p.name for p in s.params)
         rule, target = self.rule(label, order, s), self.belief(s.target)
         return Skill(s.name, params, rule, control, target, s, integral, derivative)

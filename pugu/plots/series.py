@@ -69,54 +69,67 @@ def draw_compared_series(
     rows = 2 + len(attributes)
     figure = new_figure(8.0, 1.2 + 1.55 * rows)
     axes: list[Axes] = list(figure.subplots(rows, 1, sharex=True, squeeze=False)[:, 0])
-    styles = ("-", "--", ":", "-.")
     for number, (run, run_steps) in enumerate(zip(runs, steps, strict=True)):
         colour = PATH_COLOURS[number % len(PATH_COLOURS)]
         xs = list(range(len(run_steps)))
-        for index, key in enumerate(beliefs):
+        for index, belief in enumerate(beliefs):
             axes[0].plot(
                 xs,
-                [step.state.beliefs.veracity(key) for step in run_steps],
+                [step.state.beliefs.veracity(belief) for step in run_steps],
                 color=colour,
-                linestyle=styles[index % len(styles)],
+                linestyle=_STYLES[index % len(_STYLES)],
                 linewidth=1.4,
-                label=f"{run.label}: {key_text(key)}",
+                label=f"{run.label}: {key_text(belief)}",
             )
         for ax, attr in zip(axes[1:-1], attributes, strict=True):
-            for index, key in enumerate(c for c in controls if c[2] == attr):
-                values = [dict(step.controls).get(key, math.nan) for step in run_steps]
-                ax.step(
-                    xs,
-                    values,
-                    where="post",
-                    color=colour,
-                    linestyle=styles[index % len(styles)],
-                    linewidth=1.4,
-                    label=f"{run.label}: {key[1]} ^{attr}",
-                )
-        running: list[float] = []
-        total = 0.0
-        for step in run_steps:
-            total += sum(e.value for e in step.utilities)
-            running.append(total)
+            keys = [c for c in controls if c[2] == attr]
+            _compared_controls(ax, run.label, run_steps, keys, colour)
         axes[-1].step(
-            xs, running, where="post", color=colour, linewidth=1.4, label=run.label
+            xs, _running(run_steps), where="post", color=colour, label=run.label
         )
     axes[0].set_ylabel("veracity")
     axes[0].set_ylim(-0.05, 1.05)
-    for ax, attr in zip(axes[1:-1], attributes, strict=True):
+    for ax, attr in zip(axes[1:], [*attributes, "utility (running)"], strict=True):
         ax.axhline(0.0, color="#aab7b8", linewidth=0.6)
         ax.set_ylabel(attr)
-    axes[-1].axhline(0.0, color="#aab7b8", linewidth=0.6)
-    axes[-1].set_ylabel("utility (running)")
     for ax in axes:
         _legend(ax)
     figure.suptitle(title, fontsize="medium")
-    lines = [
-        f"{run.label}: {run.states} states, utility {run.utility:g}" for run in runs
-    ]
-    figure.supxlabel("simulated state; " + "; ".join(lines), fontsize="small")
+    runs_text = "; ".join(
+        f"{r.label}: {r.states} states, utility {r.utility:g}" for r in runs
+    )
+    figure.supxlabel(f"simulated state; {runs_text}", fontsize="small")
     return figure
+
+
+_STYLES = ("-", "--", ":", "-.")
+"""Line styles telling apart the beliefs, or entities, of one compared run."""
+
+
+def _compared_controls(
+    ax: Axes, label: str, steps: Sequence[Step], keys: Sequence[EntityAttr], colour: str
+) -> None:
+    xs = list(range(len(steps)))
+    for index, key in enumerate(keys):
+        ax.step(
+            xs,
+            [dict(step.controls).get(key, math.nan) for step in steps],
+            where="post",
+            color=colour,
+            linestyle=_STYLES[index % len(_STYLES)],
+            linewidth=1.4,
+            label=f"{label}: {key[1]} ^{key[2]}",
+        )
+
+
+def _running(steps: Sequence[Step]) -> list[float]:
+    """The utility summed up to each step."""
+    running: list[float] = []
+    total = 0.0
+    for step in steps:
+        total += sum(e.value for e in step.utilities)
+        running.append(total)
+    return running
 
 
 def _controls(steps: Sequence[Step]) -> list[EntityAttr]:

@@ -14,8 +14,8 @@ import struct
 from pathlib import Path
 
 import pytest
-
 from helpers import THRUST, boat_x, holding, mooring
+
 from pugu.cli import main
 from pugu.domains import DOMAINS_DIR
 from pugu.plans import PlanStatus
@@ -100,7 +100,9 @@ def test_the_readme_has_its_commands() -> None:
     assert len(readme_commands()) == 6
 
 
-@pytest.mark.parametrize("line", readme_commands(), ids=lambda line: line.split(" #")[0])
+@pytest.mark.parametrize(
+    "line", readme_commands(), ids=lambda line: line.split(" #")[0]
+)
 def test_readme_command_exits_as_documented(
     line: str,
     tmp_path: Path,
@@ -123,6 +125,6 @@ def test_readme_command_exits_as_documented(
 
 def test_the_shipped_picture_is_the_documented_command_s() -> None:
     assert (DOMAINS_DIR.parents[1] / "docs" / "images" / "mooring-pid.png").is_file()
-    assert "-o docs/images/mooring-pid.png" in README.read_text(encoding="utf-8").replace(
-        "\n", " "
-    ).replace("M1)' -o", "M1)' -o")
+    assert "-o docs/images/mooring-pid.png" in README.read_text(
+        encoding="utf-8"
+    ).replace("\n", " ").replace("M1)' -o", "M1)' -o")

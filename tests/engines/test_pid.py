@@ -13,7 +13,6 @@ import math
 from pathlib import Path
 
 import pytest
-
 from helpers import (
     THRUST,
     ProcessWorld,
@@ -25,9 +24,11 @@ from helpers import (
     run,
     start_state,
 )
+
 from pugu.cli import main
 from pugu.cycle import runner
 from pugu.execution.execute import execute
+from pugu.inference import infer
 from pugu.kb.load import load_problem
 from pugu.mind.intentions import Intention
 from pugu.mind.pid import PidMemory, PidTerms
@@ -36,7 +37,6 @@ from pugu.mind.state import State
 from pugu.mind.steps import ActiveIntention
 from pugu.pid import remembered
 from pugu.processing import Processing, initial_percepts
-from pugu.inference import infer
 from pugu.task import plan_task
 
 KI, KD = 0.2, 0.5
@@ -115,7 +115,9 @@ def test_an_intention_that_did_not_apply_last_cycle_starts_afresh() -> None:
     value = with_memory[1][0].controls[0][1]
     assert value == pid_control(1.0, 5.0 + KI, KD, 1.0 - 0.5)
     # only the intentions that applied on a cycle are remembered after it
-    applied = ActiveIntention(pid, 0.5, ((THRUST, 1.0),), PidTerms(((THRUST, 0.0, 0.1),)))
+    applied = ActiveIntention(
+        pid, 0.5, ((THRUST, 1.0),), PidTerms(((THRUST, 0.0, 0.1),))
+    )
     plain = ActiveIntention(Intention("hold", ("B1", "M1")), 0.5, ((THRUST, 1.0),))
     assert remembered([plain], {THRUST: 1.0}, processing.caps) == ()
     assert remembered([applied, plain], {THRUST: 0.2}, processing.caps) == (
@@ -168,8 +170,12 @@ def test_execution_replans_with_fresh_memory() -> None:
 
 def test_the_fast_tier_declines_pid_skills_only() -> None:
     problem = mooring()
-    assert runner(Processing.of(problem, (Intention("hold-pid", ("B1", "M1")),))) is None
-    assert runner(Processing.of(problem, (Intention("hold", ("B1", "M1")),))) is not None
+    assert (
+        runner(Processing.of(problem, (Intention("hold-pid", ("B1", "M1")),))) is None
+    )
+    assert (
+        runner(Processing.of(problem, (Intention("hold", ("B1", "M1")),))) is not None
+    )
 
 
 def test_pid_code_is_not_emitted(tmp_path: Path) -> None:
@@ -207,9 +213,10 @@ def test_empty_gain_fields_change_no_plan(tmp_path: Path) -> None:
     with_fields = plan_task(load_problem(tmp_path / "navigation.pug"))
     without = plan_task(rover("navigation"))
     assert repr(with_fields.plans) == repr(without.plans)
-    assert repr(with_fields.stats).split("seconds")[0] == repr(without.stats).split(
-        "seconds"
-    )[0]
+    assert (
+        repr(with_fields.stats).split("seconds")[0]
+        == repr(without.stats).split("seconds")[0]
+    )
     assert intention("move-to R1 O1") in {
         i for p in without.plans for m in p.motion_plans for i in m.intentions
     }

@@ -47,7 +47,10 @@ def diagnostics(text: str) -> list[tuple[str, str]]:
 
 
 def test_gains_build_into_the_skill_record() -> None:
-    text = skill(":integral ((robot ^id ?r ^thrust $ki)) :derivative ((robot ^id ?r ^thrust 0.5))")
+    text = skill(
+        ":integral ((robot ^id ?r ^thrust $ki))"
+        " :derivative ((robot ^id ?r ^thrust 0.5))"
+    )
     built = build_document(read_text(text, "k.pug")).module.skills[0]
     assert isinstance(built, SkillDef)
     (integral,) = built.integral
@@ -119,7 +122,10 @@ def test_malformed_gains_are_definition_errors(gains: str, message: str) -> None
 
 
 def test_a_process_has_no_gains() -> None:
-    text = "(processes ((p ?r) :elements ((robot ^id ?r)) :changes ((robot ^id ?r ^x 1.0)) :integral ()))"
+    text = (
+        "(processes ((p ?r) :elements ((robot ^id ?r))"
+        " :changes ((robot ^id ?r ^x 1.0)) :integral ()))"
+    )
     with pytest.raises(PugDefinitionError, match="unknown field :integral"):
         build_document(read_text(text, "k.pug"))
 
@@ -128,14 +134,26 @@ def test_a_process_has_no_gains() -> None:
     ("gains", "code", "words"),
     [
         (":integral ((robot ^id ?r ^speed 0.2))", "E119", ":integral gain for ^speed"),
-        (":derivative ((buoy ^id ?b ^thrust 0.2))", "E119", "which its :control does not set"),
+        (
+            ":derivative ((buoy ^id ?b ^thrust 0.2))",
+            "E119",
+            "which its :control does not set",
+        ),
         (
             ":integral ((robot ^id ?r ^thrust 0.2) (robot ^id ?r ^thrust 0.1))",
             "E119",
             "second :integral gain for ^thrust",
         ),
-        (":integral ((robot ^id ?r ^thrust (* 0.2 $MISMATCH)))", "E109", "$MISMATCH in :integral"),
-        (":derivative ((robot ^id ?r ^thrust ?nothing))", "E101", "?nothing in :derivative"),
+        (
+            ":integral ((robot ^id ?r ^thrust (* 0.2 $MISMATCH)))",
+            "E109",
+            "$MISMATCH in :integral",
+        ),
+        (
+            ":derivative ((robot ^id ?r ^thrust ?nothing))",
+            "E101",
+            "?nothing in :derivative",
+        ),
         (":integral ((robot ^id ?r ^thrust $kj))", "E110", "unknown parameter $kj"),
         (":integral ((robot ^id ?r ^thrust (+ low 1.0)))", "E111", "low"),
     ],
