@@ -3,7 +3,9 @@
 For each intention whose conditions and tests hold in the current state,
 ``$MISMATCH`` is one minus the veracity of its target (one minus that of
 ``(not X)``, that is the veracity of X, for a negated target) and its
-``:control`` expressions give values for control attributes. Values for the
+``:control`` expressions give values for control attributes (a PID skill's
+integral and derivative terms added, from what the state remembers of the
+cycle before: `pugu.pid`). Values for the
 same entity attribute are summed, then clamped to that attribute's cap
 range; every declared control attribute not driven this cycle is 0. Then
 every matching process gives changes (deltas), summed per entity and

@@ -128,3 +128,20 @@ def test_the_shipped_picture_is_the_documented_command_s() -> None:
     assert "-o docs/images/mooring-pid.png" in README.read_text(
         encoding="utf-8"
     ).replace("\n", " ").replace("M1)' -o", "M1)' -o")
+
+
+def test_a_pid_plan_is_deterministic_and_traced_in_schema(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    strip = re.compile(r'"seconds": [0-9.e-]+')
+    outputs = []
+    for number in (1, 2):
+        trace = tmp_path / f"run{number}.jsonl"  # validated by tests/conftest.py
+        assert main(["plan", "mooring/hold-pid", "--json", "--trace", str(trace)]) == 0
+        outputs.append(strip.sub("", capsys.readouterr().out))
+    assert outputs[0] == outputs[1]  # but for the wall-clock seconds
+    first, second = ((tmp_path / f"run{n}.jsonl").read_text() for n in (1, 2))
+    assert strip.sub("", first) == strip.sub("", second)
+    assert '"intention": "(hold-pid B1 M1)"' in first
+    assert main(["explain", str(tmp_path / "run1.jsonl")]) == 0
+    assert "hold-pid" in capsys.readouterr().out
