@@ -220,3 +220,17 @@ def test_empty_gain_fields_change_no_plan(tmp_path: Path) -> None:
     assert intention("move-to R1 O1") in {
         i for p in without.plans for m in p.motion_plans for i in m.intentions
     }
+
+
+def test_without_anti_windup_the_boat_overshoots(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The figures of the mooring README: the rule replaced by plain summing."""
+    kept = holding(mooring())
+    monkeypatch.setattr(
+        "pugu.pid.integrated", lambda integral, growth, *_: integral + growth
+    )
+    wound = holding(mooring())
+    assert len(kept) == 15 and len(wound) == 34
+    assert max(boat_x(s.state.percepts) for s in kept) < 3.11
+    assert max(boat_x(s.state.percepts) for s in wound) == pytest.approx(4.96, abs=0.01)
