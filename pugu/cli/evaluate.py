@@ -4,18 +4,26 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
+from pathlib import Path
 from typing import Any
 
 import click
 
 from pugu.cli.exits import EXIT_RESOURCE
 from pugu.cli.options import emit_json, json_option, load, set_option
-from pugu.cli.run import cycle_limit_option, noise_option, world_option
+from pugu.cli.run import cycle_limit_option
 from pugu.cli.signals import CpuLimitExpired, rearm_cpu_limit
+from pugu.cli.world_options import (
+    choose,
+    noise_option,
+    world_file_option,
+    world_option,
+)
 from pugu.execution.execute import Execution, Options
 from pugu.execution.worlds import run_in_world
 from pugu.kb.load import Problem
-from pugu.world.noise import Noise, parse_noise
+from pugu.world.noise import Noise
+from pugu.world.profile import Profile
 
 
 @dataclass(frozen=True, slots=True)
@@ -24,6 +32,8 @@ class Evaluation:
 
     `stopped` says why the evaluation ended before its last run (a planning
     call past ``cpu-limit``); then `runs` counts the runs that finished.
+    `violations` counts violation episodes over every run, and `clean` is
+    the fraction of runs that succeeded with no violation and no collision.
     """
 
     scenario: str
@@ -33,6 +43,8 @@ class Evaluation:
     mean_cycles: float
     mean_replans: float
     stopped: str | None = None
+    violations: int = 0
+    clean: float = 0.0
 
 
 def evaluate(
@@ -42,6 +54,9 @@ def evaluate(
     noise: Noise,
     options: Options | None = None,
     first_seed: int = 0,
+    *,
+    dynamics: Problem | None = None,
+    profile: Profile | None = None,
 ) -> Evaluation:
     """`runs` executions of `problem` with seeds `first_seed`, `first_seed + 1`, ...
 
@@ -54,7 +69,13 @@ def evaluate(
         try:
             results.append(
                 run_in_world(
-                    problem, world, noise=noise, seed=seed, options=options or Options()
+                    problem,
+                    world,
+                    noise=noise,
+                    seed=seed,
+                    options=options or Options(),
+                    dynamics=dynamics,
+                    profile=profile,
                 )
             )
         except CpuLimitExpired as expired:
@@ -73,12 +94,15 @@ def evaluate(
         mean_cycles=sum(r.cycles for r in results) / done,
         mean_replans=sum(r.replans for r in results) / done,
         stopped=stopped,
+        violations=sum(r.violations for r in results),
+        clean=sum(r.clean for r in results) / done,
     )
 
 
 @click.command("evaluate")
 @click.argument("scenarios", nargs=-1, required=True)
 @world_option
+@world_file_option
 @click.option(
     "--runs", type=click.IntRange(1), default=10, show_default=True, help="Seeded runs."
 )
@@ -90,6 +114,7 @@ def evaluate(
 def evaluate_command(
     scenarios: tuple[str, ...],
     world: str,
+    world_file: Path | None,
     runs: int,
     noise: str | None,
     seed: int,
@@ -101,15 +126,30 @@ def evaluate_command(
 
     Exit 0 when every run of every scenario succeeded; 1 otherwise.
     """
-    profile = parse_noise(noise)
     options = Options(cycle_limit=cycle_limit, before_planning=rearm_cpu_limit)
     found: list[Evaluation] = []
+    names: list[str] = []
     for name in scenarios:  # each planning call has the whole cpu-limit
-        found.append(evaluate(load(name, sets), world, runs, profile, options, seed))
+        problem = load(name, sets)
+        chosen = choose(problem, world, world_file, noise, sets)
+        names.append(chosen.name)
+        found.append(
+            evaluate(
+                problem,
+                chosen.name,
+                runs,
+                chosen.noise,
+                options,
+                seed,
+                dynamics=chosen.dynamics,
+                profile=chosen.profile,
+            )
+        )
         if found[-1].stopped:
             break
     if as_json:
-        emit_json({"world": world, "results": [_json(e) for e in found]})
+        shown = names[0] if len(set(names)) == 1 else world
+        emit_json({"world": shown, "results": [_json(e) for e in found]})
     else:
         _print(found)
     stopped = found[-1].stopped

@@ -10,32 +10,14 @@ import click
 from pugu.cli.options import emit_json, json_option, load, set_option
 from pugu.cli.signals import rearm_cpu_limit
 from pugu.cli.tracing import finish, run_trace, trace_option
+from pugu.cli.world_options import choose, world_file_option
+from pugu.cli.world_options import noise_option as noise_option  # re-exported
+from pugu.cli.world_options import world_option as world_option  # re-exported
 from pugu.errors import PugError
 from pugu.execution.execute import Execution, Options
-from pugu.execution.worlds import WORLDS, run_in_world
+from pugu.execution.worlds import run_in_world
 from pugu.files import refuse_inputs
-from pugu.world.noise import parse_noise
-from pugu.world.surprise import parse_surprise
-
-
-def world_option(function: Any) -> Any:
-    """``--world NAME``: the world to execute in."""
-    return click.option(
-        "--world",
-        type=click.Choice(WORLDS),
-        default="builtin",
-        show_default=True,
-        help="The world to execute in.",
-    )(function)
-
-
-def noise_option(function: Any) -> Any:
-    """``--noise SPEC``: actuation and perception noise."""
-    return click.option(
-        "--noise",
-        metavar="SPEC",
-        help="act=0.02,dist=0.01,angle=0.5, or a number scaling that profile.",
-    )(function)
+from pugu.world.surprise import GRAMMAR, parse_surprise
 
 
 def cycle_limit_option(function: Any) -> Any:
@@ -52,6 +34,7 @@ def cycle_limit_option(function: Any) -> Any:
 @click.command("run")
 @click.argument("scenario")
 @world_option
+@world_file_option
 @noise_option
 @click.option("--seed", type=int, default=0, show_default=True, help="Noise seed.")
 @click.option(
@@ -59,7 +42,7 @@ def cycle_limit_option(function: Any) -> Any:
     "surprises",
     multiple=True,
     metavar="SPEC",
-    help="add:ID:x,y,r@CYCLE or move:ID:x,y@CYCLE, world coordinates (repeatable).",
+    help=f"{GRAMMAR.replace('@N', '@CYCLE')} (repeatable).",
 )
 @cycle_limit_option
 @click.option(
@@ -74,6 +57,7 @@ def cycle_limit_option(function: Any) -> Any:
 def run_command(
     scenario: str,
     world: str,
+    world_file: Path | None,
     noise: str | None,
     seed: int,
     surprises: tuple[str, ...],
@@ -93,20 +77,28 @@ def run_command(
     refuse_inputs([output, animate], [])  # before any work
     problem = load(scenario, sets)
     refuse_inputs([output, animate], [f.path for f in problem.files])
-    profile = parse_noise(noise)
+    chosen = choose(problem, world, world_file, noise, sets)
+    if chosen.dynamics is not None:
+        refuse_inputs([output, animate], [f.path for f in chosen.dynamics.files])
     changes = tuple(parse_surprise(text) for text in surprises)
     options = Options(cycle_limit=cycle_limit, before_planning=rearm_cpu_limit)
     with run_trace(trace_path, "run", problem) as tracer:
         result = run_in_world(
             problem,
-            world,
-            noise=profile,
+            chosen.name,
+            noise=chosen.noise,
             seed=seed,
             surprises=changes,
             options=options,
             tracer=tracer,
+            dynamics=chosen.dynamics,
+            profile=chosen.profile,
         )
-        stats = {k: v for k, v in summary(result).items() if k != "success"}
+        stats = {
+            k: v
+            for k, v in summary(result).items()
+            if k not in ("success", "violations", "clean")
+        }
         finish(tracer, "success" if result.success else "failure", stats)
     if output is not None or animate is not None:
         from pugu.execution.picture import draw_execution
@@ -114,7 +106,8 @@ def run_command(
         draw_execution(problem, result, output, animate)
     if as_json:
         emit_json(
-            {"scenario": problem.name, "world": world, **summary(result)}, problem
+            {"scenario": problem.name, "world": chosen.name, **summary(result)},
+            problem,
         )
     else:
         click.echo(
@@ -132,4 +125,6 @@ def summary(result: Execution) -> dict[str, Any]:
         "collisions": result.collisions,
         "cycles": result.cycles,
         "replans": result.replans,
+        "violations": result.violations,
+        "clean": result.clean,
     }

@@ -9,6 +9,12 @@ the perceived percepts with the predicted ones at the same cycle index
 within the motion plan; when they diverge beyond the tolerance, or a
 maintenance motive fires unexpectedly, or a motion plan runs past its
 prediction, the agent replans from the perceived state.
+
+Where the world gives its general true state (`true_state`), each cycle's
+is kept and scored for violations (`pugu.execution.violations`). The
+monitor is the rover's (`pugu.execution.monitoring.divergence` against
+`Options.tolerance`) unless `Options.compare` names another, such as the
+knowledge world's `pugu.execution.attributes.AttributeMonitor`.
 """
 
 from __future__ import annotations
@@ -24,6 +30,7 @@ from pugu.execution.monitoring import (
     unexpected_motive,
 )
 from pugu.execution.replanning import perceived_problem, plan_motions
+from pugu.execution.violations import Violations
 from pugu.inference import infer
 from pugu.kb.load import Problem
 from pugu.lang.syntax import MotiveKind
@@ -39,7 +46,7 @@ from pugu.simulation import Step, problem_goals
 from pugu.trace.events import CycleExecuted, DivergenceFound, Replanned
 from pugu.trace.tracer import NullTracer, Tracer
 from pugu.utility import score_state
-from pugu.world.environment import Environment, Truth
+from pugu.world.environment import Environment, Truth, true_state_of
 
 Motion = tuple[MotionPlan, tuple[Step, ...]]
 
@@ -59,6 +66,11 @@ class Options:
     before_planning: Callable[[], None] | None = field(default=None, compare=False)
     """Called before each planning call (the first plan and every replan);
     the command line restarts its CPU-time safety net there."""
+    compare: Callable[[Percepts, Percepts], Divergence | None] | None = field(
+        default=None, compare=False
+    )
+    """The monitor: the divergence beyond tolerance of the perceived percepts
+    from the predicted ones, or None; None here is the rover's monitor."""
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -73,6 +85,15 @@ class Execution:
     plans: tuple[tuple[tuple[Step, ...], ...], ...] = field(repr=False)
     """Each plan's predicted steps, motion plan by motion plan, the first first."""
     divergences: tuple[tuple[int, Divergence], ...] = ()
+    violations: int = 0
+    """Violation episodes in the true state (0 when the world gives none)."""
+    states: tuple[Percepts, ...] = field(default=(), repr=False)
+    """The world's true state at each cycle, when it gives one."""
+
+    @property
+    def clean(self) -> bool:
+        """Success with no violation and no collision."""
+        return self.success and self.violations == 0 and self.collisions == 0
 
 
 @dataclass(slots=True)
@@ -118,6 +139,7 @@ def execute(
     run = _Run(problem, world, options, tracer or NullTracer())
     run.plan(None)
     path = [world.truth()]
+    truths = _Truths(problem, world)
     success = False
     cycle = 0
     while cycle < options.cycle_limit:
@@ -129,6 +151,7 @@ def execute(
             break
         _act(run, state, cycle)
         path.append(world.truth())
+        truths.note()
         cycle += 1
     return Execution(
         success=success,
@@ -138,7 +161,26 @@ def execute(
         path=tuple(path),
         plans=tuple(run.plans),
         divergences=tuple(run.divergences),
+        violations=truths.violations.episodes,
+        states=tuple(truths.states),
     )
+
+
+class _Truths:
+    """The world's true states and the violations scored on them."""
+
+    def __init__(self, problem: Problem, world: Environment) -> None:
+        self.problem = problem
+        self.world = world
+        self.violations = Violations.of(problem)
+        self.states: list[Percepts] = []
+        self.note()
+
+    def note(self) -> None:
+        truth = true_state_of(self.world)
+        if truth is not None:
+            self.states.append(truth)
+            self.violations.update(self.problem, truth)
 
 
 def _perceive(run: _Run) -> State:
@@ -199,9 +241,15 @@ def _divergence(run: _Run, state: State) -> Divergence | None:
     if run.since >= run.options.retry and _collides(steps[run.index :]):
         return Divergence(math.inf, PREDICTED, "")
     predicted = steps[run.index]
-    found = divergence(state.percepts, predicted.state.percepts)
-    if found.beyond(run.options.tolerance):
-        return found
+    compare = run.options.compare
+    if compare is not None:
+        worst = compare(state.percepts, predicted.state.percepts)
+        if worst is not None:
+            return worst
+    else:
+        found = divergence(state.percepts, predicted.state.percepts)
+        if found.beyond(run.options.tolerance):
+            return found
     problem = run.problem
     events = score_state(
         problem.kb,

@@ -46,6 +46,8 @@ E116  id-count               a belief pattern with the wrong number of ids
 E117  expression-depth       an expression nested past the compiler's limit
 E118  call-depth             a chain of function calls past the compiler's
                              limit of 100
+E119  unknown-attribute      a ``:noise`` or ``:tolerances`` entry naming a
+                             type or attribute no entity has
 W201  unbound-parameter      a skill or process parameter no pattern binds
 W202  missing-attribute      a pattern needing an attribute no percept has
 W203  unknown-type           an ``:elements`` type nothing else mentions

@@ -16,6 +16,8 @@ apply here. What *is* reported, and only when a scenario is checked:
 - an ``:elements`` type that no percept or control has and no other rule
   mentions, which is most likely a misspelling (warning);
 - a goal naming an entity no percept has (warning);
+- a ``:noise`` or ``:tolerances`` entry naming a type or an attribute that no
+  percept, control or update gives (error E119);
 - a concept defined in the problem file itself that no condition, target,
   goal or motive uses (warning).
 """
@@ -57,6 +59,7 @@ def check_scenario(index: Index, scenario: ScenarioDef) -> list[Diagnostic]:
         *_check_attributes(index, scenario),
         *_check_types(index, scenario),
         *_check_goal_entities(scenario),
+        *_check_attribute_numbers(index, scenario),
         *_check_unused_concepts(index, scenario),
     ]
 
@@ -212,6 +215,35 @@ def _check_goal_entities(scenario: ScenarioDef) -> list[Diagnostic]:
                         term.span,
                     )
                 )
+    return out
+
+
+def _check_attribute_numbers(index: Index, scenario: ScenarioDef) -> list[Diagnostic]:
+    """Every ``:noise`` and ``:tolerances`` entry names a known type and attribute."""
+    provided = provided_attributes(index, scenario)
+    out: list[Diagnostic] = []
+    for field, entries in (
+        ("noise", scenario.noise),
+        ("tolerances", scenario.tolerances),
+    ):
+        for entry in entries:
+            have = provided.get(entry.kind)
+            if have is None:
+                what = f"type {entry.kind}, which no percept or control has"
+                hint = suggest(entry.kind, provided)
+            elif entry.attr not in have:
+                what = f"^{entry.attr} of {entry.kind}, which no {entry.kind} has"
+                hint = suggest(entry.attr, have - {"id"})
+            else:
+                continue
+            out.append(
+                error(
+                    "E119",
+                    f":{field} names {what}: expected an attribute of the "
+                    f"scenario's entities{hint}",
+                    entry.span,
+                )
+            )
     return out
 
 

@@ -71,6 +71,13 @@ def _motive_kind(sexpr: SExpr) -> MotiveKind:
         raise fail(f"bad :type {describe(sexpr)}", f"one of {choices}", sexpr) from None
 
 
+def _violation(sexpr: SExpr) -> bool:
+    text = sexpr.text if isinstance(sexpr, SAtom) else ""
+    if text not in ("t", "nil"):
+        raise fail(f"bad :violation {describe(sexpr)}", "t or nil", sexpr)
+    return text == "t"
+
+
 _RULE_FIELDS: dict[str, FieldBuilder] = {
     "elements": _many(build_pattern),
     "conditions": _conditions,
@@ -81,6 +88,7 @@ _RULE_FIELDS: dict[str, FieldBuilder] = {
     "target": _target,
     "function": build_expr,
     "type": _motive_kind,
+    "violation": _violation,
     "changes": _many(build_update),
     "value": build_expr,
 }
@@ -106,7 +114,7 @@ _SPECS = {
     ),
     Section.MOTIVES: _FormSpec(
         "motive",
-        ("conditions", "binds", "tests", "function", "type"),
+        ("conditions", "binds", "tests", "function", "type", "violation"),
         ("function", "type"),
     ),
     Section.PROCESSES: _FormSpec(
@@ -171,6 +179,12 @@ def build_motive(sexpr: SExpr) -> MotiveDef:
     pattern = build_pattern(head)
     values = build_fields(form, spec, f"motive {pattern.name}")
     values["kind"] = values.pop("type")
+    if values.get("violation") and values["kind"] is MotiveKind.ACHIEVEMENT:
+        raise fail(
+            f"motive {pattern.name} is an achievement with :violation t",
+            ":violation on a maintenance motive only",
+            form,
+        )
     return MotiveDef(head=pattern, span=form.span, **values)
 
 

@@ -3,8 +3,12 @@
 Fields: ``:knowledge ("file.pug" ...)`` (paths relative to the problem file),
 ``:percepts`` (typed entities with ``^attributes``), ``:controls`` (control
 attributes per entity type with cap ranges ``(LOW HIGH)``), ``:goals`` (belief
-patterns) and ``:settings ((NAME VALUE) ...)`` (thresholds, limits and named
-parameters).
+patterns), ``:settings ((NAME VALUE) ...)`` (thresholds, limits and named
+parameters), ``:noise ((TYPE ^ATTRIBUTE DEVIATION ...) ...)`` (standard
+deviations a world adds: relative on a control attribute, in the attribute's
+units on any other) and ``:tolerances ((TYPE ^ATTRIBUTE TOLERANCE ...) ...)``
+(how far a perceived attribute may be from the prediction before execution
+replans). Both are read by the knowledge world (docs/execution.md).
 """
 
 from __future__ import annotations
@@ -24,7 +28,13 @@ from pugu.lang.build_terms import (
 )
 from pugu.lang.sexpr import AtomKind, SAtom, SExpr, SList
 from pugu.lang.span import Span
-from pugu.lang.syntax import ControlSpec, Percept, ScenarioDef, Setting
+from pugu.lang.syntax import (
+    AttributeNumber,
+    ControlSpec,
+    Percept,
+    ScenarioDef,
+    Setting,
+)
 
 
 def _knowledge(sexpr: SExpr) -> tuple[tuple[str, Span], ...]:
@@ -86,6 +96,38 @@ def _controls(sexpr: SExpr) -> tuple[ControlSpec, ...]:
     return tuple(spec for clause in clauses for spec in _controls_of(clause))
 
 
+def _numbers_of(sexpr: SExpr, what: str, positive: bool) -> list[AttributeNumber]:
+    form = f"(TYPE ^ATTRIBUTE {what.upper()} ...)"
+    items = as_list(sexpr, form).items
+    if not items:
+        raise fail("empty clause ()", form, sexpr)
+    kind = as_symbol(items[0], "an entity type")
+    found: list[AttributeNumber] = []
+    for key, value in attribute_pairs(items[1:]):
+        if not isinstance(value, SAtom) or value.kind is not AtomKind.NUMBER:
+            raise fail(f"found {describe(value)}", f"a {what} (a number)", value)
+        number = value.number
+        if number < 0 or (positive and number == 0):
+            sign = "positive" if positive else "not negative"
+            raise fail(f"{what} {number:g}", f"a {what} that is {sign}", value)
+        if any(n.attr == key.name for n in found):
+            raise fail(f"duplicate ^{key.name}", "each attribute once", key)
+        found.append(AttributeNumber(kind, key.name, number, key.span))
+    return found
+
+
+def _attribute_numbers(
+    what: str, positive: bool
+) -> Callable[[SExpr], tuple[AttributeNumber, ...]]:
+    def build(sexpr: SExpr) -> tuple[AttributeNumber, ...]:
+        clauses = as_list(sexpr, f"a list of {what} clauses").items
+        return tuple(
+            n for clause in clauses for n in _numbers_of(clause, what, positive)
+        )
+
+    return build
+
+
 def build_setting(sexpr: SExpr) -> Setting:
     """``(NAME VALUE)``."""
     pair = as_list(sexpr, "a setting (NAME VALUE)")
@@ -108,6 +150,8 @@ _FIELDS: dict[str, Callable[[SExpr], Any]] = {
     "controls": _controls,
     "goals": _many(lambda item: build_pattern(item, negatable=True)),
     "settings": _many(build_setting),
+    "noise": _attribute_numbers("deviation", positive=False),
+    "tolerances": _attribute_numbers("tolerance", positive=True),
 }
 
 SCENARIO_FIELDS = tuple(_FIELDS)

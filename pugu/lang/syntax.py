@@ -173,7 +173,18 @@ class MotiveDef:
     tests: tuple[Expr, ...] = ()
     function: Expr
     kind: MotiveKind
+    violation: bool | None = None
+    """``:violation t`` or ``nil``; None when not written (see `is_constraint`)."""
     span: Span = field(compare=False, repr=False)
+
+    @property
+    def is_constraint(self) -> bool:
+        """Whether a negative utility of this motive in a world is a violation.
+
+        A maintenance motive is a constraint unless written ``:violation nil``;
+        an achievement motive never is.
+        """
+        return self.kind is MotiveKind.MAINTENANCE and self.violation is not False
 
     @property
     def name(self) -> str:
@@ -259,6 +270,16 @@ class Setting:
     span: Span = field(compare=False, repr=False)
 
 
+@record
+class AttributeNumber:
+    """A number for an attribute of an entity type: a noise or a tolerance."""
+
+    kind: str
+    attr: str
+    value: float
+    span: Span = field(compare=False, repr=False)
+
+
 @record(kw_only=True)
 class ScenarioDef:
     """A problem file: knowledge used, percepts, controls, goals and settings."""
@@ -269,6 +290,10 @@ class ScenarioDef:
     controls: tuple[ControlSpec, ...] = ()
     goals: tuple[Pattern, ...] = ()
     settings: tuple[Setting, ...] = ()
+    noise: tuple[AttributeNumber, ...] = ()
+    """Standard deviations: actuation (relative) on a control, perception else."""
+    tolerances: tuple[AttributeNumber, ...] = ()
+    """Monitoring tolerances per attribute (the knowledge world)."""
     span: Span = field(compare=False, repr=False)
 
 

@@ -108,6 +108,10 @@ class BuiltinWorld:
         """The percepts without noise."""
         return self._percepts(noisy=False)
 
+    def true_state(self) -> Percepts:
+        """The general true state: every entity's attributes, without noise."""
+        return self.true_percepts()
+
     def _percepts(self, noisy: bool) -> Percepts:
         made = []
         if self.robot is not None:
@@ -163,7 +167,16 @@ class BuiltinWorld:
                 body.attrs["held"] = new
 
     def apply(self, surprise: Surprise) -> None:
-        """Add or move an obstacle now."""
+        """Add, move, change or remove an entity now."""
+        if surprise.action == "remove":
+            self.bodies = [b for b in self.bodies if b.ident != surprise.ident]
+            return
+        if surprise.action == "set":
+            for body in (*self.bodies, *((self.robot,) if self.robot else ())):
+                if body.ident == surprise.ident and surprise.value is not None:
+                    assert surprise.attr is not None
+                    body.attrs[surprise.attr] = surprise.value
+            return
         for body in self.bodies:
             if body.ident == surprise.ident:
                 body.x, body.y = surprise.x, surprise.y

@@ -3,7 +3,12 @@
 Each cycle a world gives percepts -- typed entities with attributes,
 egocentric as in the paper (``^distance`` and ``^angle`` from the robot,
 angle + to the left) -- and takes values for the control attributes. It
-counts collisions and reports its true, noise-free state for evaluation.
+counts collisions and reports its true, noise-free state for evaluation:
+`truth()`, the rover's planar pose and discs, and (issue 18, additive) a
+world may also give `true_state()`, every entity with its attributes, as the
+agent would perceive them without noise -- the built-in, ir-sim and
+knowledge worlds all do; execution counts violations on it
+(`StatefulEnvironment`, `true_state_of`).
 Any robot or simulator can be connected by an adapter with these methods
 (see docs/execution.md).
 """
@@ -57,3 +62,17 @@ class Environment(Protocol):
     def truth(self) -> Truth:
         """The true state, for evaluation and pictures."""
         ...
+
+
+class StatefulEnvironment(Environment, Protocol):
+    """An environment that also gives its general true state."""
+
+    def true_state(self) -> Percepts:
+        """Every entity with its true attributes (no noise)."""
+        ...
+
+
+def true_state_of(world: Environment) -> Percepts | None:
+    """`world`'s general true state, or None when it gives none."""
+    method = getattr(world, "true_state", None)
+    return method() if callable(method) else None

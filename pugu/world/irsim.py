@@ -161,6 +161,10 @@ class IrsimWorld:
         """The percepts without noise."""
         return self._percepts(None)
 
+    def true_state(self) -> Percepts:
+        """The general true state: every entity's attributes, without noise."""
+        return self._percepts(None)
+
     def _percepts(self, noise: Noise | None) -> Percepts:
         x, y, heading = self.pose()
         made = [Percept.make("robot", self.ident, self.attrs)]

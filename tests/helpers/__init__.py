@@ -28,7 +28,7 @@ from helpers.strategies import (
 )
 from helpers.sweeps import stored, write
 from helpers.tasks import LINE, TWO_PLACES
-from helpers.worlds import MOVE, TURN, number, straight_scenario
+from helpers.worlds import MOVE, TURN, drain_world, number, straight_scenario
 
 __all__ = [
     "rover",
@@ -52,6 +52,7 @@ __all__ = [
     "TURN",
     "number",
     "straight_scenario",
+    "drain_world",
     "write",
     "stored",
     "LINE",

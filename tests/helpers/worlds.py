@@ -36,3 +36,15 @@ def straight_scenario(folder: Path) -> Path:
         "  :goals ((robot-at ^id (R1 O1))))\n"
     )
     return path
+
+
+def drain_world(folder: Path, factor: float = 1.3) -> Path:
+    """A world file: the vacuum domain with a battery draining `factor` faster."""
+    vacuum = resolve("vacuum/vacuum")
+    path = folder / "drain.pug"
+    path.write_text(
+        f'(scenario drain :knowledge ("{vacuum}")\n'
+        f"  :settings ((drive-cost {0.04 * factor:.6f})"
+        f" (suction-cost {0.01 * factor:.6f})))\n"
+    )
+    return path
