@@ -80,7 +80,7 @@ EXECUTION_KEYS = ("noise", "world")
 def run_job(scenario: str, overrides: Overrides, seed: int) -> Outcome:
     """One execution of the best plan in a world: success, collisions, cycles.
 
-    The overrides ``world`` (default ``builtin``) and ``noise`` (a
+    The overrides ``world`` (default ``auto``, as ``pugu run``) and ``noise`` (a
     ``--noise`` value; default none) choose the world and its noise, drawn
     from `seed`; the others are settings and parameters. ``plans`` counts the
     plans made (the first and every replan), ``steps`` the cycles executed,
@@ -90,9 +90,7 @@ def run_job(scenario: str, overrides: Overrides, seed: int) -> Outcome:
     rest = tuple(pair for pair in overrides if pair[0] not in EXECUTION_KEYS)
     problem = load_problem(resolve(scenario), rest)
     noise = parse_noise(chosen.get("noise"))
-    result = run_in_world(
-        problem, chosen.get("world", "builtin"), noise=noise, seed=seed
-    )
+    result = run_in_world(problem, chosen.get("world", "auto"), noise=noise, seed=seed)
     return {
         "status": "success" if result.success else "failure",
         "message": None,
