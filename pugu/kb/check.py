@@ -50,6 +50,8 @@ E118  call-depth             a chain of function calls past the compiler's
 E119  gain-without-control   a skill's ``:integral`` or ``:derivative`` gain
                              for an attribute its ``:control`` does not set,
                              or a second gain for one attribute in one field
+E120  unknown-attribute      a ``:noise`` or ``:tolerances`` entry naming a
+                             type or attribute no entity has
 W201  unbound-parameter      a skill or process parameter no pattern binds
 W202  missing-attribute      a pattern needing an attribute no percept has
 W203  unknown-type           an ``:elements`` type nothing else mentions
