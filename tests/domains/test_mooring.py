@@ -8,6 +8,7 @@ documented.
 
 from __future__ import annotations
 
+import json
 import re
 import shlex
 import struct
@@ -145,3 +146,15 @@ def test_a_pid_plan_is_deterministic_and_traced_in_schema(
     assert '"intention": "(hold-pid B1 M1)"' in first
     assert main(["explain", str(tmp_path / "run1.jsonl")]) == 0
     assert "hold-pid" in capsys.readouterr().out
+
+
+def test_the_boat_is_executed_in_the_world_made_from_its_knowledge(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """`--world auto` picks the knowledge world (the boat is no rover); the
+    off-station cost is no constraint (`:violation nil`), so the run is clean."""
+    capsys.readouterr()
+    assert main(["run", "mooring/hold-pid", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["world"] == "knowledge" and report["success"] is True
+    assert (report["violations"], report["clean"], report["cycles"]) == (0, True, 14)
