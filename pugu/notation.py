@@ -5,17 +5,21 @@ intentions and targets a user writes with these two functions; the engines
 take the `Intention` and `Target` records of `pugu.mind.intentions` and
 never parse text.
 
-Entry points: `parse_intention`, `parse_target`.
+Entry points: `parse_intention`, `parse_target`, and `scenario_intention`,
+which also checks the entities against a scenario's percepts.
 """
 
 from __future__ import annotations
 
+from pugu.applies import entity_problem
 from pugu.errors import PugScenarioError
 from pugu.kb.knowledge_base import KnowledgeBase, belief_pattern
+from pugu.kb.load import Problem
 from pugu.lang.build_terms import build_pattern
 from pugu.lang.reader import read_text
 from pugu.lang.sexpr import AtomKind, SAtom, SList
 from pugu.mind.intentions import Intention, Target, ground_goal
+from pugu.processing import initial_percepts
 
 
 def parse_intention(text: str, kb: KnowledgeBase) -> Intention:
@@ -45,6 +49,22 @@ def parse_intention(text: str, kb: KnowledgeBase) -> Intention:
             f"{len(names) - 1}"
         )
     return Intention(skill.name, tuple(names[1:]))
+
+
+def scenario_intention(text: str, problem: Problem) -> Intention:
+    """`parse_intention`, its entities checked against `problem`'s percepts.
+
+    An entity no percept has, or one of a type the skill's ``:elements``
+    cannot match with it, is an error with a near miss (`entity_problem`).
+    """
+    intention = parse_intention(text, problem.kb)
+    skill = problem.kb.skill(intention.skill)
+    problem_text = None
+    if skill is not None:
+        problem_text = entity_problem(skill, intention, initial_percepts(problem))
+    if problem_text is not None:
+        raise PugScenarioError(problem_text)
+    return intention
 
 
 def parse_target(text: str) -> Target:

@@ -10,6 +10,7 @@ import click
 from pugu.cli.options import emit_json, inputs, json_option, load, set_option
 from pugu.cli.tracing import finish, run_trace, settings_json, trace_option
 from pugu.plans import PlanResult, PlanStatus, TaskPlan
+from pugu.shortfall import shortfall
 from pugu.task import plan_task
 from pugu.trace.render import (
     node_json,
@@ -55,6 +56,7 @@ def plan_command(
         result = plan_task(problem, tracer)
         finish(tracer, result.status.value, _stats(result, timed=False, limit=True))
     threshold = problem.settings.satisfaction_threshold
+    why = shortfall(problem, result)
     if as_json:
         emit_json(
             {
@@ -68,11 +70,14 @@ def plan_command(
                     for rank, plan in enumerate(result.plans, 1)
                 ],
                 "stats": _stats(result, timed=True),
+                **({"why": why} if why else {}),
             },
             problem,
         )
     else:
         _print(result, threshold, detail)
+        for line in why:
+            click.echo(line, err=True)
     return EXIT_CODES[result.status]
 
 

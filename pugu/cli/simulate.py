@@ -23,15 +23,16 @@ from pugu.cli.replay import (
     read_plan,
     replay,
 )
+from pugu.applies import why_still
 from pugu.cli.tracing import finish, run_trace, trace_option
 from pugu.errors import PugScenarioError
 from pugu.inference import infer
 from pugu.kb.knowledge_base import KnowledgeBase
 from pugu.kb.load import Problem
 from pugu.mind.intentions import Intention, Target, target_of
-from pugu.notation import parse_intention, parse_target
+from pugu.notation import parse_target, scenario_intention
 from pugu.processing import initial_percepts
-from pugu.simulation import Simulation, Step, problem_goals, summarize, trajectory
+from pugu.simulation import Ending, Simulation, Step, problem_goals, summarize, trajectory
 
 
 @click.command("simulate")
@@ -79,27 +80,36 @@ def simulate_command(
     if plan_path is not None:
         plan = read_plan(plan_path, problem, rank)
         return _replay_plan(problem, plan, trace_path, as_json)
-    parsed = [parse_intention(text, problem.kb) for text in intentions]
+    parsed = [scenario_intention(text, problem) for text in intentions]
     goal = parse_target(target) if target else _primary_target(problem.kb, parsed[0])
     start = initial_percepts(problem)
     steps = list(trajectory(problem, start, parsed, goal))
     with run_trace(trace_path, "simulate", problem) as tracer:
         result = summarize(problem, steps, start, parsed, goal, frozenset(), tracer)
         finish(tracer, result.ending.value, {"steps": result.steps})
+    why = _why(problem, result)
     if as_json:
-        emit_json(
-            _json(
-                problem.name,
-                inputs(problem),
-                result,
-                steps,
-                [g.text() for g in problem_goals(problem)],
-            ),
-            problem,
+        body = _json(
+            problem.name,
+            inputs(problem),
+            result,
+            steps,
+            [g.text() for g in problem_goals(problem)],
         )
+        emit_json({**body, **({"why": why} if why else {})}, problem)
     else:
         _print_summary(result)
+        if why:
+            click.echo(f"no change: {why}", err=True)
     return 0 if result.satisfied else 1
+
+
+def _why(problem: Problem, result: Simulation) -> str | None:
+    """Why a run ended with no change (`why_still`), else None."""
+    if result.ending is not Ending.STILL:
+        return None
+    threshold = problem.settings.satisfaction_threshold
+    return why_still(problem.kb, result.intentions, result.final, threshold)
 
 
 def _replay_plan(

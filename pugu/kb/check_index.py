@@ -10,11 +10,12 @@ levels, past Python's own stack) and suggest near misses.
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 
 from pugu.kb.diagnostics import Diagnostic, Severity
 from pugu.lang.build import Document
+from pugu.lang.nearby import MAX_SUGGESTION_CANDIDATES as MAX_SUGGESTION_CANDIDATES
+from pugu.lang.nearby import suggest as suggest
 from pugu.lang.span import Span
 from pugu.lang.syntax import (
     Call,
@@ -224,22 +225,3 @@ def _token_at(line: str, name: str, start: int) -> int:
     return -1
 
 
-MAX_SUGGESTION_CANDIDATES = 300
-"""Past this many candidates, no near miss is suggested."""
-
-
-def suggest(name: str, candidates: Iterable[str]) -> str:
-    """`` (did you mean X?)`` for a close candidate, else the empty string.
-
-    Comparing a name with every candidate costs time in proportion to their
-    number, once per diagnostic; with more than `MAX_SUGGESTION_CANDIDATES`
-    candidates nothing is suggested, so a file with many thousands of names
-    and errors is still checked in linear time.
-    """
-    pool = set(itertools.islice(candidates, 4 * MAX_SUGGESTION_CANDIDATES + 1))
-    if len(pool) > MAX_SUGGESTION_CANDIDATES:
-        return ""
-    import difflib  # only a file with an unknown name asks (start-up, issue 17)
-
-    close = difflib.get_close_matches(name, sorted(pool), n=1)
-    return f" (did you mean {close[0]}?)" if close else ""
