@@ -16,10 +16,13 @@ class PugError(Exception):
 
     exit_code = 2
 
-    def __init__(self, message: str, span: Span | None = None) -> None:
+    def __init__(
+        self, message: str, span: Span | None = None, code: str | None = None
+    ) -> None:
         super().__init__(message)
         self.message = message
         self.span = span
+        self.code = code  # the checker's code (E107, ...) when it made the error
 
     def render(self) -> str:
         """The full message: location, text, and the source line with a caret."""

@@ -21,6 +21,7 @@ from dataclasses import field, replace
 from types import MappingProxyType
 
 from pugu.errors import PugScenarioError
+from pugu.lang.nearby import suggest
 from pugu.lang.reader import BadNumber, ReaderLimits, number_value
 from pugu.lang.span import Span
 from pugu.lang.syntax import Value
@@ -244,9 +245,11 @@ def apply_settings(
         elif name in parameters:
             parameters[name] = _parameter_value(name, parameters[name], value, span)
         else:
-            known = ", ".join([*SETTINGS, *sorted(parameters)])
+            names = [*SETTINGS, *sorted(parameters)]
+            near = suggest(name.replace("_", "-"), names) or suggest(name, names)
             raise PugScenarioError(
-                f"unknown setting {name!r}: expected one of {known}", span
+                f"unknown setting {name!r}: expected one of {', '.join(names)}{near}",
+                span,
             )
     return replace(base, parameters=MappingProxyType(parameters), **changes)  # type: ignore[arg-type]
 

@@ -28,6 +28,7 @@ import click
 
 from pugu import __version__
 from pugu.cli.commands import LazyCommands
+from pugu.cli.failure import error_json, usage_json, wants_json
 from pugu.cli.exits import (
     EXIT_BAD_INPUT,
     EXIT_INTERRUPTED,
@@ -73,11 +74,15 @@ def _run(args: list[str]) -> int:
         if debug:
             _print_traceback()
         click.echo(error.render(), err=True)
+        if wants_json(args):
+            error_json(error)
         return error.exit_code
     except click.exceptions.Exit as done:
         return int(done.exit_code)
     except click.ClickException as error:
         error.show()
+        if wants_json(args):
+            usage_json(error)
         return EXIT_BAD_INPUT
     except RecursionError:
         click.echo(

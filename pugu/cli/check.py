@@ -22,10 +22,10 @@ from pugu.domains import resolve
 from pugu.errors import PugError, PugResourceError, PugScenarioError
 from pugu.fast.sources import sources
 from pugu.files import path_shown, write_atomic
-from pugu.kb.check import check_documents, error_code
+from pugu.kb.check import error_code
 from pugu.kb.diagnostics import Diagnostic, Severity
 from pugu.kb.knowledge_base import compile_knowledge, declared_parameters
-from pugu.kb.load import LoadedFile, files_documents, read_documents
+from pugu.kb.load import LoadedFile, check_loaded, read_documents
 from pugu.lang.reader import ReaderLimits
 from pugu.settings import Settings
 
@@ -48,8 +48,8 @@ class FileCheck:
 def check_file(name: str, limits: ReaderLimits | None = None) -> FileCheck:
     """Read the file `name` names (a path or shipped name) and check it."""
     try:
-        loaded = read_documents(resolve(name), limits)
-        found = check_documents(files_documents(loaded))
+        loaded = read_documents(resolve(name), limits, recover=True)
+        found = check_loaded(loaded)
     except PugError as problem:
         diagnostic = Diagnostic.from_error(problem, error_code(problem))
         return FileCheck((name,), (diagnostic,), _exit_for(problem))

@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from pugu.errors import PugScenarioError
+from pugu.lang.nearby import suggest
 
 DOMAINS_DIR = Path(__file__).parent
 """This package's directory (what ``importlib.resources.files`` gives for it,
@@ -36,12 +37,12 @@ def resolve(name: str) -> Path:
         ):
             if candidate.is_file():
                 return candidate
-    shipped = ", ".join(
+    names = [
         f"{p.parent.parent.name if p.parent.name == 'scenarios' else p.parent.name}/"
         f"{p.stem}"
         for p in shipped_files()
-    )
+    ]
     raise PugScenarioError(
         f"no such file or shipped scenario: {name!r}; expected a path or one of "
-        f"{shipped}"
+        f"{', '.join(names)}{suggest(name.removesuffix('.pug'), names)}"
     )

@@ -21,7 +21,7 @@ from pathlib import Path
 
 from pugu.errors import PugDefinitionError, PugResourceError, PugScenarioError
 from pugu.inputs import kind_of
-from pugu.kb.check import check_documents
+from pugu.kb.check import check_documents, sort_diagnostics
 from pugu.kb.diagnostics import Diagnostic, Severity
 from pugu.kb.knowledge_base import (
     KnowledgeBase,
@@ -30,7 +30,7 @@ from pugu.kb.knowledge_base import (
     declared_parameters,
 )
 from pugu.kb.model import BeliefPattern
-from pugu.lang.build import Document, build_document
+from pugu.lang.build import Built, Document, build_document, build_recovering
 from pugu.lang.reader import ReaderLimits, read_file
 from pugu.lang.sexpr import SFile
 from pugu.lang.span import Span, quoted, shown
@@ -41,11 +41,17 @@ from pugu.settings import SETTINGS, Settings, apply_settings
 
 @record
 class LoadedFile:
-    """One file that was read: its path, content hash and built document."""
+    """One file that was read: its path, content hash and built document.
+
+    Read with `recover` (`read_documents`), `built` is what building past
+    the bad forms gave (`pugu.lang.build.build_recovering`): the document
+    then holds the forms that could be built.
+    """
 
     path: Path
     sha256: str
     document: Document
+    built: Built | None = None
 
 
 @record
@@ -66,16 +72,21 @@ Reader = Callable[[Path, ReaderLimits | None], SFile]
 
 
 def read_documents(
-    path: Path | str, limits: ReaderLimits | None = None, read: Reader = read_file
+    path: Path | str,
+    limits: ReaderLimits | None = None,
+    read: Reader = read_file,
+    recover: bool = False,
 ) -> tuple[LoadedFile, ...]:
     """The knowledge files a file names, in order, then the file itself.
 
     A knowledge file must be a regular ``.pug`` file once symbolic links
     are resolved (`knowledge_path`), unless the limits allow any file.
     `read` reads each file (the disk's text, unless an editor holds another).
+    With `recover`, a form that cannot be built is kept as an error of its
+    file (`LoadedFile.built`) instead of raised, and the rest is built.
     """
     limits = limits or ReaderLimits()
-    main = _load_file(Path(path), limits, read)
+    main = _load_file(Path(path), limits, read, recover)
     scenario = main.document.scenario
     files: list[LoadedFile] = []
     seen = {_resolved(main.path)}
@@ -84,7 +95,7 @@ def read_documents(
         if _resolved(target) in seen:
             continue
         seen.add(_resolved(target))
-        files.append(_load_file(target, limits, read))
+        files.append(_load_file(target, limits, read, recover))
     return (*files, main)
 
 
@@ -132,10 +143,42 @@ def _resolved(path: Path) -> str:
     return os.path.realpath(path)
 
 
-def _load_file(path: Path, limits: ReaderLimits | None, read: Reader) -> LoadedFile:
+def _load_file(
+    path: Path, limits: ReaderLimits | None, read: Reader, recover: bool = False
+) -> LoadedFile:
     sfile = read(path, limits)
     digest = hashlib.sha256(sfile.span.source.text.encode("utf-8")).hexdigest()
-    return LoadedFile(path, digest, build_document(sfile))
+    if not recover:
+        return LoadedFile(path, digest, build_document(sfile))
+    built = build_recovering(sfile)
+    return LoadedFile(path, digest, built.document, built)
+
+
+UNUSED_CODES = frozenset({"W205", "W206", "W207"})
+"""Warnings about unused names: a bad form left out may have used them."""
+
+
+def check_loaded(files: Sequence[LoadedFile]) -> list[Diagnostic]:
+    """Every diagnostic of files read with `recover`, building errors first.
+
+    A form that could not be built is one error (E002) and is left out;
+    the rest is checked, without the unused-name warnings the left-out
+    form may have made false, unless a concept, function or parameter was
+    left out: then nothing is checked (its name would be unknown).
+    """
+    built = [f.built for f in files if f.built is not None]
+    errors = [
+        Diagnostic.from_error(e, e.code or "E002") for b in built for e in b.errors
+    ]
+    documents = files_documents(files)
+    if not errors:
+        return check_documents(documents)
+    found = list(errors)
+    if all(b.whole for b in built):
+        checked = check_documents(documents)
+        found.extend(d for d in checked if d.code not in UNUSED_CODES)
+    order = {d.module.file: rank for rank, d in enumerate(documents)}
+    return sort_diagnostics(found, order)
 
 
 def errors_of(diagnostics: Iterable[Diagnostic]) -> list[Diagnostic]:
@@ -151,7 +194,7 @@ def raise_first_error(diagnostics: Sequence[Diagnostic]) -> None:
         more = (
             f" (and {len(errors) - 1} more; run pugu check)" if len(errors) > 1 else ""
         )
-        raise PugDefinitionError(first.message + more, first.span)
+        raise PugDefinitionError(first.message + more, first.span, first.code)
 
 
 def load_problem(

@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from pugu.errors import PugDefinitionError
 from pugu.lang.build_scenario import SCENARIO_FIELDS, build_scenario, build_setting
 from pugu.lang.build_terms import (
     as_list,
@@ -27,6 +28,7 @@ from pugu.lang.build_terms import (
     describe,
     fail,
 )
+from pugu.lang.nearby import suggest
 from pugu.lang.sexpr import SAtom, SExpr, SFile, SList
 from pugu.lang.span import quoted
 from pugu.lang.syntax import (
@@ -219,23 +221,80 @@ class Document:
 
 
 def build_document(sfile: SFile) -> Document:
-    """Build every top-level form of a file into its syntax records."""
+    """Build every top-level form of a file into its syntax records.
+
+    The first form that cannot be built raises its `PugDefinitionError`.
+    """
+    return _build(sfile, None)
+
+
+@record
+class Built:
+    """A file built past its bad forms: what could be built, and the errors.
+
+    `whole` says that no concept, function or parameter was left out, so
+    that checking the rest cannot report a name as unknown because its
+    definition was the bad form.
+    """
+
+    document: Document
+    errors: tuple[PugDefinitionError, ...]
+    whole: bool
+
+
+def build_recovering(sfile: SFile) -> Built:
+    """Build what can be built of a file, every bad form an error of its own.
+
+    A form that cannot be built (a rule, a scenario, a whole top-level form
+    when its section is not known) is left out and the next is built, so a
+    file with several structural errors reports them all (``pugu check``).
+    """
+    errors: list[PugDefinitionError] = []
+    left_out: list[Section | None] = []
+    document = _build(sfile, _Recovery(errors, left_out))
+    named = {Section.CONCEPTS, Section.FUNCTIONS, Section.PARAMETERS, None}
+    return Built(document, tuple(errors), not named.intersection(left_out))
+
+
+class _Recovery:
+    """Where `_build` puts the errors it recovers from, with their sections."""
+
+    __slots__ = ("errors", "left_out")
+
+    def __init__(
+        self, errors: list[PugDefinitionError], left_out: list[Section | None]
+    ) -> None:
+        self.errors = errors
+        self.left_out = left_out
+
+    def note(self, error: PugDefinitionError, section: Section | None) -> None:
+        self.errors.append(error)
+        self.left_out.append(section)
+
+
+def _build(sfile: SFile, recovery: _Recovery | None) -> Document:
+    """`build_document`; with `recovery`, bad forms are noted and left out."""
     found: dict[Section, list[Any]] = {section: [] for section in Section}
     scenario: ScenarioDef | None = None
     for form in sfile.forms:
-        slist = as_list(form, "a section such as (concepts ...) or (scenario ...)")
-        if not slist.items:
-            raise fail("empty top-level form ()", "(SECTION ...)", slist)
-        word = as_symbol(slist.items[0], "a section name")
-        if word == "scenario":
-            if scenario is not None:
-                raise fail(
-                    "second scenario in one file", "one scenario per file", slist
-                )
-            scenario = build_scenario(slist)
+        try:
+            built = _top_form(form, scenario is not None)
+        except PugDefinitionError as error:
+            if recovery is None:
+                raise
+            recovery.note(error, None)
             continue
-        section = _section(word, slist)
-        found[section].extend(_SECTIONS[section](item) for item in slist.items[1:])
+        if isinstance(built, ScenarioDef):
+            scenario = built
+            continue
+        section, slist = built
+        for item in slist.items[1:]:
+            try:
+                found[section].append(_SECTIONS[section](item))
+            except PugDefinitionError as error:
+                if recovery is None:
+                    raise
+                recovery.note(error, section)
     module = Module(
         file=sfile.span.file,
         parameters=tuple(found[Section.PARAMETERS]),
@@ -248,6 +307,19 @@ def build_document(sfile: SFile) -> Document:
     return Document(module, scenario)
 
 
+def _top_form(form: SExpr, have_scenario: bool) -> ScenarioDef | tuple[Section, SList]:
+    """A top-level form: the scenario built, or a section and its list."""
+    slist = as_list(form, "a section such as (concepts ...) or (scenario ...)")
+    if not slist.items:
+        raise fail("empty top-level form ()", "(SECTION ...)", slist)
+    word = as_symbol(slist.items[0], "a section name")
+    if word == "scenario":
+        if have_scenario:
+            raise fail("second scenario in one file", "one scenario per file", slist)
+        return build_scenario(slist)
+    return _section(word, slist), slist
+
+
 def _section(word: str, form: SList) -> Section:
     try:
         return Section(word)
@@ -255,6 +327,7 @@ def _section(word: str, form: SList) -> Section:
         names = ", ".join(section.value for section in Section)
         raise fail(
             f"unknown section {quoted(word)}",
-            f"one of {names}, scenario",
+            f"one of {names}, scenario"
+            f"{suggest(word, [*(section.value for section in Section), 'scenario'])}",
             form.items[0],
         ) from None

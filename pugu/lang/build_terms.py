@@ -11,6 +11,7 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from pugu.errors import PugDefinitionError
+from pugu.lang.nearby import closest
 from pugu.lang.sexpr import AtomKind, SAtom, SExpr, SList
 from pugu.lang.span import quoted
 from pugu.lang.syntax import (
@@ -267,8 +268,10 @@ def build_field_values(
             raise fail(f"in {label}: found {describe(key)}", "a :field name", key)
         if key.name not in builders:
             allowed = " ".join(f":{name}" for name in builders)
+            near = closest(key.name, builders)
+            hint = f" (did you mean :{near}?)" if near else ""
             raise fail(
-                f"in {label}: unknown field {key.text}", f"one of {allowed}", key
+                f"in {label}: unknown field {key.text}", f"one of {allowed}{hint}", key
             )
         if key.name in seen:
             first = seen[key.name].span.location()

@@ -65,6 +65,29 @@ class _Frame:
         self.pending: list[Comment] = []
 
 
+def _likely_place(items: list[SExpr]) -> str:
+    """Where a ``)`` is likely missing inside an unclosed list, as a clause.
+
+    An unclosed section is often one whose last rule took the ``)`` a rule
+    above lacks: that rule holds a list that starts a later line at or left
+    of its own column, as its next sibling would. The first such list, in
+    reading order, is named; none, the empty string.
+    """
+    stack = [item for item in reversed(items) if isinstance(item, SList)]
+    while stack:
+        form = stack.pop()
+        for item in form.items:
+            span = item.span
+            if isinstance(item, SList) and span.line > form.span.line:
+                if span.col <= form.span.col:
+                    return (
+                        f" (likely the list at {form.span.line}:{form.span.col} "
+                        f"lacks its ) before {span.line}:{span.col})"
+                    )
+        stack.extend(item for item in reversed(form.items) if isinstance(item, SList))
+    return ""
+
+
 def read_file(path: Path | str, limits: ReaderLimits | None = None) -> SFile:
     """Read the regular file at `path`, at most ``max-file-bytes`` of it.
 
@@ -141,7 +164,9 @@ class _Reader:
         if len(self.stack) > 1:
             frame = self.stack[-1]
             raise PugSyntaxError(
-                "unclosed list: expected a ) to match this (", frame.open_span
+                "unclosed list: expected a ) to match this ("
+                + _likely_place(frame.items),
+                frame.open_span,
             )
         end = Span(self.source, self.line, 1, self.line, 1)
         return SFile(

@@ -1,0 +1,55 @@
+"""A failed command's error as one JSON object, for ``--json`` (issue 24).
+
+A command given ``--json`` that fails on bad input still prints its message
+on standard error, and prints on standard output one object a script can
+read: ``{"error": {"message", "file", "line", "column", "code"}}`` with the
+schema and pugu versions. The code is the checker's (``E107``) when the
+checker refused the file, else the code ``pugu check`` gives the error's
+kind (``E001`` to ``E004``), or null for a usage error. The exit code is
+the same as without ``--json``.
+"""
+
+from __future__ import annotations
+
+import click
+
+from pugu.cli.options import emit_json
+from pugu.errors import PugError
+
+
+def wants_json(args: list[str]) -> bool:
+    """Whether the command line asks for JSON output (``--json``, before ``--``)."""
+    return "--json" in (args[: args.index("--")] if "--" in args else args)
+
+
+def error_json(error: PugError) -> None:
+    """Print `error` as the ``error`` object of a ``--json`` command."""
+    from pugu.kb.check import error_code  # here: only a failed command asks
+
+    span = error.span
+    emit_json(
+        {
+            "error": {
+                "message": error.message,
+                "file": span.file if span else None,
+                "line": span.line if span else None,
+                "column": span.col if span else None,
+                "code": error.code or error_code(error),
+            }
+        }
+    )
+
+
+def usage_json(error: click.ClickException) -> None:
+    """Print a usage error (a bad option, a missing argument) as an ``error`` object."""
+    emit_json(
+        {
+            "error": {
+                "message": error.format_message(),
+                "file": None,
+                "line": None,
+                "column": None,
+                "code": None,
+            }
+        }
+    )
