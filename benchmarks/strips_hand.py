@@ -138,8 +138,10 @@ def hand_action(state: State, skill: str, args: tuple[str, ...]) -> Fact | None:
     target.
     """
     del state
-    if skill in ("pick-up", "put-down") and len(args) == 1:
+    if skill == "pick-up" and len(args) == 1:
         return (skill, *args)
+    if skill == "put-down" and len(args) in (1, 2):  # (put-down ?a ?t): the table
+        return (skill, args[0])
     if skill in ("stack", "unstack") and len(args) == 2:
         return (skill, *args)
     if skill == "unstack-off" and len(args) == 2:

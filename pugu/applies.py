@@ -27,7 +27,9 @@ from pugu.mind.intentions import Intention, bind_skill
 from pugu.mind.state import Percepts, State
 
 
-def entity_problem(skill: Skill, intention: Intention, percepts: Percepts) -> str | None:
+def entity_problem(
+    skill: Skill, intention: Intention, percepts: Percepts
+) -> str | None:
     """What is wrong with the entities `intention` names, or None.
 
     Each argument must name a percept; where one of the skill's elements
@@ -46,7 +48,9 @@ def entity_problem(skill: Skill, intention: Intention, percepts: Percepts) -> st
             wanted = "an entity of the scenario's percepts"
             if element is not None:
                 wanted = f"{_a(element.kind)} of the scenario's percepts"
-            return f"unknown entity {name} in {intention.text()}: expected {wanted}{hint}"
+            return (
+                f"unknown entity {name} in {intention.text()}: expected {wanted}{hint}"
+            )
         if element is not None and element.kind != percept.kind:
             return (
                 f"{name} in {intention.text()} is {_a(percept.kind)}, but skill "
@@ -130,7 +134,8 @@ def why_still(
         if reason != APPLIES:
             return f"{intention.text()} does not apply: {reason}"
     names = " ".join(i.text() for i in intentions)
-    return f"{names} {'applies' if len(intentions) == 1 else 'apply'}, but no control changes anything"
+    verb = "applies" if len(intentions) == 1 else "apply"
+    return f"{names} {verb}, but no control changes anything"
 
 
 def pattern_text(pattern: Condition) -> str:

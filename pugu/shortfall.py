@@ -36,6 +36,7 @@ from pugu.trace.tracer import NullTracer
 MORE = "for more, plan with --trace run.jsonl, then run pugu explain run.jsonl"
 """The line that points at the trace and its explanation."""
 
+
 def shortfall(problem: Problem, result: PlanResult) -> list[str]:
     """Why `result` is not solved, in a line or two, then `MORE`; none if solved."""
     if result.status is PlanStatus.SOLVED:
@@ -111,7 +112,9 @@ def _unretrievable(problem: Problem, state: State, goal: Target) -> str:
     return "; ".join(reasons)
 
 
-def _unified(pattern: BeliefPattern, ids: tuple[str, ...]) -> Mapping[str, Value] | None:
+def _unified(
+    pattern: BeliefPattern, ids: tuple[str, ...]
+) -> Mapping[str, Value] | None:
     """The target's variables bound to `ids`, or None where they clash."""
     if len(pattern.ids) != len(ids):
         return None
@@ -123,4 +126,3 @@ def _unified(pattern: BeliefPattern, ids: tuple[str, ...]) -> Mapping[str, Value
         elif env.setdefault(slot.var, name) != name:
             return None
     return env
-

@@ -28,7 +28,6 @@ import click
 
 from pugu import __version__
 from pugu.cli.commands import LazyCommands
-from pugu.cli.failure import error_json, usage_json, wants_json
 from pugu.cli.exits import (
     EXIT_BAD_INPUT,
     EXIT_INTERRUPTED,
@@ -36,6 +35,7 @@ from pugu.cli.exits import (
     EXIT_PROBLEMS,
     EXIT_RESOURCE,
 )
+from pugu.cli.failure import error_json, usage_json, wants_json
 from pugu.cli.output import exited_for, flushed, is_output_error, report
 from pugu.cli.signals import CPU_GRACE, CpuLimitExpired, stop_signals
 from pugu.errors import PugError, PugInterrupted, PugResourceError

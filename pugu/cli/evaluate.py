@@ -9,7 +9,7 @@ from typing import Any
 import click
 
 from pugu.cli.exits import EXIT_RESOURCE
-from pugu.cli.options import emit_json, json_option, load, set_option
+from pugu.cli.options import emit_json, json_option, load, quiet_option, set_option
 from pugu.cli.run import cycle_limit_option, noise_option, world_option
 from pugu.cli.signals import CpuLimitExpired, rearm_cpu_limit
 from pugu.execution.execute import Execution, Options
@@ -86,6 +86,7 @@ def evaluate(
 @click.option("--seed", type=int, default=0, show_default=True, help="First seed.")
 @cycle_limit_option
 @set_option
+@quiet_option
 @json_option
 def evaluate_command(
     scenarios: tuple[str, ...],
@@ -96,6 +97,7 @@ def evaluate_command(
     cycle_limit: int,
     sets: tuple[str, ...],
     as_json: bool,
+    quiet: bool,
 ) -> int:
     """Execute each SCENARIO --runs times and print its success rate.
 
@@ -105,7 +107,9 @@ def evaluate_command(
     options = Options(cycle_limit=cycle_limit, before_planning=rearm_cpu_limit)
     found: list[Evaluation] = []
     for name in scenarios:  # each planning call has the whole cpu-limit
-        found.append(evaluate(load(name, sets), world, runs, profile, options, seed))
+        found.append(
+            evaluate(load(name, sets, quiet), world, runs, profile, options, seed)
+        )
         if found[-1].stopped:
             break
     if as_json:

@@ -6,7 +6,14 @@ import click
 from rich.console import Console
 from rich.table import Table
 
-from pugu.cli.options import emit_json, inputs, json_option, load, set_option
+from pugu.cli.options import (
+    emit_json,
+    inputs,
+    json_option,
+    load,
+    quiet_option,
+    set_option,
+)
 from pugu.inference import infer
 from pugu.mind.semantics import satisfied
 from pugu.mind.state import State
@@ -16,10 +23,13 @@ from pugu.processing import initial_percepts
 @click.command("infer")
 @click.argument("scenario")
 @set_option
+@quiet_option
 @json_option
-def infer_command(scenario: str, sets: tuple[str, ...], as_json: bool) -> int:
+def infer_command(
+    scenario: str, sets: tuple[str, ...], as_json: bool, quiet: bool
+) -> int:
     """Print the beliefs inferred from SCENARIO's percepts (exit 0; 2 on bad input)."""
-    problem = load(scenario, sets)
+    problem = load(scenario, sets, quiet)
     state = infer(problem.kb, initial_percepts(problem), problem.settings)
     if as_json:
         emit_json(

@@ -49,14 +49,30 @@ def json_option(function: F) -> F:
     )(function)
 
 
-def load(scenario: str, sets: Sequence[str]) -> Problem:
-    """The problem a command-line argument names, with ``--set`` applied."""
+def quiet_option(function: F) -> F:
+    """``--quiet``: do not show the checker's warnings for the files loaded."""
+    return click.option(
+        "--quiet",
+        is_flag=True,
+        help="Do not show the checker's warnings for the files loaded.",
+    )(function)
+
+
+def load(scenario: str, sets: Sequence[str], quiet: bool = True) -> Problem:
+    """The problem a command-line argument names, with ``--set`` applied.
+
+    Unless `quiet`, the checker's warnings for the files loaded are shown
+    on standard error first (``pugu check`` shows them too).
+    """
     overrides = [parse_assignment(text) for text in sets]
     # Loading (reading, checking, compiling) runs under the command line's
     # cpu-limit (or the default) too, before the file's own can be known.
     arm_cpu_limit(loading_cpu_limit(overrides))
     problem = load_problem(resolve(scenario), overrides)
     arm_cpu_limit(problem.settings.cpu_limit)
+    if not quiet:
+        for warning in problem.warnings:
+            click.echo(warning.render(), err=True)
     return problem
 
 

@@ -7,7 +7,14 @@ from typing import Any
 
 import click
 
-from pugu.cli.options import emit_json, inputs, json_option, load, set_option
+from pugu.cli.options import (
+    emit_json,
+    inputs,
+    json_option,
+    load,
+    quiet_option,
+    set_option,
+)
 from pugu.cli.tracing import finish, run_trace, settings_json, trace_option
 from pugu.plans import PlanResult, PlanStatus, TaskPlan
 from pugu.shortfall import shortfall
@@ -32,6 +39,7 @@ EXIT_CODES = {
 @click.command("plan")
 @click.argument("scenario")
 @set_option
+@quiet_option
 @trace_option
 @json_option
 @click.option(
@@ -46,12 +54,13 @@ def plan_command(
     trace_path: Path | None,
     as_json: bool,
     detail: bool,
+    quiet: bool,
 ) -> int:
     """Find and rank task plans for SCENARIO's goals.
 
     Exit 0 solved; 1 partial or no plan; 2 bad input; 3 a limit was reached.
     """
-    problem = load(scenario, sets)
+    problem = load(scenario, sets, quiet)
     with run_trace(trace_path, "plan", problem) as tracer:
         result = plan_task(problem, tracer)
         finish(tracer, result.status.value, _stats(result, timed=False, limit=True))

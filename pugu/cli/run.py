@@ -7,7 +7,7 @@ from typing import Any
 
 import click
 
-from pugu.cli.options import emit_json, json_option, load, set_option
+from pugu.cli.options import emit_json, json_option, load, quiet_option, set_option
 from pugu.cli.signals import rearm_cpu_limit
 from pugu.cli.tracing import finish, run_trace, trace_option
 from pugu.errors import PugError
@@ -69,6 +69,7 @@ def cycle_limit_option(function: Any) -> Any:
     "-o", "output", type=click.Path(path_type=Path), help="Write a picture (PNG)."
 )
 @set_option
+@quiet_option
 @trace_option
 @json_option
 def run_command(
@@ -83,6 +84,7 @@ def run_command(
     sets: tuple[str, ...],
     trace_path: Path | None,
     as_json: bool,
+    quiet: bool,
 ) -> int:
     """Execute SCENARIO's best plan in a world until its goals hold.
 
@@ -91,7 +93,7 @@ def run_command(
     if animate is not None and animate.suffix.lower() != ".gif":
         raise PugError(f"cannot animate to {animate}: expected a name ending in .gif")
     refuse_inputs([output, animate], [])  # before any work
-    problem = load(scenario, sets)
+    problem = load(scenario, sets, quiet)
     refuse_inputs([output, animate], [f.path for f in problem.files])
     profile = parse_noise(noise)
     changes = tuple(parse_surprise(text) for text in surprises)

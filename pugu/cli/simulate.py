@@ -14,7 +14,15 @@ from typing import Any
 import click
 from rich.console import Console
 
-from pugu.cli.options import emit_json, inputs, json_option, load, set_option
+from pugu.applies import why_still
+from pugu.cli.options import (
+    emit_json,
+    inputs,
+    json_option,
+    load,
+    quiet_option,
+    set_option,
+)
 from pugu.cli.replay import (
     Replayed,
     SavedPlan,
@@ -23,7 +31,6 @@ from pugu.cli.replay import (
     read_plan,
     replay,
 )
-from pugu.applies import why_still
 from pugu.cli.tracing import finish, run_trace, trace_option
 from pugu.errors import PugScenarioError
 from pugu.inference import infer
@@ -32,7 +39,14 @@ from pugu.kb.load import Problem
 from pugu.mind.intentions import Intention, Target, target_of
 from pugu.notation import parse_target, scenario_intention
 from pugu.processing import initial_percepts
-from pugu.simulation import Ending, Simulation, Step, problem_goals, summarize, trajectory
+from pugu.simulation import (
+    Ending,
+    Simulation,
+    Step,
+    problem_goals,
+    summarize,
+    trajectory,
+)
 
 
 @click.command("simulate")
@@ -53,6 +67,7 @@ from pugu.simulation import Ending, Simulation, Step, problem_goals, summarize, 
 )
 @plan_options
 @set_option
+@quiet_option
 @trace_option
 @json_option
 def simulate_command(
@@ -64,6 +79,7 @@ def simulate_command(
     sets: tuple[str, ...],
     trace_path: Path | None,
     as_json: bool,
+    quiet: bool,
 ) -> int:
     """Simulate INTENTIONS (or a saved --plan) from SCENARIO's initial state.
 
@@ -76,7 +92,7 @@ def simulate_command(
         )
     if plan_path is None and not intentions:
         raise click.UsageError("expected an --intention (repeatable) or --plan")
-    problem = load(scenario, sets)
+    problem = load(scenario, sets, quiet)
     if plan_path is not None:
         plan = read_plan(plan_path, problem, rank)
         return _replay_plan(problem, plan, trace_path, as_json)

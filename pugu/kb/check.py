@@ -46,6 +46,8 @@ E116  id-count               a belief pattern with the wrong number of ids
 E117  expression-depth       an expression nested past the compiler's limit
 E118  call-depth             a chain of function calls past the compiler's
                              limit of 100
+E119  symbol-value           a motive's ``:function`` or a concept's
+                             ``:veracity`` that is a bare symbol
 W201  unbound-parameter      a skill or process parameter no pattern binds
 W202  missing-attribute      a pattern needing an attribute no percept has
 W203  unknown-type           an ``:elements`` type nothing else mentions
@@ -61,6 +63,12 @@ W210  missing-head-attribute a pattern asking a concept for an attribute
                              its head does not give
 W211  negated-attribute      an attribute in ``(not (CONCEPT ...))``, which
                              is not matched: negation tests the ids alone
+W212  unknown-change         a process's ``:changes`` attribute that no
+                             percept or control of its type has
+W213  id-count-differs       rules of one concept relating different numbers
+                             of ids
+W214  target-variable        a skill's ``:target`` id that is a variable but
+                             not one of its parameters
 ====  =====================  ==============================================
 """
 
@@ -76,6 +84,7 @@ from pugu.errors import (
     PugSyntaxError,
 )
 from pugu.expr.builtins import BUILTINS, SPECIAL_FORMS
+from pugu.kb.check_forms import check_concept_ids, check_forms
 from pugu.kb.check_graph import (
     check_call_depth,
     check_negation_cycles,
@@ -130,6 +139,8 @@ def check_documents(documents: Sequence[Document]) -> list[Diagnostic]:
         *check_duplicates(index),
         *check_builtin_names(index),
         *check_references(index),
+        *check_forms(index),
+        *check_concept_ids(index),
         *check_recursion(index),
         *check_call_depth(index),
         *check_negation_cycles(index),

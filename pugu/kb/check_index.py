@@ -223,5 +223,3 @@ def _token_at(line: str, name: str, start: int) -> int:
             return found
         found = line.find(name, found + 1)
     return -1
-
-

@@ -41,6 +41,7 @@ from pugu.lang.syntax import (
     ConceptDef,
     MotiveDef,
     Pattern,
+    ProcessDef,
     ScenarioDef,
     SkillDef,
     Sym,
@@ -55,6 +56,7 @@ def check_scenario(index: Index, scenario: ScenarioDef) -> list[Diagnostic]:
         *_check_percepts(scenario),
         *_check_controls(index, scenario),
         *_check_attributes(index, scenario),
+        *_check_changes(index, scenario),
         *_check_types(index, scenario),
         *_check_goal_entities(scenario),
         *_check_unused_concepts(index, scenario),
@@ -174,6 +176,43 @@ def _check_attributes(index: Index, scenario: ScenarioDef) -> list[Diagnostic]:
     return out
 
 
+def _check_changes(index: Index, scenario: ScenarioDef) -> list[Diagnostic]:
+    """A process changing an attribute its type's percepts and controls lack.
+
+    Such a change reaches no entity (a misspelt ``^batery`` where the
+    percepts say ``^battery``): the attribute the process meant is left as
+    it was.
+    """
+    given: dict[str, set[str]] = {}
+    for percept in scenario.percepts:
+        given.setdefault(percept.kind, {"id"}).update(a for a, _ in percept.attrs)
+    for control in scenario.controls:
+        if control.kind in given:
+            given[control.kind].add(control.attr)
+    out: list[Diagnostic] = []
+    for label, rule in index.rules():
+        if not isinstance(rule, ProcessDef):
+            continue
+        for update in rule.changes:
+            have = given.get(update.kind)
+            if have is None:
+                continue
+            for attr, _ in update.values:
+                if attr in have:
+                    continue
+                known = ", ".join(f"^{a}" for a in sorted(have - {"id"}))
+                out.append(
+                    warning(
+                        "W212",
+                        f"{label} changes ^{attr}, which no {update.kind} percept "
+                        f"or control has: expected one of {known}"
+                        f"{suggest(attr, have)}",
+                        name_span(update.span, f"^{attr}"),
+                    )
+                )
+    return out
+
+
 def _check_types(index: Index, scenario: ScenarioDef) -> list[Diagnostic]:
     present = {p.kind for p in scenario.percepts} | {c.kind for c in scenario.controls}
     mentions: Counter[str] = Counter()
@@ -198,7 +237,15 @@ def _check_types(index: Index, scenario: ScenarioDef) -> list[Diagnostic]:
 
 
 def _check_goal_entities(scenario: ScenarioDef) -> list[Diagnostic]:
+    """A goal naming an entity no percept has, as its id or a symbol value.
+
+    A symbol among a percept's attribute values (``^from N1``) names an
+    entity too: concepts may relate it without a percept of its own.
+    """
     entities = {p.ident for p in scenario.percepts}
+    entities.update(
+        v for p in scenario.percepts for _, v in p.attrs if isinstance(v, str)
+    )
     out: list[Diagnostic] = []
     for goal in scenario.goals:
         for term in goal.ids:

@@ -65,6 +65,8 @@ class Problem:
     goals: tuple[BeliefPattern, ...]
     settings: Settings
     files: tuple[LoadedFile, ...]
+    warnings: tuple[Diagnostic, ...] = ()
+    """The checker's warnings for the files (errors stop loading)."""
 
 
 Reader = Callable[[Path, ReaderLimits | None], SFile]
@@ -222,7 +224,8 @@ def problem_of(
     files: Sequence[LoadedFile], overrides: Iterable[tuple[str, Value]] = ()
 ) -> Problem:
     """Check and compile files already read (knowledge first, problem file last)."""
-    raise_first_error(check_documents(files_documents(files)))
+    diagnostics = check_documents(files_documents(files))
+    raise_first_error(diagnostics)
     scenario = files[-1].document.scenario
     if scenario is None:
         raise PugScenarioError(
@@ -241,6 +244,7 @@ def problem_of(
         goals,
         settings,
         tuple(files),
+        tuple(d for d in diagnostics if d.severity is Severity.WARNING),
     )
 
 

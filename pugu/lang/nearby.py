@@ -21,9 +21,7 @@ CUTOFF = 0.6
 """How alike (0 to 1, `difflib`'s ratio) a candidate must be to be suggested."""
 
 
-def closest(
-    name: str, candidates: Iterable[str], cutoff: float = CUTOFF
-) -> str | None:
+def closest(name: str, candidates: Iterable[str], cutoff: float = CUTOFF) -> str | None:
     """The candidate closest to `name`, if one is at least `cutoff` alike."""
     pool = set(itertools.islice(candidates, 4 * MAX_SUGGESTION_CANDIDATES + 1))
     if len(pool) > MAX_SUGGESTION_CANDIDATES:

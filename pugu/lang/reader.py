@@ -78,12 +78,12 @@ def _likely_place(items: list[SExpr]) -> str:
         form = stack.pop()
         for item in form.items:
             span = item.span
-            if isinstance(item, SList) and span.line > form.span.line:
-                if span.col <= form.span.col:
-                    return (
-                        f" (likely the list at {form.span.line}:{form.span.col} "
-                        f"lacks its ) before {span.line}:{span.col})"
-                    )
+            later = span.line > form.span.line and span.col <= form.span.col
+            if isinstance(item, SList) and later:
+                return (
+                    f" (likely the list at {form.span.line}:{form.span.col} "
+                    f"lacks its ) before {span.line}:{span.col})"
+                )
         stack.extend(item for item in reversed(form.items) if isinstance(item, SList))
     return ""
 

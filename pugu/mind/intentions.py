@@ -51,8 +51,9 @@ def target_of(skill: Skill, args: tuple[str, ...]) -> Target:
     if ids is None:
         raise PugDefinitionError(
             f"skill {skill.name}: its :target uses a variable that is not one of its "
-            "parameters: expected target ids bound by the head",
+            "parameters (W214 of pugu check): expected target ids bound by the head",
             skill.target.span,
+            "W214",
         )
     return Target((skill.target.predicate, ids), skill.target.negated)
 

@@ -32,7 +32,10 @@ GENERATED: dict[str, Callable[[Path], Path]] = {"too-big": _write_too_big}
 """Cases written at test time instead of committed."""
 
 EXIT_CODES = {
+    "id-count-differs": 0,
+    "misspelt-change": 0,
     "missing-knowledge": 2,
+    "target-variable": 0,
     "too-big": 3,
     "too-deep": 3,
     "warnings-only": 0,
