@@ -47,7 +47,7 @@ from pugu.errors import PugError, PugInterrupted, PugResourceError
 @click.pass_context
 def cli(ctx: click.Context, debug: bool) -> None:
     """pugu: the PUG/U cognitive architecture for embodied agents."""
-    ctx.obj = {"debug": debug}
+    ctx.ensure_object(dict)["debug"] = debug
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -68,20 +68,21 @@ def main(argv: list[str] | None = None) -> int:
 def _run(args: list[str]) -> int:
     """The command's exit code, every failure turned into a message."""
     debug = "--debug" in args
+    state: dict[str, object] = {}  # the commands' shared object (ctx.obj)
     try:
-        result = cli.main(args=args, prog_name="pugu", standalone_mode=False)
+        result = cli.main(args=args, prog_name="pugu", standalone_mode=False, obj=state)
     except PugError as error:
         if debug:
             _print_traceback()
         click.echo(error.render(), err=True)
-        if wants_json(args):
+        if wants_json(args, state):
             error_json(error)
         return error.exit_code
     except click.exceptions.Exit as done:
         return int(done.exit_code)
     except click.ClickException as error:
         error.show()
-        if wants_json(args):
+        if wants_json(args, state):
             usage_json(error)
         return EXIT_BAD_INPUT
     except RecursionError:

@@ -31,6 +31,10 @@ and to the trace's ``ranking`` event, and the forward-chaining fallback's
 """
 
 
+EMITTED = "json_emitted"
+"""The key of the commands' shared object (``ctx.obj``) that `emit_json` sets."""
+
+
 def set_option(function: F) -> F:
     """``--set NAME=VALUE``, repeatable: override a setting or parameter."""
     return click.option(
@@ -111,3 +115,6 @@ def emit_json(payload: dict[str, Any], problem: Problem | None = None) -> None:
     import json  # here: only --json prints JSON (start-up, issue 17)
 
     click.echo(json.dumps(body, sort_keys=True, allow_nan=False, indent=2))
+    context = click.get_current_context(silent=True)
+    if context is not None and isinstance(context.find_root().obj, dict):
+        context.find_root().obj[EMITTED] = True

@@ -39,12 +39,18 @@ class Diagnostic:
         return f"{self.span.location()}: {head}\n{self.span.excerpt()}"
 
     def to_json(self) -> dict[str, object]:
-        """The diagnostic as ``{file, line, column, severity, code, message}``."""
+        """The diagnostic as ``{file, line, column, severity, code, message}``.
+
+        ``end_line`` and ``end_column`` say where its span ends (the column
+        just past it, as ``column`` is 1-based); null without a span.
+        """
         span = self.span
         return {
             "file": span.file if span else None,
             "line": span.line if span else None,
             "column": span.col if span else None,
+            "end_line": span.end_line if span else None,
+            "end_column": span.end_col if span else None,
             "severity": self.severity.value,
             "code": self.code,
             "message": self.message,

@@ -1,0 +1,387 @@
+"""Failures that say why (issue 24): each message as golden data, and each behaviour.
+
+``golden/clear-answers/NAME.txt`` holds what a command prints on standard
+error for one case (`CASES`), and its exit code on the first line. The
+scenarios are written into a temporary folder, the command runs from there,
+so messages name files relatively. Refresh with ``pytest --update-golden``.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+from helpers import TWO_PLACES
+
+from pugu.cli import main
+from pugu.domains import DOMAINS_DIR
+
+GOLDEN = Path(__file__).parent / "golden" / "clear-answers"
+
+UNREACHABLE = "(approaching ^id (R1 O1))"
+"""A goal no skill targets: the avoid skills aim at its negation."""
+
+
+def rover_copy(folder: Path, name: str, goal: str | None = None) -> Path:
+    """A shipped rover scenario beside a copy of the knowledge, its goal replaced."""
+    rover = DOMAINS_DIR / "rover"
+    (folder / "rover.pug").write_bytes((rover / "rover.pug").read_bytes())
+    text = (rover / "scenarios" / f"{name}.pug").read_text(encoding="utf-8")
+    text = text.replace('"../rover.pug"', '"rover.pug"')
+    if goal is not None:
+        start = text.index(":goals (") + len(":goals (")
+        end = text.index(")))", start) + 2
+        text = text[:start] + goal + text[end:]
+    path = folder / f"{name}.pug"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def misspelt_vacuum(folder: Path) -> Path:
+    """Vacuum recharge whose drive process changes ^batery (the percepts: ^battery)."""
+    vacuum = DOMAINS_DIR / "vacuum"
+    knowledge = (vacuum / "vacuum.pug").read_text(encoding="utf-8")
+    wrong = knowledge.replace(
+        ":changes ((robot ^id ?r ^x ?v ^battery",
+        ":changes ((robot ^id ?r ^x ?v ^batery",
+    )
+    assert wrong != knowledge
+    (folder / "vacuum.pug").write_text(wrong, encoding="utf-8")
+    text = (vacuum / "scenarios" / "recharge.pug").read_text(encoding="utf-8")
+    path = folder / "recharge.pug"
+    path.write_text(text.replace('"../vacuum.pug"', '"vacuum.pug"'), encoding="utf-8")
+    return path
+
+
+def two_places(folder: Path) -> Path:
+    path = folder / "two-places.pug"
+    path.write_text(TWO_PLACES, encoding="utf-8")
+    return path
+
+
+Case = Callable[[Path], list[str]]
+
+CASES: dict[str, Case] = {
+    "plan-no-skill": lambda f: [
+        "plan",
+        rover_copy(f, "navigation", UNREACHABLE).name,
+    ],
+    "plan-conditions": lambda f: [
+        "plan",
+        rover_copy(f, "navigation").name,
+        "--set",
+        "max-motion-plans=1",
+    ],
+    "plan-partial": lambda f: ["plan", two_places(f).name],
+    "plan-limit": lambda f: ["plan", "rover/selection", "--set", "node-limit=2"],
+    "plan-warnings": lambda f: ["plan", misspelt_vacuum(f).name],
+    "simulate-unknown-entity": lambda f: [
+        "simulate",
+        "rover/obstacles",
+        "--intention",
+        "(move-to R1 O9)",
+    ],
+    "simulate-wrong-type": lambda f: [
+        "simulate",
+        "rover/obstacles",
+        "--intention",
+        "(move-to O1 R1)",
+    ],
+    "simulate-no-change": lambda f: [
+        "simulate",
+        "rover/delivery",
+        "--intention",
+        "(deposit R1 S1 O1)",
+    ],
+    "scenario-near-miss": lambda f: ["plan", "rover/obstacels"],
+    "setting-near-miss": lambda f: [
+        "plan",
+        "rover/navigation",
+        "--set",
+        "max_solutions=2",
+    ],
+}
+
+
+def run(capsys: pytest.CaptureFixture[str], args: list[str]) -> tuple[int, str, str]:
+    capsys.readouterr()
+    code = main(args)
+    out, err = capsys.readouterr()
+    assert "Traceback" not in err and "internal error" not in err, err
+    return code, out, err
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_message_matches_golden(
+    name: str,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+    update_golden: bool,
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(capsys, CASES[name](tmp_path))
+    text = f"exit {code}\n{err}"
+    golden = GOLDEN / f"{name}.txt"
+    if update_golden:
+        golden.parent.mkdir(parents=True, exist_ok=True)
+        golden.write_text(text, encoding="utf-8")
+    assert golden.exists(), f"no golden file {golden.name}; run --update-golden"
+    assert text == golden.read_text(encoding="utf-8")
+
+
+# -- pugu plan: why no plan, which goals a partial plan misses ------------------
+
+
+def test_no_plan_names_the_goal_with_no_skill_and_the_explanation(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = rover_copy(tmp_path, "navigation", UNREACHABLE)
+    code, out, err = run(capsys, ["plan", str(path)])
+    assert code == 1
+    # standard output is what it was: the status line alone
+    assert out.startswith("status: no_plan;") and out.count("\n") == 1
+    lines = err.splitlines()
+    assert len(lines) == 2
+    assert UNREACHABLE in lines[0] and "no skill has a :target" in lines[0]
+    assert "--trace run.jsonl" in lines[1] and "pugu explain run.jsonl" in lines[1]
+
+
+def test_no_plan_names_the_unmet_condition_and_the_limit(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = rover_copy(tmp_path, "navigation")
+    args = ["plan", str(path), "--set", "max-motion-plans=1"]
+    code, _, err = run(capsys, args)
+    assert code == 1
+    assert "needs (robot-oblique ^id (R1 O1)) first" in err
+    assert "max-motion-plans 1" in err
+
+
+def test_a_partial_plan_names_the_goals_it_misses(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code, out, err = run(capsys, ["plan", str(two_places(tmp_path)), "--json"])
+    data = json.loads(out)
+    assert code == 1 and data["status"] == "partial"
+    missed = data["plans"][0]["goals_unmet"]
+    assert missed and data["why"][0] == f"partial: the best plan misses {missed[0]}"
+    assert err == ""  # with --json the reasons are in the object only
+
+
+def test_json_gains_why_only_when_not_solved(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    _, out, _ = run(capsys, ["plan", "rover/navigation", "--json"])
+    assert "why" not in json.loads(out)
+    path = rover_copy(tmp_path, "navigation", UNREACHABLE)
+    _, out, _ = run(capsys, ["plan", str(path), "--json"])
+    why = json.loads(out)["why"]
+    assert len(why) == 2 and why[0].startswith("no plan: ")
+
+
+def test_a_solved_plan_prints_nothing_more(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    code, _, err = run(capsys, ["plan", "rover/obstacles"])
+    assert code == 0 and err == ""
+
+
+# -- pugu simulate: the entities of an intention, and a no_change ending ---------
+
+
+@pytest.mark.parametrize(
+    ("intention", "expected"),
+    [
+        ("(move-to R1 O9)", "unknown entity O9"),
+        ("(move-to R2 O3)", "(did you mean R1?)"),
+        ("(move-to O1 R1)", "O1 in (move-to O1 R1) is an object"),
+        ("(grasp R1 O1)", "expected a sensor"),
+    ],
+)
+def test_an_intention_with_a_bad_entity_is_bad_input(
+    intention: str, expected: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    scenario = "rover/delivery" if "grasp" in intention else "rover/obstacles"
+    code, out, err = run(capsys, ["simulate", scenario, "--intention", intention])
+    assert code == 2 and out == ""
+    assert err.startswith("error: ") and expected in err
+    assert "did you mean" in err or "(one of " in err
+
+
+def test_no_change_names_the_intention_and_its_first_failing_pattern(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    args = ["simulate", "rover/delivery", "--intention", "(deposit R1 S1 O1)"]
+    code, _, err = run(capsys, args)
+    assert code == 1
+    assert err == (
+        "no change: (deposit R1 S1 O1) does not apply: its :conditions pattern "
+        "(robot-at ^id (?r ?o)) fails\n"
+    )
+    code, out, _ = run(capsys, [*args, "--json"])
+    data = json.loads(out)
+    assert data["ending"] == "no_change" and "(robot-at ^id (?r ?o))" in data["why"]
+
+
+def test_a_run_that_moves_gives_no_reason(capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["simulate", "rover/navigation", "--intention", "(turn-to-oblique R1 O1)"]
+    code, out, err = run(capsys, [*args, "--json"])
+    assert code == 0 and err == "" and "why" not in json.loads(out)
+
+
+# -- warnings of the files loaded ------------------------------------------------
+
+
+@pytest.mark.parametrize("command", ["plan", "infer", "simulate", "run", "evaluate"])
+def test_commands_show_the_warnings_of_their_files_unless_quiet(
+    command: str,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    path = rover_copy(tmp_path, "navigation").name
+    with (tmp_path / "rover.pug").open("a", encoding="utf-8") as rover:
+        rover.write("(functions ((unused ?x) :value ?x))\n")
+    extra = ["--intention", "(move-to R1 O1)"] if command == "simulate" else []
+    extra += ["--runs", "1"] if command == "evaluate" else []
+    args = [command, path, *extra, "--json"]
+    code, out, err = run(capsys, args)
+    assert code in (0, 1)
+    assert err.startswith("rover.pug:") and "warning[W206]" in err
+    assert "error" not in json.loads(out)
+    _, quiet_out, quiet_err = run(capsys, [*args, "--quiet"])
+    assert "W206" not in quiet_err
+    assert json.loads(quiet_out).keys() == json.loads(out).keys()
+
+
+def test_check_strict_fails_on_a_misspelt_changed_attribute(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = str(misspelt_vacuum(tmp_path))
+    code, out, _ = run(capsys, ["check", "--strict", path])
+    assert code == 1 and "warning[W212]" in out and "(did you mean battery?)" in out
+    assert run(capsys, ["check", path])[0] == 0
+
+
+# -- checker gaps ----------------------------------------------------------------
+
+
+def test_a_target_variable_that_is_no_parameter_has_a_code_everywhere(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = rover_copy(tmp_path, "navigation")
+    rover = tmp_path / "rover.pug"
+    text = rover.read_text(encoding="utf-8")
+    rover.write_text(
+        text.replace("((move-to ?r ?o)", "((move-to ?r)", 1), encoding="utf-8"
+    )
+    code, out, _ = run(capsys, ["check", "--strict", str(path)])
+    assert code == 1 and "warning[W214]" in out
+    args = ["simulate", str(path), "--intention", "(move-to R1)", "--json"]
+    code, out, err = run(capsys, args)
+    assert code == 2 and "W214" in err
+    assert json.loads(out)["error"]["code"] == "W214"
+
+
+def test_goal_entities_named_as_attribute_values_draw_no_w209(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "links.pug"
+    path.write_text(
+        "(concepts ((linked ^id (?l ?n)) :elements ((link ^id ?l ^from ?n))))\n"
+        "(scenario links :percepts ((link ^id L1 ^from N1))\n"
+        "  :goals ((linked ^id (L1 N1)) (linked ^id (L1 N7))))\n",
+        encoding="utf-8",
+    )
+    _, out, _ = run(capsys, ["check", str(path)])
+    assert out.count("W209") == 1 and "names N7" in out and "names N1" not in out
+
+
+def test_every_structural_error_of_a_file_is_reported(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "two.pug"
+    path.write_text(
+        "(motives ((a ^id ?x) :function 1.0) ((b ^id ?x) :function 1.0))\n"
+        "(skills ((s ?x) :target (a ^id ?x) :veracty 1))\n",
+        encoding="utf-8",
+    )
+    code, out, _ = run(capsys, ["check", str(path)])
+    assert code == 1
+    assert out.count("error[E002]") == 3 and "(did you mean" not in out.split("\n")[0]
+    # loading still stops at the first
+    code, _, err = run(capsys, ["infer", str(path)])
+    assert code == 2 and err.count("error") == 1
+
+
+# -- --json on an error ----------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("args", "code", "error_code", "line"),
+    [
+        (["plan", "rover/obstacels"], 2, "E003", None),
+        (["plan", "rover/navigation", "--set", "max_solutions=2"], 2, "E003", None),
+        (
+            ["simulate", "rover/obstacles", "--intention", "(move-to R1 O9)"],
+            2,
+            "E003",
+            None,
+        ),
+        (["plan", "rover/navigation", "--bogus"], 2, None, None),
+        (["plan", "rover/selection", "--set", "max-depth=1"], 3, "E004", 5),
+    ],
+)
+def test_json_on_an_error_prints_one_error_object(
+    args: list[str],
+    code: int,
+    error_code: str | None,
+    line: int | None,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    plain, plain_out, plain_err = run(capsys, args)
+    found, out, err = run(capsys, [*args, "--json"])
+    assert found == plain == code and plain_out == ""
+    assert err == plain_err  # the message on standard error is unchanged
+    error: dict[str, Any] = json.loads(out)["error"]
+    assert set(error) == {"message", "file", "line", "column", "code"}
+    assert error["code"] == error_code and error["line"] == line
+    assert error["message"] and error["message"] in err
+
+
+def test_a_located_error_gives_its_file_line_and_column(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "bad.pug"
+    path.write_text(
+        "(concepts ((at ^id ?x) :elements ((robot ^id ?x))))\n"
+        "(scenario bad :percepts ((robot ^id R1)) :goals ((tat ^id R1)))\n",
+        encoding="utf-8",
+    )
+    code, out, _ = run(capsys, ["plan", str(path), "--json"])
+    error = json.loads(out)["error"]
+    assert code == 2
+    assert (error["line"], error["column"], error["code"]) == (2, 51, "E107")
+    assert error["file"] == str(path) and "(did you mean at?)" in error["message"]
+
+
+# -- pugu check --json: where each diagnostic ends -------------------------------
+
+
+def test_check_json_gives_end_line_and_end_column(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "bad.pug"
+    text = "(concepts ((at ^id ?x) :elements ((robot ^id ?x)) :veracty 1.0))\n"
+    path.write_text(text, encoding="utf-8")
+    _, out, _ = run(capsys, ["check", str(path), "--json"])
+    (diagnostic,) = json.loads(out)["diagnostics"]
+    assert diagnostic["line"] == diagnostic["end_line"] == 1
+    column = text.index(":veracty") + 1
+    assert (diagnostic["column"], diagnostic["end_column"]) == (column, column + 8)
+    assert "(did you mean :veracity?)" in diagnostic["message"]
