@@ -35,7 +35,6 @@ from pugu.cli.exits import (
     EXIT_PROBLEMS,
     EXIT_RESOURCE,
 )
-from pugu.cli.failure import error_json, usage_json, wants_json
 from pugu.cli.output import exited_for, flushed, is_output_error, report
 from pugu.cli.signals import CPU_GRACE, CpuLimitExpired, stop_signals
 from pugu.errors import PugError, PugInterrupted, PugResourceError
@@ -76,6 +75,8 @@ def _run(args: list[str]) -> int:
             _print_traceback()
         click.echo(error.render(), err=True)
         if wants_json(args, state):
+            from pugu.cli.failure import error_json  # here: only a failure asks
+
             error_json(error)
         return error.exit_code
     except click.exceptions.Exit as done:
@@ -83,6 +84,8 @@ def _run(args: list[str]) -> int:
     except click.ClickException as error:
         error.show()
         if wants_json(args, state):
+            from pugu.cli.failure import usage_json  # here: only a failure asks
+
             usage_json(error)
         return EXIT_BAD_INPUT
     except RecursionError:
@@ -104,6 +107,19 @@ def _run(args: list[str]) -> int:
     except Exception as error:  # a bug in pugu: say so, without a traceback
         return _internal(error, debug)
     return int(result) if isinstance(result, int) else EXIT_OK
+
+
+def wants_json(args: list[str], state: dict[str, object]) -> bool:
+    """Whether a failed command prints its error as JSON (`pugu.cli.failure`).
+
+    The command line asks for JSON (``--json``, before any ``--``) and the
+    command printed no JSON object yet (`state`, the commands' shared
+    object, where `pugu.cli.options.emit_json` notes one), so standard
+    output holds one object either way.
+    """
+    if state.get("json_emitted"):  # pugu.cli.options.EMITTED
+        return False
+    return "--json" in (args[: args.index("--")] if "--" in args else args)
 
 
 def _os_error(error: OSError, debug: bool) -> int:

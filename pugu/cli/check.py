@@ -26,7 +26,7 @@ from pugu.kb.check import error_code
 from pugu.kb.diagnostics import Diagnostic, Severity
 from pugu.kb.knowledge_base import compile_knowledge, declared_parameters
 from pugu.kb.load import LoadedFile, check_loaded, read_documents
-from pugu.lang.reader import ReaderLimits
+from pugu.lang.reader import ReaderLimits, read_file
 from pugu.settings import Settings
 
 
@@ -48,7 +48,7 @@ class FileCheck:
 def check_file(name: str, limits: ReaderLimits | None = None) -> FileCheck:
     """Read the file `name` names (a path or shipped name) and check it."""
     try:
-        loaded = read_documents(resolve(name), limits, recover=True)
+        loaded = read_documents(resolve(name), limits, read_file, True)  # recover
         found = check_loaded(loaded)
     except PugError as problem:
         diagnostic = Diagnostic.from_error(problem, error_code(problem))

@@ -11,25 +11,10 @@ the same as without ``--json``.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-
 import click
 
-from pugu.cli.options import EMITTED, emit_json
+from pugu.cli.options import emit_json
 from pugu.errors import PugError
-
-
-def wants_json(args: list[str], state: Mapping[str, object]) -> bool:
-    """Whether an error should be printed as JSON.
-
-    The command line asks for JSON (``--json``, before any ``--``) and the
-    command printed no JSON object yet (`state`, the commands' shared
-    object, where `pugu.cli.options.emit_json` notes one), so standard
-    output holds one object either way.
-    """
-    if state.get(EMITTED):
-        return False
-    return "--json" in (args[: args.index("--")] if "--" in args else args)
 
 
 def error_json(error: PugError) -> None:

@@ -35,7 +35,15 @@ def check_forms(index: Index) -> list[Diagnostic]:
 
 
 def _target_variables(label: str, skill: SkillDef) -> list[Diagnostic]:
+    """W214 for each target variable some pattern binds but no parameter names.
+
+    A variable nothing binds is E101's (`pugu.kb.check_scope`).
+    """
     params = {p.name for p in skill.params}
+    bound = {name for name, _ in skill.binds}
+    for pattern in (*skill.elements, *skill.conditions):
+        terms = (*pattern.ids, *(term for _, term in pattern.attrs))
+        bound.update(t.name for t in terms if isinstance(t, Var))
     shown = " ".join(f"?{p.name}" for p in skill.params) or "no parameters"
     return [
         warning(
@@ -45,7 +53,7 @@ def _target_variables(label: str, skill: SkillDef) -> list[Diagnostic]:
             term.span,
         )
         for term in skill.target.ids
-        if isinstance(term, Var) and term.name not in params
+        if isinstance(term, Var) and term.name in bound - params
     ]
 
 

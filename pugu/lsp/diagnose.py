@@ -1,9 +1,10 @@
 """Diagnostics as the editor's text stands: what ``pugu check`` would say.
 
 `diagnose` reads a file with the knowledge files it names, as ``pugu check
-FILE`` does (`pugu.kb.load.read_documents`, `pugu.kb.check`), but from the
-texts the editor holds, so the codes, messages and places are those of
-``pugu check --json`` on the same text. `placed` sorts them into those in
+FILE`` does (`pugu.kb.load.read_documents`, then `pugu.kb.load.check_loaded`,
+going on past a form that cannot be built), but from the texts the editor
+holds, so the codes, messages and places are those of ``pugu check --json``
+on the same text. `placed` sorts them into those in
 the file itself and the errors found in the files it names, which the
 editor is shown at the ``:knowledge`` entry that names the file.
 """
@@ -14,9 +15,9 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from pugu.errors import PugError
-from pugu.kb.check import check_documents, error_code
+from pugu.kb.check import error_code
 from pugu.kb.diagnostics import Diagnostic, Severity
-from pugu.kb.load import files_documents, read_documents
+from pugu.kb.load import check_loaded, read_documents
 from pugu.lang.sexpr import AtomKind, SFile, SList
 from pugu.lang.span import Span
 from pugu.lsp.sources import Sources, key, knowledge_names
@@ -25,8 +26,8 @@ from pugu.lsp.sources import Sources, key, knowledge_names
 def diagnose(path: Path, sources: Sources) -> list[Diagnostic]:
     """Every diagnostic ``pugu check PATH`` gives for the editor's texts."""
     try:
-        loaded = read_documents(path, None, sources.read)
-        return check_documents(files_documents(loaded))
+        loaded = read_documents(path, None, sources.read, recover=True)
+        return check_loaded(loaded)
     except PugError as problem:
         return [Diagnostic.from_error(problem, error_code(problem))]
     except RecursionError:

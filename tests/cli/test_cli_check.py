@@ -133,7 +133,10 @@ def test_json_output(folder: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert body["schema_version"] == SCHEMA_VERSION
     assert (body["errors"], body["warnings"]) == (1, 1)
     first = body["diagnostics"][0]
-    assert set(first) == {"file", "line", "column", "severity", "code", "message"}
+    assert set(first) == {
+        *("file", "line", "column", "end_line", "end_column"),
+        *("severity", "code", "message"),
+    }
     assert first["code"] == "W206" and first["severity"] == "warning"
     assert first["file"].endswith("k.pug")
 

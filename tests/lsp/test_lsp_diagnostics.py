@@ -116,7 +116,8 @@ def test_golden_bad_files_get_what_check_gives(
 ) -> None:
     expected = checked(path, capsys)
     assert published(client, path) == expected
-    if path.stem not in ("warnings-only",):
+    warnings_only = ("warnings-only", "id-count-differs", "misspelt-change")
+    if path.stem not in (*warnings_only, "target-variable"):
         assert any(severity == "error" for _, severity, _, _ in expected)
 
 
