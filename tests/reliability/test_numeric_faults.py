@@ -25,6 +25,16 @@ def run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
     return code, out, err
 
 
+def error_only(out: str) -> bool:
+    """Whether standard output holds no result: nothing, or ``--json``'s error."""
+    if not out:
+        return True
+    body = json.loads(out)
+    return set(body) == {"error", "schema_version", "pugu_version"} and (
+        body["error"]["code"] is None
+    )
+
+
 def simulate(capsys: pytest.CaptureFixture[str], path: Path, *more: str) -> tuple:  # type: ignore[type-arg]
     return run(capsys, "simulate", str(path), "--intention", "(go R1 O1)", *more)
 
@@ -45,7 +55,7 @@ def test_a_fault_in_a_process_names_the_rule_bindings_and_step(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], change: str, what: str
 ) -> None:
     code, out, err = simulate(capsys, problem(tmp_path, change=change), "--json")
-    assert code == 2 and out == ""
+    assert code == 2 and error_only(out)
     assert "in process move :changes ^distance" in err
     assert what in err
     assert "(bindings: ?d = 5.0, ?m = 1.0, ?o = O1, ?r = R1)" in err or (
@@ -70,7 +80,7 @@ def test_a_fault_during_planning_is_reported_the_same_way(
 ) -> None:
     path = problem(tmp_path, function="(/ 1.0 (- ?d 4.0))")
     code, out, err = run(capsys, "plan", str(path), "--json")
-    assert code == 2 and out == ""
+    assert code == 2 and error_only(out)
     assert "division by zero" in err and "at step 4 of simulating" in err
 
 
@@ -79,7 +89,7 @@ def test_a_fault_in_inference_names_the_concept_and_bindings(
 ) -> None:
     path = problem(tmp_path, veracity="(acos (/ ?d 2.0))")
     code, out, err = run(capsys, "infer", str(path), "--json")
-    assert code == 2 and out == ""
+    assert code == 2 and error_only(out)
     assert "in concept near :veracity: (acos 2.5): math domain error" in err
     assert "?d = 5.0" in err
 
@@ -89,7 +99,7 @@ def test_an_attribute_overflowing_to_infinity_is_an_error(
 ) -> None:
     path = problem(tmp_path, change="1e308", distance="1e308")
     code, out, err = simulate(capsys, path, "--json")
-    assert code == 2 and out == ""
+    assert code == 2 and error_only(out)
     assert "^distance of O1 became inf" in err and "at step 0" in err
 
 
@@ -106,7 +116,7 @@ def test_a_utility_that_overflows_is_an_error_not_an_infinity(
 ) -> None:
     path = problem(tmp_path, function="1e308")
     code, out, err = simulate(capsys, path, "--json", "--set", "step-limit=5")
-    assert code == 2 and out == ""
+    assert code == 2 and error_only(out)
     assert "utility" in err and "motive near" in err
 
 
@@ -126,7 +136,7 @@ def test_a_control_sum_that_overflows_is_an_error(
         "step-limit=5",
         "--json",
     )
-    assert code == 2 and out == ""
+    assert code == 2 and error_only(out)
     assert "^push" in err
 
 
@@ -155,7 +165,7 @@ def test_a_task_plan_utility_that_overflows_is_an_error(
     monkeypatch.chdir(tmp_path)
     path = _recharge_worth(tmp_path, "-1e308")
     code, out, err = run(capsys, "plan", str(path), *output)
-    assert code == 2 and out == ""
+    assert code == 2 and error_only(out)
     assert "the utility of a task plan summed to -inf over its motion plans" in err
     assert "(vacuum V1 C1) -1e+308" in err and "(vacuum V1 C2) -1e+308" in err
     if output[:1] == ("--trace",):
@@ -176,7 +186,7 @@ def test_a_replayed_plan_whose_utility_overflows_is_an_error(
     path = _recharge_worth(tmp_path, "-1e308")
     args = [command, str(path), "--plan", "plan.json", "--json"]
     code, out, err = run(capsys, *args, *(["-o", "p.png"] if command == "plot" else []))
-    assert code == 2 and out == ""
+    assert code == 2 and error_only(out)
     assert "the utility of a task plan summed to -inf over its motion plans" in err
 
 
@@ -196,7 +206,7 @@ def test_negative_utilities_that_overflow_are_an_error(
         " (t 0.0))",
     )
     code, out, err = run(capsys, "plan", str(path), *output)
-    assert code == 2 and out == ""
+    assert code == 2 and error_only(out)
     assert "the negative utility summed to -inf over 2 values of motive near" in err
 
 
