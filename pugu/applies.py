@@ -79,18 +79,30 @@ def _one_of(names: list[str]) -> str:
 def why_not(skill: Skill, intention: Intention, state: State, threshold: float) -> str:
     """Why `intention` does not apply in `state` (`first_failure`), or `APPLIES`."""
     scene = Scene(state.percepts, state.beliefs, threshold)
-    return first_failure(skill.rule, scene, bind_skill(skill, intention.args))
+    env = bind_skill(skill, intention.args)
+    return first_failure(skill.rule, scene, env, tests=tests_text(skill))
+
+
+def tests_text(skill: Skill) -> tuple[str, ...]:
+    """The skill's ``:tests`` as written in its file."""
+    return tuple(span_text(test.span) for test in skill.form.tests)
 
 
 def first_failure(
-    rule: Rule, scene: Scene, env: Mapping[str, Value], beliefs: bool = True
+    rule: Rule,
+    scene: Scene,
+    env: Mapping[str, Value],
+    beliefs: bool = True,
+    tests: Sequence[str] = (),
 ) -> str:
     """The first of `rule`'s patterns that fails in `scene` from `env`, or `APPLIES`.
 
     The patterns are matched in order; the first that no way of matching
-    the ones before it lets match is named; if all match, the ``:tests``
-    failed, or the rule applies. Without `beliefs`, conditions on beliefs
-    are left out (as retrieval leaves them out: they become subgoals).
+    the ones before it lets match is named; if all match, the first of the
+    ``:tests`` that fails with those before it (its text from `tests`, the
+    tests as written), or the rule applies. Without `beliefs`, conditions
+    on beliefs are left out (as retrieval leaves them out: they become
+    subgoals).
     """
     conditions = tuple(
         c for c in rule.conditions if beliefs or not isinstance(c, BeliefPattern)
@@ -108,8 +120,11 @@ def first_failure(
         if next(match_rule(prefix, scene, env), None) is None:
             field = ":elements" if count <= len(rule.elements) else ":conditions"
             return f"its {field} pattern {pattern_text(patterns[count - 1])} fails"
-    if next(match_rule(rule, scene, env), None) is None:
-        return "its :tests fail"
+    for count in range(1, len(rule.tests) + 1):
+        prefix = replace(rule, tests=rule.tests[:count])
+        if next(match_rule(prefix, scene, env), None) is None:
+            shown = f" {tests[count - 1]}" if count <= len(tests) else ""
+            return f"its :tests test{shown} fails"
     return APPLIES
 
 

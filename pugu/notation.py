@@ -16,6 +16,7 @@ from pugu.errors import PugScenarioError
 from pugu.kb.knowledge_base import KnowledgeBase, belief_pattern
 from pugu.kb.load import Problem
 from pugu.lang.build_terms import build_pattern
+from pugu.lang.nearby import suggest
 from pugu.lang.reader import read_text
 from pugu.lang.sexpr import AtomKind, SAtom, SList
 from pugu.mind.intentions import Intention, Target, ground_goal
@@ -41,8 +42,11 @@ def parse_intention(text: str, kb: KnowledgeBase) -> Intention:
     names = [item.text for item in form.items if isinstance(item, SAtom)]
     skill = kb.skill(names[0])
     if skill is None:
-        known = ", ".join(s.name for s in kb.skills)
-        raise PugScenarioError(f"unknown skill {names[0]!r}: expected one of {known}")
+        skills = [s.name for s in kb.skills]
+        raise PugScenarioError(
+            f"unknown skill {names[0]!r}: expected one of {', '.join(skills)}"
+            f"{suggest(names[0], skills)}"
+        )
     if len(names) - 1 != len(skill.params):
         raise PugScenarioError(
             f"skill {skill.name} takes {len(skill.params)} entities, found "

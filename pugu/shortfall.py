@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from pugu.applies import first_failure
+from pugu.applies import first_failure, tests_text
 from pugu.inference import infer
 from pugu.kb.load import Problem
 from pugu.kb.model import BeliefPattern
@@ -107,7 +107,9 @@ def _unretrievable(problem: Problem, state: State, goal: Target) -> str:
         if env is None:
             reasons.append(f"skill {skill.name}'s :target does not fit its ids")
             continue
-        failure = first_failure(skill.rule, scene, env, beliefs=False)
+        failure = first_failure(
+            skill.rule, scene, env, beliefs=False, tests=tests_text(skill)
+        )
         reasons.append(f"skill {skill.name}: {failure}")
     return "; ".join(reasons)
 

@@ -1,7 +1,8 @@
 """Failures that say why (issue 24): each message as golden data, and each behaviour.
 
 ``golden/clear-answers/NAME.txt`` holds what a command prints on standard
-error for one case (`CASES`), and its exit code on the first line. The
+error for one case (`CASES`), and its exit code on the first line; for a
+``json-`` case, also its standard output (the version replaced). The
 scenarios are written into a temporary folder, the command runs from there,
 so messages name files relatively. Refresh with ``pytest --update-golden``.
 """
@@ -25,12 +26,24 @@ UNREACHABLE = "(approaching ^id (R1 O1))"
 """A goal no skill targets: the avoid skills aim at its negation."""
 
 
-def rover_copy(folder: Path, name: str, goal: str | None = None) -> Path:
-    """A shipped rover scenario beside a copy of the knowledge, its goal replaced."""
+def rover_copy(
+    folder: Path,
+    name: str,
+    goal: str | None = None,
+    percepts: tuple[str, str] = ("", ""),
+) -> Path:
+    """A shipped rover scenario beside a copy of the knowledge.
+
+    Its goal replaced by `goal`, the text of its percepts `percepts[0]` by
+    `percepts[1]`.
+    """
     rover = DOMAINS_DIR / "rover"
     (folder / "rover.pug").write_bytes((rover / "rover.pug").read_bytes())
     text = (rover / "scenarios" / f"{name}.pug").read_text(encoding="utf-8")
     text = text.replace('"../rover.pug"', '"rover.pug"')
+    if percepts[0]:
+        assert percepts[0] in text
+        text = text.replace(*percepts)
     if goal is not None:
         start = text.index(":goals (") + len(":goals (")
         end = text.index(")))", start) + 2
@@ -38,6 +51,15 @@ def rover_copy(folder: Path, name: str, goal: str | None = None) -> Path:
     path = folder / f"{name}.pug"
     path.write_text(text, encoding="utf-8")
     return path
+
+
+AT_60 = "^distance 3.0 ^angle 60.0"
+AHEAD = "^distance 3.0 ^angle 0.0"
+"""Navigation's target, and the same straight ahead (move-to applies at once)."""
+
+HELD = "^distance 0.0 ^angle 0.0 ^radius 0.05 ^held 1.0"
+FAR = "^distance 2.0 ^angle 0.0 ^radius 0.05 ^held 0.0"
+"""Delivery's sensor, held; and the same on the ground, out of reach."""
 
 
 def misspelt_vacuum(folder: Path) -> Path:
@@ -76,6 +98,16 @@ CASES: dict[str, Case] = {
         "max-motion-plans=1",
     ],
     "plan-partial": lambda f: ["plan", two_places(f).name],
+    "plan-elements": lambda f: [
+        "plan",
+        rover_copy(f, "navigation", "(sensor-at ^id (S1 O1))").name,
+    ],
+    "plan-unreached": lambda f: [
+        "plan",
+        rover_copy(f, "navigation", percepts=(AT_60, AHEAD)).name,
+        "--set",
+        "step-limit=5",
+    ],
     "plan-limit": lambda f: ["plan", "rover/selection", "--set", "node-limit=2"],
     "plan-warnings": lambda f: ["plan", misspelt_vacuum(f).name],
     "simulate-unknown-entity": lambda f: [
@@ -95,6 +127,30 @@ CASES: dict[str, Case] = {
         "rover/delivery",
         "--intention",
         "(deposit R1 S1 O1)",
+    ],
+    "simulate-tests-fail": lambda f: [
+        "simulate",
+        rover_copy(f, "delivery", percepts=(HELD, FAR)).name,
+        "--intention",
+        "(grasp R1 S1)",
+    ],
+    "simulate-unknown-skill": lambda f: [
+        "simulate",
+        "rover/obstacles",
+        "--intention",
+        "(move-too R1 O1)",
+    ],
+    "json-error": lambda f: [
+        "simulate",
+        "rover/obstacles",
+        "--intention",
+        "(move-to R1 O9)",
+        "--json",
+    ],
+    "json-located-error": lambda f: [
+        "plan",
+        rover_copy(f, "navigation", "(robot-att ^id (R1 O1))").name,
+        "--json",
     ],
     "scenario-near-miss": lambda f: ["plan", "rover/obstacels"],
     "setting-near-miss": lambda f: [
@@ -123,8 +179,13 @@ def test_message_matches_golden(
     update_golden: bool,
 ) -> None:
     monkeypatch.chdir(tmp_path)
-    code, _, err = run(capsys, CASES[name](tmp_path))
+    code, out, err = run(capsys, CASES[name](tmp_path))
     text = f"exit {code}\n{err}"
+    if name.startswith("json-"):
+        body = json.loads(out)
+        body["pugu_version"] = "VERSION"
+        text += "--- standard output\n" + json.dumps(body, indent=2, sort_keys=True)
+        text += "\n"
     golden = GOLDEN / f"{name}.txt"
     if update_golden:
         golden.parent.mkdir(parents=True, exist_ok=True)
