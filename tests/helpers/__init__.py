@@ -4,13 +4,15 @@ One module per subject: `helpers.rover` (the shipped rover domain),
 `helpers.strategies` (random knowledge and scenes), `helpers.faults` (a
 scenario whose expressions fail numerically), `helpers.worlds` (worlds and
 executions), `helpers.sweeps`, `helpers.tasks` (the task planner's line
-worlds), `helpers.processes` (programs in subprocesses) and `helpers.lsp`
-(a scripted language-server client). Tests import what they need from
+worlds), `helpers.processes` (programs in subprocesses), `helpers.copies`
+(shipped scenarios changed for a test) and `helpers.lsp` (a scripted
+language-server client). Tests import what they need from
 `helpers` itself.
 """
 
 from __future__ import annotations
 
+from helpers.copies import misspelt_vacuum, rover_copy
 from helpers.faults import FAULTY_DEFAULTS, FAULTY_KNOWLEDGE, faulty_scenario
 from helpers.lsp import LspClient
 from helpers.processes import FAR, KILLED_WRITE, bounded_run
@@ -31,6 +33,8 @@ from helpers.tasks import LINE, TWO_PLACES
 from helpers.worlds import MOVE, TURN, number, straight_scenario
 
 __all__ = [
+    "misspelt_vacuum",
+    "rover_copy",
     "rover",
     "start_state",
     "intention",

@@ -12,45 +12,16 @@ from __future__ import annotations
 import json
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import pytest
-from helpers import TWO_PLACES
+from helpers import TWO_PLACES, misspelt_vacuum, rover_copy
 
 from pugu.cli import main
-from pugu.domains import DOMAINS_DIR
 
 GOLDEN = Path(__file__).parent / "golden" / "clear-answers"
 
 UNREACHABLE = "(approaching ^id (R1 O1))"
 """A goal no skill targets: the avoid skills aim at its negation."""
-
-
-def rover_copy(
-    folder: Path,
-    name: str,
-    goal: str | None = None,
-    percepts: tuple[str, str] = ("", ""),
-) -> Path:
-    """A shipped rover scenario beside a copy of the knowledge.
-
-    Its goal replaced by `goal`, the text of its percepts `percepts[0]` by
-    `percepts[1]`.
-    """
-    rover = DOMAINS_DIR / "rover"
-    (folder / "rover.pug").write_bytes((rover / "rover.pug").read_bytes())
-    text = (rover / "scenarios" / f"{name}.pug").read_text(encoding="utf-8")
-    text = text.replace('"../rover.pug"', '"rover.pug"')
-    if percepts[0]:
-        assert percepts[0] in text
-        text = text.replace(*percepts)
-    if goal is not None:
-        start = text.index(":goals (") + len(":goals (")
-        end = text.index(")))", start) + 2
-        text = text[:start] + goal + text[end:]
-    path = folder / f"{name}.pug"
-    path.write_text(text, encoding="utf-8")
-    return path
 
 
 AT_60 = "^distance 3.0 ^angle 60.0"
@@ -60,22 +31,6 @@ AHEAD = "^distance 3.0 ^angle 0.0"
 HELD = "^distance 0.0 ^angle 0.0 ^radius 0.05 ^held 1.0"
 FAR = "^distance 2.0 ^angle 0.0 ^radius 0.05 ^held 0.0"
 """Delivery's sensor, held; and the same on the ground, out of reach."""
-
-
-def misspelt_vacuum(folder: Path) -> Path:
-    """Vacuum recharge whose drive process changes ^batery (the percepts: ^battery)."""
-    vacuum = DOMAINS_DIR / "vacuum"
-    knowledge = (vacuum / "vacuum.pug").read_text(encoding="utf-8")
-    wrong = knowledge.replace(
-        ":changes ((robot ^id ?r ^x ?v ^battery",
-        ":changes ((robot ^id ?r ^x ?v ^batery",
-    )
-    assert wrong != knowledge
-    (folder / "vacuum.pug").write_text(wrong, encoding="utf-8")
-    text = (vacuum / "scenarios" / "recharge.pug").read_text(encoding="utf-8")
-    path = folder / "recharge.pug"
-    path.write_text(text.replace('"../vacuum.pug"', '"vacuum.pug"'), encoding="utf-8")
-    return path
 
 
 def two_places(folder: Path) -> Path:
@@ -318,131 +273,3 @@ def test_commands_show_the_warnings_of_their_files_unless_quiet(
     _, quiet_out, quiet_err = run(capsys, [*args, "--quiet"])
     assert "W206" not in quiet_err
     assert json.loads(quiet_out).keys() == json.loads(out).keys()
-
-
-def test_check_strict_fails_on_a_misspelt_changed_attribute(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    path = str(misspelt_vacuum(tmp_path))
-    code, out, _ = run(capsys, ["check", "--strict", path])
-    assert code == 1 and "warning[W212]" in out and "(did you mean battery?)" in out
-    assert run(capsys, ["check", path])[0] == 0
-
-
-# -- checker gaps ----------------------------------------------------------------
-
-
-def test_a_target_variable_that_is_no_parameter_has_a_code_everywhere(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    path = rover_copy(tmp_path, "navigation")
-    rover = tmp_path / "rover.pug"
-    text = rover.read_text(encoding="utf-8")
-    rover.write_text(
-        text.replace("((move-to ?r ?o)", "((move-to ?r)", 1), encoding="utf-8"
-    )
-    code, out, _ = run(capsys, ["check", "--strict", str(path)])
-    assert code == 1 and "warning[W214]" in out
-    args = ["simulate", str(path), "--intention", "(move-to R1)", "--json"]
-    code, out, err = run(capsys, args)
-    assert code == 2 and "W214" in err
-    assert json.loads(out)["error"]["code"] == "W214"
-
-
-def test_goal_entities_named_as_attribute_values_draw_no_w209(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    path = tmp_path / "links.pug"
-    path.write_text(
-        "(concepts ((linked ^id (?l ?n)) :elements ((link ^id ?l ^from ?n))))\n"
-        "(scenario links :percepts ((link ^id L1 ^from N1))\n"
-        "  :goals ((linked ^id (L1 N1)) (linked ^id (L1 N7))))\n",
-        encoding="utf-8",
-    )
-    _, out, _ = run(capsys, ["check", str(path)])
-    assert out.count("W209") == 1 and "names N7" in out and "names N1" not in out
-
-
-def test_every_structural_error_of_a_file_is_reported(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    path = tmp_path / "two.pug"
-    path.write_text(
-        "(motives ((a ^id ?x) :function 1.0) ((b ^id ?x) :function 1.0))\n"
-        "(skills ((s ?x) :target (a ^id ?x) :veracty 1))\n",
-        encoding="utf-8",
-    )
-    code, out, _ = run(capsys, ["check", str(path)])
-    assert code == 1
-    assert out.count("error[E002]") == 3 and "(did you mean" not in out.split("\n")[0]
-    # loading still stops at the first
-    code, _, err = run(capsys, ["infer", str(path)])
-    assert code == 2 and err.count("error") == 1
-
-
-# -- --json on an error ----------------------------------------------------------
-
-
-@pytest.mark.parametrize(
-    ("args", "code", "error_code", "line"),
-    [
-        (["plan", "rover/obstacels"], 2, "E003", None),
-        (["plan", "rover/navigation", "--set", "max_solutions=2"], 2, "E003", None),
-        (
-            ["simulate", "rover/obstacles", "--intention", "(move-to R1 O9)"],
-            2,
-            "E003",
-            None,
-        ),
-        (["plan", "rover/navigation", "--bogus"], 2, None, None),
-        (["plan", "rover/selection", "--set", "max-depth=1"], 3, "E004", 5),
-    ],
-)
-def test_json_on_an_error_prints_one_error_object(
-    args: list[str],
-    code: int,
-    error_code: str | None,
-    line: int | None,
-    capsys: pytest.CaptureFixture[str],
-) -> None:
-    plain, plain_out, plain_err = run(capsys, args)
-    found, out, err = run(capsys, [*args, "--json"])
-    assert found == plain == code and plain_out == ""
-    assert err == plain_err  # the message on standard error is unchanged
-    error: dict[str, Any] = json.loads(out)["error"]
-    assert set(error) == {"message", "file", "line", "column", "code"}
-    assert error["code"] == error_code and error["line"] == line
-    assert error["message"] and error["message"] in err
-
-
-def test_a_located_error_gives_its_file_line_and_column(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    path = tmp_path / "bad.pug"
-    path.write_text(
-        "(concepts ((at ^id ?x) :elements ((robot ^id ?x))))\n"
-        "(scenario bad :percepts ((robot ^id R1)) :goals ((tat ^id R1)))\n",
-        encoding="utf-8",
-    )
-    code, out, _ = run(capsys, ["plan", str(path), "--json"])
-    error = json.loads(out)["error"]
-    assert code == 2
-    assert (error["line"], error["column"], error["code"]) == (2, 51, "E107")
-    assert error["file"] == str(path) and "(did you mean at?)" in error["message"]
-
-
-# -- pugu check --json: where each diagnostic ends -------------------------------
-
-
-def test_check_json_gives_end_line_and_end_column(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    path = tmp_path / "bad.pug"
-    text = "(concepts ((at ^id ?x) :elements ((robot ^id ?x)) :veracty 1.0))\n"
-    path.write_text(text, encoding="utf-8")
-    _, out, _ = run(capsys, ["check", str(path), "--json"])
-    (diagnostic,) = json.loads(out)["diagnostics"]
-    assert diagnostic["line"] == diagnostic["end_line"] == 1
-    column = text.index(":veracty") + 1
-    assert (diagnostic["column"], diagnostic["end_column"]) == (column, column + 8)
-    assert "(did you mean :veracity?)" in diagnostic["message"]
