@@ -42,7 +42,8 @@ def shortfall(problem: Problem, result: PlanResult) -> list[str]:
     if result.status is PlanStatus.SOLVED:
         return []
     if result.status is PlanStatus.PARTIAL:
-        missed = ", ".join(g.text() for g in result.plans[0].unmet)
+        unmet = result.plans[0].unmet if result.plans else ()
+        missed = ", ".join(g.text() for g in unmet) or "a goal"
         return [f"partial: the best plan misses {missed}", MORE]
     if result.status is PlanStatus.LIMIT_REACHED:
         limit = result.limit or "limit"
@@ -70,10 +71,15 @@ def _no_plan(problem: Problem) -> str:
             held = [c for c in conditions if search.satisfied(state, c)]
             if len(held) < len(conditions):
                 missing = next(c for c in conditions if c not in held)
-                return (
+                needs = (
                     f"{intention.text()}, retrieved for goal {goal.text()}, needs "
-                    f"{missing.text()} first, and no plan achieved it within "
-                    f"setting max-motion-plans {problem.settings.max_motion_plans}"
+                    f"{missing.text()} first"
+                )
+                if not any(retrieve(problem, state, missing, search.applicable)):
+                    return f"{needs}, and no skill can be retrieved for it"
+                return (
+                    f"{needs}, and no plan achieved it within setting "
+                    f"max-motion-plans {problem.settings.max_motion_plans}"
                 )
             if problem.settings.max_motion_plans < 1:
                 return "the setting max-motion-plans allows no motion plan"

@@ -82,3 +82,13 @@ def test_every_structural_error_of_a_file_is_reported(
     # loading still stops at the first
     code, _, err = run(capsys, ["infer", str(path)])
     assert code == 2 and err.count("error") == 1
+
+
+def test_a_misspelt_section_has_a_near_miss(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "sections.pug"
+    path.write_text("(concept ((at ^id ?x) :elements ((robot ^id ?x))))\n")
+    code, out, _ = run(capsys, ["check", str(path)])
+    assert code == 1 and "unknown section 'concept'" in out
+    assert "(did you mean concepts?)" in out
