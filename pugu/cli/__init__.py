@@ -105,8 +105,28 @@ def _run(args: list[str]) -> int:
     except OSError as error:
         return _os_error(error, debug)
     except Exception as error:  # a bug in pugu: say so, without a traceback
+        stop = _wrapped_interrupt(error)
+        if stop is not None:
+            return _interrupted(stop)
         return _internal(error, debug)
     return int(result) if isinstance(result, int) else EXIT_OK
+
+
+def _wrapped_interrupt(error: BaseException) -> PugInterrupted | None:
+    """The signal's `PugInterrupted` that `error` wraps, if it wraps one.
+
+    Python 3.11 wraps an exception raised while a class is being made (a
+    signal arriving as a module imported late defines its records) in a
+    `RuntimeError` ("Error calling __set_name__"); that is a stop, not a bug.
+    """
+    seen: set[int] = set()
+    cause: BaseException | None = error
+    while cause is not None and id(cause) not in seen:
+        if isinstance(cause, PugInterrupted):
+            return cause
+        seen.add(id(cause))
+        cause = cause.__cause__ or cause.__context__
+    return None
 
 
 def wants_json(args: list[str], state: dict[str, object]) -> bool:

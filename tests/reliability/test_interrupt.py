@@ -109,3 +109,24 @@ def test_a_killed_run_leaves_no_trace_file_and_only_whole_lines(
     assert events[0]["event"] == "run_started"
     assert all(e["event"] != "run_finished" for e in events)
     assert os.path.getsize(partial) == sum(len(line) + 1 for line in lines)
+
+
+def test_a_stop_wrapped_by_class_creation_is_a_stop_not_a_bug(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Python 3.11 wraps a signal's exception raised while a late import makes
+    a class in a RuntimeError ("Error calling __set_name__"): still a stop."""
+    import pugu.cli.infer as infer_module
+    from pugu.cli import main
+    from pugu.errors import PugInterrupted
+
+    def stopped(*args: object, **kwargs: object) -> None:
+        try:
+            raise PugInterrupted(signal.SIGTERM, "SIGTERM")
+        except PugInterrupted as stop:
+            raise RuntimeError("Error calling __set_name__ on 'Field'") from stop
+
+    monkeypatch.setattr(infer_module, "load", stopped)
+    code = main(["infer", "rover/navigation"])
+    err = capsys.readouterr().err
+    assert code == 143 and "internal error" not in err and "SIGTERM" in err

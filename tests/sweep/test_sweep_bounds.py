@@ -8,6 +8,8 @@ results database that pugu did not write is refused at its row and column.
 
 from __future__ import annotations
 
+import json
+
 import shutil
 import sqlite3
 from concurrent.futures import ThreadPoolExecutor
@@ -163,7 +165,11 @@ def test_a_crafted_database_is_refused_at_its_row_and_column(
     options = tuple(str(tmp_path / o) if o == "c.csv" else o for o in options)
     assert main(["sweep", "report", str(db), *options]) == 2
     out, err = capsys.readouterr()
-    assert out == "" and not (tmp_path / "c.csv").exists()
+    assert not (tmp_path / "c.csv").exists()
+    if "--json" in options:  # no report: the error as one object (issue 24)
+        assert json.loads(out)["error"]["message"] in err
+    else:
+        assert out == ""
     assert err.startswith(f"error: {db}: row 2, "), err[:300]
     assert message in err and "internal error" not in err
 
