@@ -105,9 +105,9 @@ def _run(args: list[str]) -> int:
     except OSError as error:
         return _os_error(error, debug)
     except Exception as error:  # a bug in pugu: say so, without a traceback
-        stop = _wrapped_interrupt(error)
-        if stop is not None:
-            return _interrupted(stop)
+        wrapped = _wrapped_interrupt(error)
+        if wrapped is not None:
+            return _interrupted(wrapped)
         return _internal(error, debug)
     return int(result) if isinstance(result, int) else EXIT_OK
 

@@ -9,7 +9,6 @@ results database that pugu did not write is refused at its row and column.
 from __future__ import annotations
 
 import json
-
 import shutil
 import sqlite3
 from concurrent.futures import ThreadPoolExecutor
