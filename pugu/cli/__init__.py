@@ -47,7 +47,7 @@ from pugu.errors import PugError, PugInterrupted, PugResourceError
 @click.pass_context
 def cli(ctx: click.Context, debug: bool) -> None:
     """pugu: the PUG/U cognitive architecture for embodied agents."""
-    ctx.obj = {"debug": debug}
+    ctx.ensure_object(dict)["debug"] = debug
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -82,17 +82,26 @@ def _escaping_output() -> None:
 def _run(args: list[str]) -> int:
     """The command's exit code, every failure turned into a message."""
     debug = "--debug" in args
+    state: dict[str, object] = {}  # the commands' shared object (ctx.obj)
     try:
-        result = cli.main(args=args, prog_name="pugu", standalone_mode=False)
+        result = cli.main(args=args, prog_name="pugu", standalone_mode=False, obj=state)
     except PugError as error:
         if debug:
             _print_traceback()
         click.echo(error.render(), err=True)
+        if wants_json(args, state):
+            from pugu.cli.failure import error_json  # here: only a failure asks
+
+            error_json(error)
         return error.exit_code
     except click.exceptions.Exit as done:
         return int(done.exit_code)
     except click.ClickException as error:
         error.show()
+        if wants_json(args, state):
+            from pugu.cli.failure import usage_json  # here: only a failure asks
+
+            usage_json(error)
         return EXIT_BAD_INPUT
     except RecursionError:
         click.echo(
@@ -111,8 +120,41 @@ def _run(args: list[str]) -> int:
     except OSError as error:
         return _os_error(error, debug)
     except Exception as error:  # a bug in pugu: say so, without a traceback
+        wrapped = _wrapped_interrupt(error)
+        if wrapped is not None:
+            return _interrupted(wrapped)
         return _internal(error, debug)
     return int(result) if isinstance(result, int) else EXIT_OK
+
+
+def _wrapped_interrupt(error: BaseException) -> PugInterrupted | None:
+    """The signal's `PugInterrupted` that `error` wraps, if it wraps one.
+
+    Python 3.11 wraps an exception raised while a class is being made (a
+    signal arriving as a module imported late defines its records) in a
+    `RuntimeError` ("Error calling __set_name__"); that is a stop, not a bug.
+    """
+    seen: set[int] = set()
+    cause: BaseException | None = error
+    while cause is not None and id(cause) not in seen:
+        if isinstance(cause, PugInterrupted):
+            return cause
+        seen.add(id(cause))
+        cause = cause.__cause__ or cause.__context__
+    return None
+
+
+def wants_json(args: list[str], state: dict[str, object]) -> bool:
+    """Whether a failed command prints its error as JSON (`pugu.cli.failure`).
+
+    The command line asks for JSON (``--json``, before any ``--``) and the
+    command printed no JSON object yet (`state`, the commands' shared
+    object, where `pugu.cli.options.emit_json` notes one), so standard
+    output holds one object either way.
+    """
+    if state.get("json_emitted"):  # pugu.cli.options.EMITTED
+        return False
+    return "--json" in (args[: args.index("--")] if "--" in args else args)
 
 
 def _os_error(error: OSError, debug: bool) -> int:

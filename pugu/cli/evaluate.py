@@ -10,7 +10,7 @@ from typing import Any
 import click
 
 from pugu.cli.exits import EXIT_RESOURCE
-from pugu.cli.options import emit_json, json_option, load, set_option
+from pugu.cli.options import emit_json, json_option, load, quiet_option, set_option
 from pugu.cli.run import cycle_limit_option
 from pugu.cli.signals import CpuLimitExpired, rearm_cpu_limit
 from pugu.cli.world_options import (
@@ -110,6 +110,7 @@ def evaluate(
 @click.option("--seed", type=int, default=0, show_default=True, help="First seed.")
 @cycle_limit_option
 @set_option
+@quiet_option
 @json_option
 def evaluate_command(
     scenarios: tuple[str, ...],
@@ -121,6 +122,7 @@ def evaluate_command(
     cycle_limit: int,
     sets: tuple[str, ...],
     as_json: bool,
+    quiet: bool,
 ) -> int:
     """Execute each SCENARIO --runs times and print its success rate.
 
@@ -130,7 +132,7 @@ def evaluate_command(
     found: list[Evaluation] = []
     names: list[str] = []
     for name in scenarios:  # each planning call has the whole cpu-limit
-        problem = load(name, sets)
+        problem = load(name, sets, quiet)
         chosen = choose(problem, world, world_file, noise, sets)
         names.append(chosen.name)
         found.append(

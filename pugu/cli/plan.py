@@ -7,9 +7,17 @@ from typing import Any
 
 import click
 
-from pugu.cli.options import emit_json, inputs, json_option, load, set_option
+from pugu.cli.options import (
+    emit_json,
+    inputs,
+    json_option,
+    load,
+    quiet_option,
+    set_option,
+)
 from pugu.cli.tracing import finish, run_trace, settings_json, trace_option
 from pugu.plans import PlanResult, PlanStatus, TaskPlan
+from pugu.shortfall import shortfall
 from pugu.task import plan_task
 from pugu.trace.render import (
     node_json,
@@ -31,6 +39,7 @@ EXIT_CODES = {
 @click.command("plan")
 @click.argument("scenario")
 @set_option
+@quiet_option
 @trace_option
 @json_option
 @click.option(
@@ -45,16 +54,18 @@ def plan_command(
     trace_path: Path | None,
     as_json: bool,
     detail: bool,
+    quiet: bool,
 ) -> int:
     """Find and rank task plans for SCENARIO's goals.
 
     Exit 0 solved; 1 partial or no plan; 2 bad input; 3 a limit was reached.
     """
-    problem = load(scenario, sets)
+    problem = load(scenario, sets, quiet)
     with run_trace(trace_path, "plan", problem) as tracer:
         result = plan_task(problem, tracer)
         finish(tracer, result.status.value, _stats(result, timed=False, limit=True))
     threshold = problem.settings.satisfaction_threshold
+    why = shortfall(problem, result)
     if as_json:
         emit_json(
             {
@@ -68,11 +79,14 @@ def plan_command(
                     for rank, plan in enumerate(result.plans, 1)
                 ],
                 "stats": _stats(result, timed=True),
+                **({"why": why} if why else {}),
             },
             problem,
         )
     else:
         _print(result, threshold, detail)
+        for line in why:
+            click.echo(line, err=True)
     return EXIT_CODES[result.status]
 
 
