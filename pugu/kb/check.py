@@ -90,8 +90,8 @@ from pugu.errors import (
     PugSyntaxError,
 )
 from pugu.expr.builtins import BUILTINS, SPECIAL_FORMS
-from pugu.kb.check_gains import check_gains
 from pugu.kb.check_forms import check_concept_ids, check_forms
+from pugu.kb.check_gains import check_gains
 from pugu.kb.check_graph import (
     check_call_depth,
     check_negation_cycles,
