@@ -12,7 +12,9 @@ records as results, for scripts and notebooks::
 
 In a Jupyter notebook a `State`, a `Trajectory`, a `TaskPlan` and a
 `PlanResult` display as HTML tables (`pugu.trace.html`); IPython's text
-display prints them as the command line does.
+display, and ``print`` in a plain script, print them as the command line
+does (``print(result)`` is Table 3 and the status line; an `Intention`
+prints as ``(move-to R1 O3)``); ``repr`` keeps every field.
 
 Entry points: `load_scenario`, `infer`, `simulate`, `plan`, and the record
 `Trajectory`.
@@ -143,6 +145,11 @@ class Trajectory:
     def states(self) -> tuple[State, ...]:
         """The state of every step, the start first."""
         return tuple(step.state for step in self.steps)
+
+    def __str__(self) -> str:
+        from pugu.trace.html import trajectory_text
+
+        return trajectory_text(self.simulation, self.steps)
 
     def _repr_html_(self) -> str:
         from pugu.trace.html import trajectory_html

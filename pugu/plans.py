@@ -152,6 +152,9 @@ class TaskPlan:
         """Every motion plan in execution order."""
         return self.root.motion_plans()
 
+    def __str__(self) -> str:
+        return display.text("task_plan_text", self)
+
     def _repr_html_(self) -> str:
         return display.html("task_plan_html", self)
 
@@ -187,6 +190,9 @@ class PlanResult:
     plans: tuple[TaskPlan, ...]
     stats: SearchStats
     limit: str | None = None  # which limit stopped the search, if one did
+
+    def __str__(self) -> str:
+        return display.text("plan_result_text", self)
 
     def _repr_html_(self) -> str:
         return display.html("plan_result_html", self)

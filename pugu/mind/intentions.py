@@ -26,6 +26,9 @@ class Intention:
         """``(move-to R1 O1)``."""
         return f"({' '.join((self.skill, *self.args))})"
 
+    def __str__(self) -> str:
+        return self.text()
+
 
 @record(order=True)
 class Target:
@@ -38,6 +41,9 @@ class Target:
         """``(robot-at ^id (R1 O1))`` or ``(not (approaching ^id (R1 O1)))``."""
         text = key_text(self.key)
         return f"(not {text})" if self.negated else text
+
+    def __str__(self) -> str:
+        return self.text()
 
 
 def bind_skill(skill: Skill, args: tuple[str, ...]) -> dict[str, str]:

@@ -325,6 +325,9 @@ class State(NamedTuple):
         veracity = self.beliefs.veracity(key)
         return satisfied(negation(veracity) if negated else veracity, threshold)
 
+    def __str__(self) -> str:
+        return display.text("state_text", self)
+
     def _repr_html_(self) -> str:
         return display.html("state_html", self)
 

@@ -171,3 +171,47 @@ def test_plan_gives_the_cli_records_and_traces() -> None:
 def test_api_functions_document_themselves() -> None:
     for function in (pugu.load_scenario, pugu.infer, pugu.simulate, pugu.plan):
         assert function.__doc__ and function.__annotations__
+
+
+def test_print_shows_table_3_and_repr_keeps_the_fields(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # A plain script's print(result) is what pugu plan prints (issue 24),
+    # not the record's 6,700-character repr.
+    from pugu.cli import main
+
+    problem = pugu.load_scenario("rover/obstacles")
+    result = pugu.plan(problem)
+    assert main(["plan", "rover/obstacles"]) == 0
+    assert str(result) + "\n" == capsys.readouterr().out
+    assert str(result.plans[0]).startswith("Task plan: average utility 0.1163")
+    first = result.plans[0].motion_plans[0]
+    assert str(first.intentions[0]) == "(move-to R1 O3)"
+    assert repr(first.intentions[0]) == "Intention(skill='move-to', args=('R1', 'O3'))"
+    assert str(first.target) == "(robot-at ^id (R1 O3))"
+    assert repr(result).startswith("PlanResult(status=<PlanStatus.SOLVED")
+    assert str(pugu.infer(problem)).startswith("State: 4 percepts, 10 beliefs")
+    run = pugu.simulate(problem, "(move-to R1 O3)")
+    assert str(run).startswith("(move-to R1 O3) -> (robot-at ^id (R1 O3)): 84 states")
+
+
+def test_print_in_a_plain_script_is_table_3(tmp_path: Path) -> None:
+    script = tmp_path / "script.py"
+    script.write_text(
+        "import pugu\n"
+        "result = pugu.plan(pugu.load_scenario('rover/navigation'))\n"
+        "print(result)\n"
+        "print(result.plans[0].motion_plans[1].intentions[0])\n",
+        encoding="utf-8",
+    )
+    import subprocess
+    import sys
+
+    done = subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, check=True
+    )
+    lines = done.stdout.splitlines()
+    assert lines[0].startswith("Plan 1: average utility 0.1020")
+    assert lines[-2].startswith("status: solved; 1 plan")
+    assert lines[-1] == "(move-to R1 O1)"
+    assert len(done.stdout) < 1500

@@ -209,7 +209,7 @@ def test_only_display_imports_a_pugu_module_by_name() -> None:
 
 
 def _renderers_named(graph: Graph) -> set[str]:
-    """The renderer names passed to `display.html` and `display.pretty`."""
+    """The renderer names passed to `display.html`, `.pretty` and `.text`."""
     names = set()
     for name, path in module_files(PACKAGE).items():
         if "pugu.display" not in graph[name]:
@@ -218,7 +218,7 @@ def _renderers_named(graph: Graph) -> set[str]:
             if (
                 isinstance(node, ast.Call)
                 and isinstance(node.func, ast.Attribute)
-                and node.func.attr in ("html", "pretty")
+                and node.func.attr in ("html", "pretty", "text")
             ):
                 names |= {
                     arg.value
@@ -237,6 +237,7 @@ def test_display_is_bound_late_to_a_face(layers: Layers, graph: Graph) -> None:
     defined = {n.name for n in source.body if isinstance(n, ast.FunctionDef)}
     named = _renderers_named(graph)
     assert {"state_html", "task_plan_text", "plan_result_html"} <= named
+    assert "plan_result_text" in named  # print(result) in a script (issue 24)
     assert named <= defined
 
 
