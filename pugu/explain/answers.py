@@ -446,7 +446,8 @@ def _motion_failure(
         search = searches[number - 1]
         detail = (
             f"{reason}: the best set {' '.join(search.intentions)} ended after "
-            f"{search.steps} states without {search.target} (motion plan {number})"
+            f"{search.steps} state{'' if search.steps == 1 else 's'} without "
+            f"{search.target} (motion plan {number})"
         )
     return Failure(
         kind=kind,

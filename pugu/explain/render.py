@@ -84,7 +84,7 @@ def _plan(plan: RankedPlan) -> Iterator[Line]:
         "",
         (
             f"  plan {plan.rank}: average utility {plan.average_utility:.4f} (utility "
-            f"{plan.utility:g} over {plan.steps} states, {count} motion "
+            f"{plan.utility:g} over {_states(plan.steps)}, {count} motion "
             f"plan{'s' if count != 1 else ''}{unfinished})"
         ),
     )
@@ -168,7 +168,7 @@ def _search(search: MotionSearch) -> Iterator[Line]:
     yield (
         "",
         (
-            f"  {reached} {search.target} in {search.steps} states, utility "
+            f"  {reached} {search.target} in {_states(search.steps)}, utility "
             f"{search.utility:g} (average {search.average_utility:.4f})"
         ),
     )
@@ -181,7 +181,7 @@ def _search(search: MotionSearch) -> Iterator[Line]:
     for repair in search.repairs:
         yield "", f"  {_attempt(search, repair)}"
         yield "dim", "    alternatives, best first:"
-        for alternative in repair.alternatives:
+        for alternative in _shown(repair):
             yield "", f"      {_alternative(alternative, repair.two_step)}"
     if search.remaining:
         yield (
@@ -214,7 +214,7 @@ def _why_added(repair: Repair) -> str:
         return (
             f"by the two-step search: greedy repair had left {' '.join(repair.base)} "
             f"at average utility {repair.base_average_utility:.4f} "
-            f"(utility {repair.base_utility:g} over {repair.base_steps} states)"
+            f"(utility {repair.base_utility:g} over {_states(repair.base_steps)})"
         )
     return f"to repair {_repaired(repair)}"
 
@@ -243,8 +243,24 @@ def _repaired(repair: Repair) -> str:
     return (
         f"the negative utility of {repair.source}{cost} in the run of "
         f"{' '.join(repair.base)} (utility {repair.base_utility:g} over "
-        f"{repair.base_steps} states)"
+        f"{_states(repair.base_steps)})"
     )
+
+
+def _shown(repair: Repair) -> list[Alternative]:
+    """The alternatives worth listing: not the set the attempt started from.
+
+    The two-step search scores the greedy result it starts from among its
+    sets; that set is the attempt's base (named in its first line, and
+    chosen by the greedy repair before it), not a rejected alternative.
+    """
+    base = tuple(repair.base)
+    return [a for a in repair.alternatives if a.chosen or tuple(a.intentions) != base]
+
+
+def _states(number: int) -> str:
+    """``1 state``, ``84 states``."""
+    return f"{number} state" if number == 1 else f"{number} states"
 
 
 def _alternative(a: Alternative, whole: bool) -> str:
@@ -263,14 +279,14 @@ def _alternative(a: Alternative, whole: bool) -> str:
     )
     return (
         f"{mark} {added}: average utility {a.average_utility:.4f} (utility "
-        f"{a.utility:g} over {a.steps} states), {reached}{left}"
+        f"{a.utility:g} over {_states(a.steps)}), {reached}{left}"
     )
 
 
 def _source(s: Source) -> str:
     return (
         f"{s.belief} from step {s.first_step} (motive {s.motive}, utility "
-        f"{s.utility:g} over {s.states} states)"
+        f"{s.utility:g} over {_states(s.states)})"
     )
 
 
@@ -407,7 +423,7 @@ def _simulations(e: Explanation) -> Iterator[Line]:
         yield (
             "",
             (
-                f"  {run.ending} after {run.steps} states (target {run.target}), "
+                f"  {run.ending} after {_states(run.steps)} (target {run.target}), "
                 f"utility {run.utility:g} (average {run.average_utility:.4f})"
             ),
         )

@@ -8,6 +8,7 @@ from typing import Any
 
 import pytest
 
+from helpers import expected_text
 from pugu.cli import main
 from pugu.cli.options import SCHEMA_VERSION
 from pugu.domains import DOMAINS_DIR
@@ -398,6 +399,39 @@ def test_intentions_the_two_step_search_chose_are_credited_to_it(
         "search" in out
     )
     assert "and later replaced by the set the two-step search chose" in out
+
+
+def test_the_two_step_search_does_not_list_its_base_as_rejected(
+    traces: Traces, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # The greedy result the two-step search starts from is its base, chosen
+    # by the greedy attempt before it: listing it again as "rejected" read as
+    # a contradiction (issue 24). The JSON keeps every set scored.
+    path = traces.scenario("pair", PAIR_LAYOUT, "(robot-at ^id (R1 O4))")
+    _, out, _ = run(capsys, str(traces(path)))
+    two_step = out.split("were added by the two-step search")[1].split("\n  no ")[0]
+    assert "chosen   (avoid-on-left R1 O1) (avoid-on-left R1 O2):" in two_step
+    assert "rejected (avoid-on-left R1 O2):" not in two_step
+    assert two_step.count("rejected") == 7
+    data = run_json(capsys, str(traces(path)))
+    (search,) = data["searches"]
+    (repair,) = [r for r in search["repairs"] if r["two_step"]]
+    assert repair["base"] in [a["intentions"] for a in repair["alternatives"]]
+    assert len(repair["alternatives"]) == 9
+
+
+def test_one_state_is_singular(
+    traces: Traces, capsys: pytest.CaptureFixture[str], update_golden: bool
+) -> None:
+    trace = traces.folder / "one-state.jsonl"
+    intention = "(turn-to-oblique R1 O3)"  # it holds at the start: one state
+    args = ["rover/obstacles", "--intention", intention, "--trace", str(trace)]
+    assert main(["simulate", *args]) == 0
+    _, out, _ = run(capsys, str(trace))
+    body = out.split("\n", 2)[2]  # after the trace's name and input hashes
+    assert body == expected_text(__file__, "explain-one-state", body, update_golden)
+    assert "after 1 state (target" in body
+    assert "1 states" not in body
 
 
 # --why narrows the answers to one structure.

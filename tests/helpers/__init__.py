@@ -4,13 +4,15 @@ One module per subject: `helpers.rover` (the shipped rover domain),
 `helpers.strategies` (random knowledge and scenes), `helpers.faults` (a
 scenario whose expressions fail numerically), `helpers.worlds` (worlds and
 executions), `helpers.sweeps`, `helpers.tasks` (the task planner's line
-worlds), `helpers.processes` (programs in subprocesses) and `helpers.lsp`
-(a scripted language-server client). Tests import what they need from
+worlds), `helpers.processes` (programs in subprocesses), `helpers.lsp`
+(a scripted language-server client) and `helpers.expected` (golden files
+of messages). Tests import what they need from
 `helpers` itself.
 """
 
 from __future__ import annotations
 
+from helpers.expected import expected_text
 from helpers.faults import FAULTY_DEFAULTS, FAULTY_KNOWLEDGE, faulty_scenario
 from helpers.lsp import LspClient
 from helpers.processes import FAR, KILLED_WRITE, bounded_run
@@ -60,4 +62,5 @@ __all__ = [
     "FAR",
     "bounded_run",
     "LspClient",
+    "expected_text",
 ]
