@@ -4,7 +4,7 @@ Every file is read and built first, so a file that does not build is reported
 with its located error (exit 2) before any file is written. Then the
 canonical text (`pugu.lang.printer.format_file`) is printed to stdout, or
 written back in place with ``--write``, or compared with the file with
-``--check``.
+``--check`` (which says how many files are canonical when all are).
 """
 
 from __future__ import annotations
@@ -74,6 +74,9 @@ def fmt_command(files: tuple[str, ...], write: bool, check: bool, as_json: bool)
             click.echo(text, nl=False)
     if as_json:
         emit_json({"files": report})
+    elif check and status == EXIT_OK:
+        files_word = "file" if len(formatted) == 1 else "files"
+        click.echo(f"{len(formatted)} {files_word} in canonical form", err=True)
     return status
 
 

@@ -40,7 +40,16 @@ def test_check_passes_on_every_shipped_file(
     path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     assert main(["fmt", "--check", str(path)]) == 0
-    assert capsys.readouterr().err == ""
+    assert capsys.readouterr().err == "1 file in canonical form\n"
+
+
+def test_check_says_how_many_files_are_canonical_when_all_are(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    names = ["rover/rover", "rover/obstacles", "vacuum/recharge"]
+    assert main(["fmt", "--check", *names]) == 0
+    out, err = capsys.readouterr()
+    assert (out, err) == ("", "3 files in canonical form\n")
 
 
 def test_fmt_prints_the_canonical_text_of_a_shipped_name(
