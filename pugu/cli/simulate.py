@@ -2,7 +2,10 @@
 
 ``--plan PLAN.json`` replays a saved plan instead: its motion plans are
 simulated in order, each from the previous one's final state
-(`pugu.cli.replay`).
+(`pugu.cli.replay`). ``--json`` lists each negative-utility event (its
+step, motive, belief, the belief's entities and the value) and, grouped by
+source, ``negative_sources``: ``(approaching ^id (R1 O1))`` from step 5,
+-80 over 4 states, says the run came too close to O1.
 """
 
 from __future__ import annotations
@@ -28,10 +31,12 @@ from pugu.errors import PugScenarioError
 from pugu.inference import infer
 from pugu.kb.knowledge_base import KnowledgeBase
 from pugu.kb.load import Problem
+from pugu.mind.beliefs import key_text
 from pugu.mind.intentions import Intention, Target, target_of
 from pugu.notation import parse_intention, parse_target
 from pugu.processing import initial_percepts
 from pugu.simulation import Simulation, Step, problem_goals, summarize, trajectory
+from pugu.trace.events import source_summary
 
 
 @click.command("simulate")
@@ -190,11 +195,29 @@ def _run_json(result: Simulation, steps: Sequence[Step]) -> dict[str, Any]:
         "utility": result.utility,
         "average_utility": result.average_utility,
         "negative_utility": [
-            {"step": e.step, "motive": e.motive, "belief": e.to_json()["belief"]}
+            {
+                "step": e.step,
+                "motive": e.motive,
+                "belief": e.to_json()["belief"],
+                "ids": list(e.key[1]),
+                "value": e.value,
+            }
             for e in result.negative
         ],
+        "negative_sources": _sources(result),
         "states": [_state_json(s) for s in steps],
     }
+
+
+def _sources(result: Simulation) -> list[dict[str, Any]]:
+    """Negative utility by source: the belief (its entities), motive, total.
+
+    ``(approaching ^id (R1 O1))`` with ids ``["R1", "O1"]``: what the run
+    came too close to, from which step, for how many states, at what cost.
+    """
+    ids = {key_text(e.key): list(e.key[1]) for e in result.negative}
+    found = source_summary(e.to_json() for e in result.negative)
+    return [{**source, "ids": ids[source["belief"]]} for source in found]
 
 
 def _state_json(step: Step) -> dict[str, Any]:
@@ -210,8 +233,14 @@ def _state_json(step: Step) -> dict[str, Any]:
     }
 
 
+SHOWN_EVENTS = 10
+"""Most negative-utility events the summary lists (``--json`` has them all)."""
+
+
 def _print_summary(result: Simulation) -> None:
-    console = Console(highlight=False)
+    # soft_wrap: a line is never cut at the console's width (80 columns
+    # when standard output is not a terminal); a terminal wraps on its own.
+    console = Console(highlight=False, soft_wrap=True)
     console.print(f"intentions: {' '.join(i.text() for i in result.intentions)}")
     console.print(f"target:     {result.target.text()}")
     console.print(
@@ -219,8 +248,11 @@ def _print_summary(result: Simulation) -> None:
         f"utility: {result.utility:g}  average: {result.average_utility:.4f}  "
         f"negative-utility events: {len(result.negative)}"
     )
-    for event in result.negative[:10]:
+    for event in result.negative[:SHOWN_EVENTS]:
         console.print(f"  step {event.step}: {event.motive} {event.value:g}")
+    if len(result.negative) > SHOWN_EVENTS:
+        more = len(result.negative) - SHOWN_EVENTS
+        console.print(f"  ... and {more} more (--json lists them all)")
     console.print("final beliefs:")
     for belief in result.final.beliefs:
         console.print(f"  {belief.text()}  {belief.veracity:.4f}")

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
+from helpers import expected_text
 from pugu.cli import main
 from pugu.cli.options import SCHEMA_VERSION
+from pugu.domains import DOMAINS_DIR
 
 
 def run_json(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, dict]:  # type: ignore[type-arg]
@@ -65,6 +68,72 @@ def test_simulate_reports_both_obstacles(capsys: pytest.CaptureFixture[str]) -> 
         ("approaching", "(approaching ^id (R1 O2))"),
     }
     assert all(isinstance(n["step"], int) for n in data["negative_utility"])
+
+
+def test_simulate_json_names_what_the_run_hits(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # The README's "hits O1 and O2", said by the JSON itself (issue 24).
+    code, data = run_json(
+        capsys, "simulate", "rover/obstacles", "--intention", "(move-to R1 O3)"
+    )
+    assert code == 0
+    first = data["negative_utility"][0]
+    assert first == {
+        "step": 5,
+        "motive": "approaching",
+        "belief": "(approaching ^id (R1 O1))",
+        "ids": ["R1", "O1"],
+        "value": -20.0,
+    }
+    assert data["negative_sources"] == [
+        {
+            "belief": "(approaching ^id (R1 O1))",
+            "motive": "approaching",
+            "ids": ["R1", "O1"],
+            "first_step": 5,
+            "utility": -80.0,
+            "states": 4,
+        },
+        {
+            "belief": "(approaching ^id (R1 O2))",
+            "motive": "approaching",
+            "ids": ["R1", "O2"],
+            "first_step": 18,
+            "utility": -120.0,
+            "states": 6,
+        },
+    ]
+    # with the +10 of reaching O3: -80 - 120 + 10
+    assert sum(s["utility"] for s in data["negative_sources"]) + 10 == data["utility"]
+
+
+BIG_OBSTACLE = """(scenario big :knowledge ("ROVER")
+ :percepts ((robot ^id R1 ^radius 0.15)
+            (object ^id O1 ^type obstacle ^distance 3.0 ^angle 3.0 ^radius 1.0)
+            (object ^id O3 ^type target ^distance 7.5 ^angle 0 ^radius 0.4))
+ :controls ((robot ^move-rate (-0.5 0.5) ^turn-rate (-15.0 15.0)))
+ :goals ((robot-at ^id (R1 O3))))
+"""
+
+
+def test_simulate_summary_is_not_wrapped_and_says_how_many_more(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], update_golden: bool
+) -> None:
+    # Standard output is not a terminal here (rich's console is 80 columns
+    # wide then): the summary line stays whole, and the cut list says how
+    # many events it leaves out.
+    scenario = tmp_path / "big.pug"
+    rover = DOMAINS_DIR / "rover" / "rover.pug"
+    scenario.write_text(BIG_OBSTACLE.replace("ROVER", str(rover)), encoding="utf-8")
+    assert main(["simulate", str(scenario), "--intention", "(move-to R1 O3)"]) == 0
+    out = capsys.readouterr().out
+    summary = out.splitlines()[2]
+    assert len(summary) > 80
+    assert summary.endswith("negative-utility events: 11")
+    head = "\n".join(out.splitlines()[:15]) + "\n"
+    assert head == expected_text(__file__, "simulate-summary", head, update_golden)
+    assert "  ... and 1 more (--json lists them all)" in out
 
 
 def test_simulate_with_explicit_target_and_set(
