@@ -18,6 +18,7 @@ import click
 from pugu.cli.exits import EXIT_BAD_INPUT, EXIT_OK, EXIT_PROBLEMS, EXIT_RESOURCE
 from pugu.cli.options import emit_json, json_option
 from pugu.cli.signals import arm_cpu_limit
+from pugu.cli.written import say_wrote
 from pugu.domains import resolve
 from pugu.errors import PugError, PugResourceError, PugScenarioError
 from pugu.fast.sources import sources
@@ -179,7 +180,11 @@ def check_command(
     warnings = len(diagnostics) - errors
     if emit_dir is not None and not errors:
         for report in reports:
-            emit_sources(report.loaded, emit_dir)
+            written = emit_sources(report.loaded, emit_dir)
+            if written:  # wrote emitted/rover/ (generated code, 3 files)
+                say_wrote(
+                    f"{written[0].parent}/", f"generated code, {len(written)} files"
+                )
     if as_json:
         emit_json(
             {

@@ -3,8 +3,8 @@
 Each scenario (navigation, obstacles, delivery, selection) is planned; every
 ranked plan is printed as the paper's Table 3, then one summary line (plans,
 motion plans and states of the best plan, its average utility, the planning
-CPU time). The folder ``--out`` (default ``pugu-demo``) receives, for each
-scenario NAME:
+CPU time). The folder ``-o/--output`` (also spelled ``--out``, as before;
+default ``pugu-demo``) receives, for each scenario NAME:
 
 * ``NAME.txt``: the Table 3 renderings;
 * ``NAME.png``: the best plan in the world frame, one colour per motion plan;
@@ -14,7 +14,8 @@ and also ``obstacles-compare.png`` (the paper's Figure 1a against 1b: the
 planned motion plan against ``(move-to R1 O3)`` alone),
 ``selection-compare.png`` (the two ranked plans together) and
 ``obstacles.gif`` (an animation of the obstacle run). Every file is written
-atomically. A spinner shows progress only when stderr is a terminal.
+atomically and named on stderr (``wrote pugu-demo/navigation.png
+(trajectory)``). A spinner shows progress only when stderr is a terminal.
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ from rich.console import Console
 from pugu.cli.options import emit_json, inputs, json_option, load
 from pugu.cli.plot import parse_intention_set
 from pugu.cli.replay import primary_target
+from pugu.cli.written import present, say_wrote
 from pugu.errors import PugError
 from pugu.files import write_atomic
 from pugu.kb.load import Problem
@@ -62,7 +64,10 @@ class _Planned:
 
 @click.command("demo")
 @click.option(
+    "-o",
+    "--output",
     "--out",
+    "out",
     type=click.Path(file_okay=False, path_type=Path),
     default=Path("pugu-demo"),
     show_default=True,
@@ -79,6 +84,7 @@ def demo_command(out: Path, as_json: bool) -> int:
     progress = Console(stderr=True)
     planned: list[_Planned] = []
     files: list[dict[str, Any]] = []
+    before = present(out / name for name in _file_names())
     for name in SCENARIOS:
         with _status(progress, f"planning rover/{name}"):
             item = _plan(name)
@@ -89,7 +95,10 @@ def demo_command(out: Path, as_json: bool) -> int:
             click.echo(_summary(item))
             click.echo("")
         with _status(progress, f"drawing rover/{name}"):
-            files += _draw(item, out)
+            drawn = _draw(item, out)
+        for entry in drawn:
+            say_wrote(entry["path"], entry["kind"], Path(entry["path"]) in before)
+        files += drawn
     if as_json:
         emit_json(
             {
@@ -99,11 +108,16 @@ def demo_command(out: Path, as_json: bool) -> int:
             }
         )
     else:
-        click.echo(f"wrote {len(files)} files to {out}:")
-        for entry in files:
-            click.echo(f"  {entry['path']}  ({entry['kind']})")
+        click.echo(f"{len(files)} files in {out}")
     solved = all(p.result.status is PlanStatus.SOLVED for p in planned)
     return 0 if solved else 1
+
+
+def _file_names() -> list[str]:
+    """The names of the files a demo may write into its folder."""
+    names = [f"{n}{end}" for n in SCENARIOS for end in (".txt", ".png", "-series.png")]
+    names += [f"{n}-compare.png" for n in (*FIGURE_1B, "selection")]
+    return names + [f"{n}.gif" for n in ANIMATED]
 
 
 def _make_folder(out: Path) -> None:

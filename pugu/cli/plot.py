@@ -12,7 +12,9 @@ intention sets simulated from the initial state, as the paper's Figure 1
 sets the planned motion plan against ``(move-to R1 O3)`` alone. ``--series``
 draws veracities, controls and utility over time instead of the world
 picture; ``--animate OUT.gif`` also writes an animation of the run. The
-output format follows the extension (.png, .svg, .pdf). Matplotlib is
+output format follows the extension (.png, .svg, .pdf). Each file written
+is named on stderr (``wrote NAME.png (trajectory)``), with a word when it
+replaced an earlier file of that name. Matplotlib is
 imported only when a picture is drawn, so other commands start fast.
 """
 
@@ -33,6 +35,7 @@ from pugu.cli.replay import (
     read_trace,
     replay,
 )
+from pugu.cli.written import present, say_wrote
 from pugu.errors import PugError, PugScenarioError
 from pugu.files import refuse_inputs
 from pugu.kb.load import Problem
@@ -140,7 +143,10 @@ def plot_command(
     runs += [_compare_run(drawing.problem, world, text) for text in compare]
     if animation is not None:
         world_of(drawing.first)  # a scene to animate
+    before = present([output, animation])
     files = draw_files(drawing, world, runs, output, series, animation)
+    for item in files:
+        say_wrote(item["path"], item["kind"], Path(item["path"]) in before)
     if as_json:
         emit_json(
             {
@@ -154,8 +160,6 @@ def plot_command(
     else:
         for run in runs:
             click.echo(run_summary(run))
-        for item in files:
-            click.echo(f"wrote {item['path']} ({item['kind']})")
     return 0
 
 

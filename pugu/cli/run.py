@@ -10,6 +10,7 @@ import click
 from pugu.cli.options import emit_json, json_option, load, set_option
 from pugu.cli.signals import rearm_cpu_limit
 from pugu.cli.tracing import finish, run_trace, trace_option
+from pugu.cli.written import present, say_wrote
 from pugu.errors import PugError
 from pugu.execution.execute import Execution, Options
 from pugu.execution.worlds import WORLDS, run_in_world
@@ -66,7 +67,11 @@ def cycle_limit_option(function: Any) -> Any:
     "--animate", type=click.Path(path_type=Path), help="Write an animation (GIF)."
 )
 @click.option(
-    "-o", "output", type=click.Path(path_type=Path), help="Write a picture (PNG)."
+    "-o",
+    "--output",
+    "output",
+    type=click.Path(path_type=Path),
+    help="Write a picture of the run (PNG).",
 )
 @set_option
 @trace_option
@@ -111,7 +116,11 @@ def run_command(
     if output is not None or animate is not None:
         from pugu.execution.picture import draw_execution
 
+        before = present([output, animate])
         draw_execution(problem, result, output, animate)
+        for path, kind in ((output, "picture"), (animate, "animation")):
+            if path is not None:
+                say_wrote(path, kind, path in before)
     if as_json:
         emit_json(
             {"scenario": problem.name, "world": world, **summary(result)}, problem

@@ -3,7 +3,8 @@
 A sweep's cells run on a local process pool (``--workers N``, default one
 per CPU) or on a Dask cluster (``--cluster tcp://HOST:8786``, with
 ``pip install 'pugu[dist]'``); results go to an SQLite file (``--db``,
-default the sweep file's name with ``.sqlite``). Exit codes: 0 every cell
+default the sweep file's name with ``.sqlite``; ``-o/--output`` is the same
+option). Exit codes: 0 every cell
 ran without error; 1 some cells errored or could not run; 2 a bad sweep
 file, database or option; 130 interrupted, 143 terminated (finished cells
 are kept, and running the sweep again resumes it). See docs/sweeps.md.
@@ -24,6 +25,7 @@ import click
 from rich.console import Console
 
 from pugu.cli.options import emit_json, json_option
+from pugu.cli.written import present, say_wrote
 from pugu.errors import PugError
 from pugu.files import refuse_inputs, write_atomic
 from pugu.sweep.pool import LocalPool
@@ -86,7 +88,10 @@ def sweep_command() -> None:
     help="Run the cells on this Dask scheduler (needs pugu[dist]).",
 )
 @click.option(
+    "-o",
+    "--output",
     "--db",
+    "db",
     type=click.Path(dir_okay=False, path_type=Path),
     default=None,
     help="Results database (default: next to SPEC, named like it, .sqlite).",
@@ -112,6 +117,7 @@ def run_command(
     sweep = load_sweep(spec)
     path = db or sweep.default_db
     refuse_inputs([path], [sweep.path])  # before a worker starts
+    before = present([path])
     with (
         _executor(workers, cluster) as (executor, window, where),
         open_store(path, create=True, inputs=[sweep.path]) as store,
@@ -125,6 +131,7 @@ def run_command(
             observer=observer,
             retry_errors=retry_errors,
         )
+    say_wrote(path, "results", path in before)
     if as_json:
         emit_json(_outcome_json(sweep, outcome, path))
     else:
@@ -285,14 +292,17 @@ def report_command(
     with open_store(db, create=False) as store:
         rows = sort_rows(store.rows())
     check_names(rows, by)
+    before = present([plot_path, csv_path])
     if plot_path is not None:
         from pugu.sweep.plot import plot_png
 
         x = x_name or _default_x(rows, by)
         shown = metric or _default_metric(rows)
         write_atomic(plot_path, plot_png(rows, x, shown, by))
+        say_wrote(plot_path, "plot", plot_path in before)
     if csv_path is not None:
         write_atomic(csv_path, csv_text(rows))
+        say_wrote(csv_path, "csv", csv_path in before)
     if as_json:
         body: dict[str, Any] = {"db": str(db), "by": list(by)}
         if by:

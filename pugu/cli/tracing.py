@@ -72,6 +72,7 @@ def run_trace(
     command: str,
     problem: Problem,
     level: TraceLevel | None = None,
+    announce: bool = True,
 ) -> Iterator[Tracer]:
     """A tracer for one run; the file always ends with a ``run_finished`` event.
 
@@ -82,12 +83,17 @@ def run_trace(
     the file FILE names. The body reports the final status
     with `finish`; an exception is recorded as status ``error`` and re-raised.
     `level` defaults to the command line's ``--trace-level`` (else ``all``).
+    A finished trace is named on stderr (``wrote run.jsonl (trace)``) unless
+    `announce` is false (a trace the command made for itself).
     """
     if path is None:
         yield NullTracer()
         return
     level = level or _current_level()
+    from pugu.cli.written import present, say_wrote  # only --trace writes one
+
     target = output_target(path, [f.path for f in problem.files])
+    before = present([target])
     partial = target.with_name(target.name + ".part")
     with _new_trace(path, partial) as stream:
         tracer = _RunTracer(stream, level, path)
@@ -111,6 +117,8 @@ def run_trace(
             raise
         tracer.emit(RunFinished(status=tracer.status, stats=tracer.stats))
     _rename(path, partial, target)
+    if announce:
+        say_wrote(path, "trace", target in before)
 
 
 def _new_trace(path: Path, partial: Path) -> TextIO:

@@ -10,6 +10,7 @@ page is served on 127.0.0.1 at a free port, the browser opened on it
 (``--no-open``: only print the address), until the command is interrupted.
 The served page reads states on demand and has a panel to re-plan the
 scenario with other ``--set`` values. The page itself is `pugu.view`.
+``-o/--output PAGE.html`` is the same as ``--export`` (its first spelling).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ import click
 from pugu.cli.options import set_option
 from pugu.cli.replay import ranked_run, replay, trace_overrides, trace_problem
 from pugu.cli.tracing import finish, run_trace
+from pugu.cli.written import present, say_wrote
 from pugu.domains import resolve
 from pugu.errors import PugError, PugInterrupted, PugScenarioError
 from pugu.explain.reading import TraceError
@@ -45,6 +47,8 @@ from pugu.view.serve import Replanner, serve
 @click.command("view")
 @click.argument("source", metavar="TRACE|SCENARIO")
 @click.option(
+    "-o",
+    "--output",
     "--export",
     "export",
     type=click.Path(dir_okay=False, path_type=Path),
@@ -88,8 +92,9 @@ def view_command(
         data = _data(index, problem, title, note, embed=export is not None)
         page = _page(data, trace)
         if export is not None:
+            before = present([export])
             write_atomic(export, page, inputs=read)
-            click.echo(f"wrote {export}")
+            say_wrote(export, "page", export in before)
             return 0
         if problem is not None:
             data["replan"] = {
@@ -135,7 +140,7 @@ def _plain(event: Event) -> dict[str, Any]:
 
 
 def _plan(problem: Problem, trace: Path, level: TraceLevel) -> None:
-    with run_trace(trace, "plan", problem, level) as tracer:
+    with run_trace(trace, "plan", problem, level, announce=False) as tracer:
         result = plan_task(problem, tracer)
         finish(tracer, result.status.value, {"plans": len(result.plans)})
 

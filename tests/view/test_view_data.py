@@ -230,13 +230,28 @@ def test_view_exports_a_trace_and_a_scenario(
 ) -> None:
     page = tmp_path / "page.html"
     assert main(["view", str(obstacles), "--export", str(page)]) == 0
-    assert capsys.readouterr().out == f"wrote {page}\n"
+    out, err = capsys.readouterr()
+    assert (out, err) == ("", f"wrote {page} (page)\n")
     assert '"best_run":[{' in page.read_text(encoding="utf-8")
     planned = tmp_path / "planned.html"
     args = ["view", "rover/navigation", "--export", str(planned)]
     assert main([*args, "--set", "look-ahead=2"]) == 0
     text = planned.read_text(encoding="utf-8")
     assert '"look-ahead":2.0' in text and '"name":"all"' in text
+
+
+@pytest.mark.parametrize("flag", ["-o", "--output", "--export"])
+def test_view_writes_its_page_with_o_output_or_export(
+    flag: str, tmp_path: Path, obstacles: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # -o/--output names every command's main output; --export stays (issue 24).
+    page = tmp_path / "page.html"
+    page.write_text("an earlier page", encoding="utf-8")
+    assert main(["view", str(obstacles), flag, str(page)]) == 0
+    assert capsys.readouterr().err == (
+        f"wrote {page} (page; replaced an earlier page.html)\n"
+    )
+    assert '"best_run":[{' in page.read_text(encoding="utf-8")
 
 
 def test_view_refuses_bad_input(
