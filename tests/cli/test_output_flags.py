@@ -14,8 +14,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-
 from helpers import expected_text, write
+
 from pugu.cli import main
 
 SWEEP = 'scenarios = ["rover/navigation"]\n'
