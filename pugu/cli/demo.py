@@ -77,8 +77,8 @@ class _Planned:
 def demo_command(out: Path, as_json: bool) -> int:
     """Plan, print and draw the paper's four rover scenarios.
 
-    Exit 0 when every scenario is solved, 1 otherwise, 2 when OUT cannot be
-    written.
+    Exit 0 when every scenario is solved, 1 otherwise, 2 when the folder
+    cannot be written.
     """
     _make_folder(out)
     progress = Console(stderr=True)
