@@ -7,8 +7,9 @@ The records that define them (`State` in `pugu.mind.state`; `TaskPlan` and
 `PlanResult` in `pugu.plans`) sit below the faces, and a value does not
 import its renderer: their methods call `html`, `pretty` and `text` here
 with the name of a rendering function, which is looked up in the face
-module `RENDERERS` only when a front end (or ``str``) asks for a display. This module imports nothing of pugu, and it is the one place
-below the faces that names one (docs/architecture.md, "Layers";
+module `RENDERERS` only when a front end (or ``str``) asks for a display.
+This module imports nothing of pugu, and it is the one place below the
+faces that names one (docs/architecture.md, "Layers";
 tests/suite/test_layers.py checks that `RENDERERS` is a face and defines every
 function a record names).
 

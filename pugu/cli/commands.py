@@ -220,10 +220,10 @@ class LazyCommands(click.Group):
 
 
 def with_examples(name: str, command: click.Command) -> click.Command:
-    """`command` with its `EXAMPLES` as the epilog of its help (and its subcommands').
+    """`command` with its `EXAMPLES` as its help's epilog (its subcommands' too).
 
-    The examples are a paragraph click prints as it is (``\\b``), indented
-    under ``Examples:``.
+    The examples are one paragraph that click prints as it is (it opens with
+    click's no-rewrap marker, a backspace line), under ``Examples:``.
     """
     examples = EXAMPLES.get(name)
     if examples and command.epilog is None:

@@ -6,8 +6,8 @@ import json
 from pathlib import Path
 
 import pytest
-
 from helpers import expected_text
+
 from pugu.cli import main
 from pugu.cli.options import SCHEMA_VERSION
 from pugu.domains import DOMAINS_DIR

@@ -7,8 +7,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-
 from helpers import expected_text
+
 from pugu.cli import main
 from pugu.cli.options import SCHEMA_VERSION
 from pugu.domains import DOMAINS_DIR
