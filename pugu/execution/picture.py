@@ -3,18 +3,22 @@
 The planned path is reconstructed from the first plan's predicted controls
 (translate forward by ``^move-rate``, then rotate by ``^turn-rate``), the
 executed one is the world's true pose, cycle by cycle. Obstacles, targets
-and sensors are drawn to scale where they are at the end of the run.
+and sensors are drawn to scale where they are at the end of the run, and
+the robot's disc at its end pose; the axes are in world units, and the
+legend (right of the axes) names every symbol drawn.
 """
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 from matplotlib.animation import PillowWriter
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle
+from matplotlib.legend_handler import HandlerPatch
+from matplotlib.patches import Circle, Patch
 
 from pugu.errors import PugError
 from pugu.execution.execute import Execution
@@ -24,6 +28,10 @@ from pugu.plots.save import DPI, save_figure, written_from_scratch
 
 Points = list[tuple[float, float]]
 COLOURS = {"obstacle": "#c0504d", "target": "#4f81bd"}
+OTHER = "#9bbb59"
+ROLES = {"obstacle": "obstacle", "target": "target site"}
+"""What the legend calls the objects of each role (any other: ``object``)."""
+ROBOT_RADIUS = 0.15
 
 
 def planned_path(result: Execution) -> Points:
@@ -53,19 +61,24 @@ def draw_execution(
     executed = [(t.x, t.y) for t in result.path]
     if output is not None:
         ax.plot(*zip(*executed, strict=True), color="black", label="executed")
-        ax.legend(loc="best", fontsize="small")
+        ax.add_patch(
+            Circle(executed[-1], ROBOT_RADIUS, fill=False, linewidth=1.2, zorder=5)
+        )
+        _legend(ax, problem, result, robot=True)
         save_figure(figure, output)
     if animate is not None:
         _animate(figure, ax, executed, animate)
 
 
 def _scene(problem: Problem, result: Execution) -> tuple[Figure, Axes]:
-    figure = new_figure(7.0, 4.5)
+    figure = new_figure(*_size(result))
     ax = figure.add_subplot()
     ax.set_aspect("equal")
+    ax.set_xlabel("x (world units)")
+    ax.set_ylabel("y (world units)")
     for place in result.path[-1].places:
         role = _role(problem, place.ident)
-        colour = COLOURS.get(role, "#9bbb59")
+        colour = COLOURS.get(role, OTHER)
         ax.add_patch(Circle((place.x, place.y), place.radius, color=colour, alpha=0.5))
         ax.annotate(place.ident, (place.x, place.y), ha="center", fontsize="small")
     ax.plot(
@@ -81,6 +94,56 @@ def _scene(problem: Problem, result: Execution) -> tuple[Figure, Axes]:
     return figure, ax
 
 
+def _size(result: Execution) -> tuple[float, float]:
+    """A figure that fits the scene at equal aspect, with the legend beside it."""
+    places = result.path[-1].places
+    xs = [t.x for t in result.path] + [
+        p.x + s * p.radius for p in places for s in (-1, 1)
+    ]
+    ys = [t.y for t in result.path] + [
+        p.y + s * p.radius for p in places for s in (-1, 1)
+    ]
+    span_x = max(max(xs) - min(xs), 1.0)
+    span_y = max(max(ys) - min(ys), 1.0)
+    width = 5.2
+    return width + 2.2, max(2.8, min(6.0, width * span_y / span_x + 1.4))
+
+
+def _legend(ax: Axes, problem: Problem, result: Execution, robot: bool) -> None:
+    """The objects' roles drawn, the paths, and the robot's disc at the end."""
+    roles = sorted({_role(problem, p.ident) for p in result.path[-1].places})
+    handles: list[Any] = [
+        Patch(
+            color=COLOURS.get(role, OTHER), alpha=0.5, label=ROLES.get(role, "object")
+        )
+        for role in roles
+    ]
+    handles += [line for line in ax.get_lines() if not line.get_label().startswith("_")]
+    if robot:
+        handles.append(Circle((0, 0), fill=False, linewidth=1.2, label="robot at end"))
+    ax.legend(
+        handles=handles,
+        handler_map={Circle: HandlerPatch(patch_func=_legend_circle)},
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        fontsize="small",
+        frameon=False,
+    )
+
+
+def _legend_circle(
+    legend: object,
+    orig_handle: object,
+    xdescent: float,
+    ydescent: float,
+    width: float,
+    height: float,
+    fontsize: float,
+) -> Circle:
+    del legend, orig_handle, fontsize
+    return Circle((width / 2 - xdescent, height / 2 - ydescent), 0.7 * height)
+
+
 def _role(problem: Problem, ident: str) -> str:
     for percept in problem.percepts:
         if percept.ident == ident:
@@ -91,7 +154,7 @@ def _role(problem: Problem, ident: str) -> str:
 
 def _animate(figure: Figure, ax: Axes, executed: Points, path: Path) -> None:
     (trail,) = ax.plot([], [], color="black", label="executed")
-    robot = Circle(executed[0], 0.15, fill=False, linewidth=1.5)
+    robot = Circle(executed[0], ROBOT_RADIUS, fill=False, linewidth=1.5)
     ax.add_patch(robot)
     ax.legend(loc="best", fontsize="small")
     writer = PillowWriter(fps=10)

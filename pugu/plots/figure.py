@@ -1,12 +1,16 @@
 """The trajectory picture: runs drawn in the world frame, as the paper's Figure 1.
 
 Obstacles are solid red discs, target sites green rings with a light fill,
-sensors purple diamonds (where they are at the end of the run), all to
-scale. Each run is a path with heading marks; a numbered circle marks where
+sensors purple discs (where they are at the end of the run, with a dot so
+that a small one shows), all to scale. Each run is a path with heading
+marks, which stop at the robot's end pose; a numbered circle marks where
 each motion plan starts, the robot's disc (to scale) is drawn dashed at the
 start and solid at the end, and every step at which the robot overlaps an
-obstacle is marked with a black cross. One run is coloured by motion plan;
-several runs (``--compare``) get one colour each.
+obstacle is marked with a black cross. The legend draws each symbol as the
+picture does (discs as circles). One run is coloured by motion plan;
+several runs (``--compare``) get one colour each. Labels of sensors are
+moved off each other, off the robot's discs and off the objects' labels
+(`pugu.plots.labels`).
 
 Entry points: `draw_trajectory`, and `draw_scene` (shared with the animation).
 """
@@ -19,10 +23,13 @@ from collections.abc import Sequence
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.legend_handler import HandlerPatch
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch
+from matplotlib.text import Annotation
 
-from pugu.plots.world import ORIGIN, Disc, Frame, Run, World
+from pugu.plots.labels import SENSOR_OFFSETS, place_labels
+from pugu.plots.world import ORIGIN, Disc, Frame, Pose, Run, World
 
 OBSTACLE_COLOUR = "#c0392b"
 OBSTACLE_EDGE = "#7b241c"
@@ -69,11 +76,13 @@ def draw_trajectory(world: World, runs: Sequence[Run], title: str) -> Figure:
     symbols = draw_scene(ax, world, bounds)
     by_segment = len(runs) == 1
     starts: list[tuple[float, float]] = []  # where start labels are, to offset
+    labels: list[Annotation] = []  # sensor labels, placed off the rest below
     for number, run in enumerate(runs):
-        _draw_run(ax, world, run, number, by_segment, starts)
+        labels += _draw_run(ax, world, run, number, by_segment, starts)
     symbols += _run_symbols(runs)
     ax.legend(
         handles=symbols,
+        handler_map={Circle: HandlerPatch(patch_func=_legend_circle)},
         loc="upper left",
         bbox_to_anchor=(1.01, 1.0),
         fontsize="small",
@@ -82,7 +91,22 @@ def draw_trajectory(world: World, runs: Sequence[Run], title: str) -> Figure:
     if any(run.segments for run in runs):  # no path, no path labels
         figure.legend(loc="outside lower center", fontsize="small", frameon=False)
     ax.set_title(title, fontsize="medium")
+    place_labels(figure, ax, labels)
     return figure
+
+
+def _legend_circle(
+    legend: object,
+    orig_handle: object,
+    xdescent: float,
+    ydescent: float,
+    width: float,
+    height: float,
+    fontsize: float,
+) -> Circle:
+    """A disc's legend symbol: a circle in the middle of the handle's box."""
+    del legend, orig_handle, fontsize
+    return Circle((width / 2 - xdescent, height / 2 - ydescent), 0.7 * height)
 
 
 def draw_scene(
@@ -173,8 +197,10 @@ def _draw_run(
     number: int,
     by_segment: bool,
     starts: list[tuple[float, float]],
-) -> None:
+) -> list[Annotation]:
+    """Draw `run`; its sensors' labels, for `place_labels` to move."""
     every = max(1, len(run.frames) // HEADING_MARKS)
+    end = run.frames[-1].pose if run.frames else ORIGIN
     for index, segment in enumerate(run.segments):
         colour = PATH_COLOURS[(index if by_segment else number) % len(PATH_COLOURS)]
         frames = segment.frames
@@ -189,13 +215,14 @@ def _draw_run(
             label=label,
             zorder=3.5 - 0.1 * number,  # the first run (the plan) on top
         )
-        _heading_marks(ax, frames[::every] if every > 1 else frames, colour)
+        _heading_marks(ax, frames[::every] if every > 1 else frames, colour, end)
         _start_mark(ax, frames[0], index + 1, colour, starts)
     disc_colour = "black" if by_segment else PATH_COLOURS[number % len(PATH_COLOURS)]
     _robot_discs(ax, world, run, disc_colour)
     _collision_marks(ax, run)
-    if run.frames:  # a plan with no motion plan has none
-        _sensor_marks(ax, run.frames[-1])
+    if not run.frames:  # a plan with no motion plan has none
+        return []
+    return _sensor_marks(ax, run.frames[-1])
 
 
 def _run_label(run: Run) -> str:
@@ -204,13 +231,25 @@ def _run_label(run: Run) -> str:
     return f"{run.label}: {run.states} states, utility {run.utility:g}, {outcome}"
 
 
-def _heading_marks(ax: Axes, frames: Sequence[Frame], colour: str) -> None:
-    length = 0.22
+HEADING_LENGTH = 0.22
+"""A heading mark's length, in world units (shorter near the end pose)."""
+
+
+def _heading_marks(ax: Axes, frames: Sequence[Frame], colour: str, end: Pose) -> None:
+    """Arrows along the heading, none reaching past the robot's end pose.
+
+    A mark closer to the end pose than its length is cut to that distance
+    (so it ends at the end pose's distance); one at the end pose is left out.
+    """
+    marks = [(f.pose, _mark_length(f.pose, end)) for f in frames]
+    marks = [(pose, length) for pose, length in marks if length > 0.02]
+    if not marks:
+        return
     ax.quiver(
-        [f.pose.x for f in frames],
-        [f.pose.y for f in frames],
-        [length * math.cos(math.radians(f.pose.heading)) for f in frames],
-        [length * math.sin(math.radians(f.pose.heading)) for f in frames],
+        [pose.x for pose, _ in marks],
+        [pose.y for pose, _ in marks],
+        [n * math.cos(math.radians(pose.heading)) for pose, n in marks],
+        [n * math.sin(math.radians(pose.heading)) for pose, n in marks],
         color=colour,
         angles="xy",
         scale_units="xy",
@@ -220,6 +259,11 @@ def _heading_marks(ax: Axes, frames: Sequence[Frame], colour: str) -> None:
         headlength=5.0,
         zorder=4,
     )
+
+
+def _mark_length(pose: Pose, end: Pose) -> float:
+    """`HEADING_LENGTH`, or the distance to `end` when that is shorter."""
+    return min(HEADING_LENGTH, math.hypot(end.x - pose.x, end.y - pose.y))
 
 
 def _start_mark(
@@ -279,20 +323,26 @@ def _collision_marks(ax: Axes, run: Run) -> None:
     )
 
 
-def _sensor_marks(ax: Axes, frame: Frame) -> None:
+def _sensor_marks(ax: Axes, frame: Frame) -> list[Annotation]:
+    """Each sensor's disc (with a dot, for a small one) and its label."""
+    labels = []
     for disc in frame.movers:
         ax.add_patch(
             Circle((disc.x, disc.y), disc.radius, color=SENSOR_COLOUR, zorder=6)
         )
-        ax.plot(disc.x, disc.y, marker="D", markersize=5, color=SENSOR_COLOUR, zorder=6)
-        ax.annotate(
-            disc.ident,
-            (disc.x, disc.y),
-            xytext=(5, -9),
-            textcoords="offset points",
-            fontsize="x-small",
-            color=SENSOR_COLOUR,
+        ax.plot(disc.x, disc.y, marker="o", markersize=5, color=SENSOR_COLOUR, zorder=6)
+        labels.append(
+            ax.annotate(
+                disc.ident,
+                (disc.x, disc.y),
+                xytext=SENSOR_OFFSETS[0],
+                textcoords="offset points",
+                fontsize="x-small",
+                color=SENSOR_COLOUR,
+                zorder=8,
+            )
         )
+    return labels
 
 
 def _run_symbols(runs: Sequence[Run]) -> list[Patch | Line2D]:
@@ -304,27 +354,24 @@ def _run_symbols(runs: Sequence[Run]) -> list[Patch | Line2D]:
             marker="o",
             markerfacecolor="white",
             markeredgecolor="black",
+            markersize=4.5,
+            markeredgewidth=0.8,
             label="motion plan starts (numbered)",
         ),
-        Patch(
+        Circle(
+            (0, 0),
             fill=False,
             linestyle="--",
             edgecolor="black",
+            linewidth=1.2,
             label="robot at start (origin, facing +x)",
         ),
-        Patch(fill=False, edgecolor="black", label="robot at end"),
+        Circle(
+            (0, 0), fill=False, edgecolor="black", linewidth=1.2, label="robot at end"
+        ),
     ]
     if any(f.movers for r in runs for f in r.frames[-1:]):
-        symbols.append(
-            Line2D(
-                [],
-                [],
-                linestyle="none",
-                marker="D",
-                color=SENSOR_COLOUR,
-                label="sensor at end",
-            )
-        )
+        symbols.append(Circle((0, 0), color=SENSOR_COLOUR, label="sensor at end"))
     if any(r.collisions for r in runs):
         symbols.append(
             Line2D(

@@ -8,6 +8,8 @@ per entity; the last state of a motion plan has no control, so its lines
 break there), and at the bottom the utility: each non-zero motive value as a
 stem (green positive, red negative) and the running total. Dotted lines mark
 where each numbered motion plan starts; the numbers are spelled out below.
+A control row names its unit (`control_unit`): a control is a change per
+cycle, and the rover's are known (world units or degrees per cycle).
 
 Entry point: `draw_series`.
 """
@@ -94,8 +96,25 @@ def _control_row(
             label=f"{key[1]} ^{attr}",
         )
     ax.axhline(0.0, color="#aab7b8", linewidth=0.6)
-    ax.set_ylabel(attr)
+    ax.set_ylabel(f"{attr}\n({control_unit(attr)})")
     _legend(ax)
+
+
+CONTROL_UNITS = {
+    "move-rate": "units/cycle",
+    "turn-rate": "deg/cycle",
+    "speed": "m/cycle",
+}
+"""Units of the shipped domains' controls (docs/language.md, "Units")."""
+
+
+def control_unit(attr: str) -> str:
+    """The unit of control `attr`: a known one, else a change per cycle.
+
+    The architecture has no units (an attribute means what the knowledge
+    says), but every control is applied once a cycle.
+    """
+    return CONTROL_UNITS.get(attr, "per cycle")
 
 
 def _utility_row(ax: Axes, steps: Sequence[Step], xs: list[int]) -> None:

@@ -7,7 +7,8 @@ middle row its battery, with the knowledge file's ``low-battery`` parameter
 as a dashed line; the bottom row each cell's dirt and each door's opening.
 The x axis counts simulated states as a task plan does (the state shared by
 consecutive motion plans appears in both); dotted lines mark where each
-numbered motion plan starts, and the numbers are spelled out below.
+numbered motion plan starts, and the numbers are spelled out below (on as
+many lines as they need).
 
 Entry points: `plan_segments` (the regenerated runs of a task plan) and
 `draw_vacuum`.
@@ -15,6 +16,7 @@ Entry points: `plan_segments` (the regenerated runs of a task plan) and
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 
 from matplotlib.axes import Axes
@@ -24,6 +26,9 @@ from pugu.kb.load import Problem
 from pugu.plans import TaskPlan
 from pugu.plots.figure import PATH_COLOURS, mark_motion_plans, new_figure
 from pugu.simulation import Step
+
+CAPTION_WIDTH = 100
+"""Most characters on a line of the caption (it fits the 8-inch figure)."""
 
 Segment = tuple[str, Sequence[Step]]
 """A labelled run: the intentions of one motion plan and its steps."""
@@ -138,6 +143,8 @@ def _levels(ax: Axes, steps: Sequence[Step], xs: list[int]) -> None:
 
 
 def _caption(segments: Sequence[Segment]) -> str:
-    return "   ".join(
+    """The motion plans by number, wrapped to the figure's width."""
+    text = "   ".join(
         f"{number} {label}" for number, (label, _) in enumerate(segments, 1)
     )
+    return "\n".join(textwrap.wrap(text, CAPTION_WIDTH, break_on_hyphens=False))

@@ -11,6 +11,8 @@ import pytest
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 from helpers import intention, primary_target, rover  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+from matplotlib.quiver import Quiver  # noqa: E402
 from PIL import Image  # noqa: E402
 
 from pugu.errors import PugError  # noqa: E402
@@ -36,6 +38,14 @@ from pugu.simulation import trajectory  # noqa: E402
 from pugu.task import plan_task  # noqa: E402
 
 PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def rover_free(name: str) -> Problem:
+    """A shipped scenario of any domain, loaded."""
+    from pugu.domains import resolve
+    from pugu.kb.load import load_problem
+
+    return load_problem(resolve(name))
 
 
 def planned(name: str) -> tuple[Problem, World, Run]:
@@ -167,7 +177,12 @@ def test_series_has_a_row_per_control_attribute(
     assert beliefs[0] == ("robot-at", ("R1", "O3"))
     figure = draw_series(run, beliefs, "series")
     labels = [ax.get_ylabel() for ax in figure.axes]
-    assert labels == ["veracity", "move-rate", "turn-rate", "utility"]
+    assert labels == [
+        "veracity",
+        "move-rate\n(units/cycle)",
+        "turn-rate\n(deg/cycle)",
+        "utility",
+    ]
     path = tmp_path / "series.svg"
     save_figure(figure, path)
     assert path.read_text(encoding="utf-8").lstrip().startswith("<?xml")
@@ -209,3 +224,119 @@ def test_saving_refuses_unknown_formats_and_missing_folders(tmp_path: Path) -> N
         save_figure(figure, tmp_path / "missing" / "x.png")
     with pytest.raises(PugError, match="ending in .gif"):
         animate_run(world, run, tmp_path / "x.png", "t")
+
+
+# What the pictures draw and say (issue 24)
+
+
+def _ranked_runs(name: str) -> tuple[World, list[Run]]:
+    """Every ranked plan of a scenario, placed, as ``demo``'s comparison."""
+    problem = rover(name)
+    plans = plan_task(problem).plans
+    first = motions_of(problem, plans[0])
+    world = world_of(first[0].steps[0].state.percepts)
+    runs = [
+        place_run(world, f"plan {rank}", motions_of(problem, plan))
+        for rank, plan in enumerate(plans, 1)
+    ]
+    return world, runs
+
+
+def test_legend_symbols_are_the_shapes_drawn() -> None:
+    world, runs = _ranked_runs("selection")
+    figure = draw_trajectory(world, runs[:1], "t")
+    ax = figure.axes[0]
+    legend = ax.get_legend()
+    texts = [t.get_text() for t in legend.get_texts()]
+    shown = dict(zip(texts, legend.legend_handles, strict=True))
+    # the robot's discs and the sensors are circles in the picture and legend
+    for label in ("robot at start (origin, facing +x)", "robot at end"):
+        assert isinstance(shown[label], Circle) and not shown[label].get_fill()
+    sensor = shown["sensor at end"]
+    assert isinstance(sensor, Circle) and sensor.get_fill()
+    sensors = [
+        p
+        for p in ax.patches
+        if isinstance(p, Circle) and p.get_fill() and p.zorder == 6
+    ]
+    assert len(sensors) == 2
+    assert all(p.get_facecolor() == sensor.get_facecolor() for p in sensors)
+    markers = {line.get_marker() for line in ax.get_lines()}
+    assert "D" not in markers  # no diamond the legend does not show
+
+
+def test_labels_do_not_overlap_in_the_selection_comparison() -> None:
+    world, runs = _ranked_runs("selection")
+    assert len(runs) == 2
+    figure = draw_trajectory(world, runs, "rover/selection: the ranked plans")
+    figure.draw_without_rendering()
+    renderer = figure.canvas.get_renderer()  # type: ignore[attr-defined]
+    ax = figure.axes[0]
+    boxes = [(t.get_text(), t.get_window_extent(renderer)) for t in ax.texts]
+    sensors = [(text, box) for text, box in boxes if text.startswith("S")]
+    assert len(sensors) == 4  # S1 and S2 at the end of each plan
+    for text, box in sensors:
+        for other, other_box in boxes:
+            if other_box is not box:
+                assert not box.overlaps(other_box), (text, other)
+        for patch in ax.patches:
+            if isinstance(patch, Circle) and not patch.get_fill():  # a robot disc
+                centre = ax.transData.transform(patch.center)
+                edge = ax.transData.transform(
+                    (patch.center[0] + patch.radius, patch.center[1])
+                )
+                radius = edge[0] - centre[0]
+                corners = [(x, y) for x in (box.x0, box.x1) for y in (box.y0, box.y1)]
+                distances = [math.dist(c, centre) for c in corners]
+                assert min(distances) > radius or max(distances) < radius, text
+
+
+def test_heading_marks_stop_at_the_end_pose(
+    obstacles: tuple[Problem, World, Run],
+) -> None:
+    _, world, run = obstacles
+    figure = draw_trajectory(world, [run], "t")
+    end = run.frames[-1].pose
+    arrows = 0
+    for quiver in figure.axes[0].collections:
+        if not isinstance(quiver, Quiver):
+            continue
+        for (x, y), u, v in zip(quiver.XY, quiver.U, quiver.V, strict=True):
+            arrows += 1
+            base_to_end = math.hypot(end.x - x, end.y - y)
+            assert math.hypot(u, v) <= base_to_end + 1e-9
+    assert arrows > 20
+
+
+def test_the_run_picture_has_axis_labels_and_a_legend(tmp_path: Path) -> None:
+    from pugu.cli import main
+
+    path = tmp_path / "run.png"
+    assert main(["run", "rover/obstacles", "-o", str(path)]) == 0
+    assert path.read_bytes()[:8] == PNG
+    from pugu.execution.execute import Options
+    from pugu.execution.picture import _legend, _scene
+    from pugu.execution.worlds import run_in_world
+
+    problem = rover("obstacles")
+    result = run_in_world(problem, "builtin", options=Options())
+    _, ax = _scene(problem, result)
+    ax.plot([0, 1], [0, 0], label="executed")
+    _legend(ax, problem, result, robot=True)
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("x (world units)", "y (world units)")
+    texts = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert texts == ["obstacle", "target site", "planned", "executed", "robot at end"]
+
+
+def test_the_vacuum_caption_is_wrapped_inside_the_figure() -> None:
+    from pugu.plots.vacuum import CAPTION_WIDTH, draw_vacuum, plan_segments
+
+    problem = rover_free("vacuum/recharge")
+    best = plan_task(problem).plans[0]
+    figure = draw_vacuum(plan_segments(problem, best), "recharge: best plan")
+    figure.draw_without_rendering()
+    caption = figure._supxlabel  # type: ignore[attr-defined]
+    lines = caption.get_text().splitlines()
+    assert len(lines) >= 2 and all(len(line) <= CAPTION_WIDTH for line in lines)
+    box = caption.get_window_extent(figure.canvas.get_renderer())  # type: ignore[attr-defined]
+    assert box.x0 >= 0 and box.x1 <= figure.bbox.x1
