@@ -118,7 +118,7 @@ def _legend(ax: Axes, problem: Problem, result: Execution, robot: bool) -> None:
         )
         for role in roles
     ]
-    handles += [line for line in ax.get_lines() if not line.get_label().startswith("_")]
+    handles += [line for line in ax.get_lines() if str(line.get_label())[:1] != "_"]
     if robot:
         handles.append(Circle((0, 0), fill=False, linewidth=1.2, label="robot at end"))
     ax.legend(

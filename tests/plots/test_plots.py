@@ -6,6 +6,7 @@ import math
 import os
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -247,11 +248,13 @@ def test_legend_symbols_are_the_shapes_drawn() -> None:
     figure = draw_trajectory(world, runs[:1], "t")
     ax = figure.axes[0]
     legend = ax.get_legend()
+    assert legend is not None
     texts = [t.get_text() for t in legend.get_texts()]
     shown = dict(zip(texts, legend.legend_handles, strict=True))
     # the robot's discs and the sensors are circles in the picture and legend
     for label in ("robot at start (origin, facing +x)", "robot at end"):
-        assert isinstance(shown[label], Circle) and not shown[label].get_fill()
+        robot = shown[label]
+        assert isinstance(robot, Circle) and not robot.get_fill()
     sensor = shown["sensor at end"]
     assert isinstance(sensor, Circle) and sensor.get_fill()
     sensors = [
@@ -301,10 +304,13 @@ def test_heading_marks_stop_at_the_end_pose(
     for quiver in figure.axes[0].collections:
         if not isinstance(quiver, Quiver):
             continue
-        for (x, y), u, v in zip(quiver.XY, quiver.U, quiver.V, strict=True):
+        bases = np.asarray(quiver.XY, dtype=float)
+        lengths = np.hypot(
+            np.asarray(quiver.U, dtype=float), np.asarray(quiver.V, dtype=float)
+        )
+        for (x, y), length in zip(bases.tolist(), lengths.tolist(), strict=True):
             arrows += 1
-            base_to_end = math.hypot(end.x - x, end.y - y)
-            assert math.hypot(u, v) <= base_to_end + 1e-9
+            assert length <= math.hypot(end.x - x, end.y - y) + 1e-9
     assert arrows > 20
 
 
@@ -324,7 +330,9 @@ def test_the_run_picture_has_axis_labels_and_a_legend(tmp_path: Path) -> None:
     ax.plot([0, 1], [0, 0], label="executed")
     _legend(ax, problem, result, robot=True)
     assert (ax.get_xlabel(), ax.get_ylabel()) == ("x (world units)", "y (world units)")
-    texts = [t.get_text() for t in ax.get_legend().get_texts()]
+    legend = ax.get_legend()
+    assert legend is not None
+    texts = [t.get_text() for t in legend.get_texts()]
     assert texts == ["obstacle", "target site", "planned", "executed", "robot at end"]
 
 
