@@ -131,7 +131,8 @@ def run_command(
             observer=observer,
             retry_errors=retry_errors,
         )
-    say_wrote(path, "results", path in before)
+    # a sweep run again adds to its database: it replaces nothing
+    say_wrote(path, "results" if path not in before else "results, added to it")
     if as_json:
         emit_json(_outcome_json(sweep, outcome, path))
     else:

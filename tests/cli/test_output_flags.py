@@ -85,6 +85,8 @@ def test_sweep_writes_its_results_with_o_output_or_db(
     err = _err(capsys, "sweep", str(spec), "--workers", "1", flag, "r.sqlite")
     assert err == "wrote r.sqlite (results)\n"
     assert (here / "r.sqlite").is_file() and not (here / "s.sqlite").exists()
+    again = _err(capsys, "sweep", str(spec), "--workers", "1", flag, "r.sqlite")
+    assert again == "wrote r.sqlite (results, added to it)\n"  # resumed, not replaced
 
 
 def test_every_file_written_is_named_on_stderr(
