@@ -84,7 +84,7 @@ def demo_command(out: Path, as_json: bool) -> int:
     progress = Console(stderr=True)
     planned: list[_Planned] = []
     files: list[dict[str, Any]] = []
-    before = present(out / name for name in _file_names())
+    before = _existing(out)
     for name in SCENARIOS:
         with _status(progress, f"planning rover/{name}"):
             item = _plan(name)
@@ -113,11 +113,12 @@ def demo_command(out: Path, as_json: bool) -> int:
     return 0 if solved else 1
 
 
-def _file_names() -> list[str]:
-    """The names of the files a demo may write into its folder."""
-    names = [f"{n}{end}" for n in SCENARIOS for end in (".txt", ".png", "-series.png")]
-    names += [f"{n}-compare.png" for n in (*FIGURE_1B, "selection")]
-    return names + [f"{n}.gif" for n in ANIMATED]
+def _existing(out: Path) -> frozenset[Path]:
+    """The files in the folder before the demo writes (to say which it replaced)."""
+    try:
+        return present(out.iterdir())
+    except OSError:  # a folder that can be written but not listed
+        return frozenset()
 
 
 def _make_folder(out: Path) -> None:
