@@ -66,7 +66,7 @@ def test_domain_is_clean_when_strict_and_canonical(
     files = sorted(str(p) for p in VACUUM.rglob("*.pug"))
     assert main(["check", "--strict", *files]) == 0
     assert main(["fmt", "--check", *files]) == 0
-    assert capsys.readouterr().err == ""
+    assert capsys.readouterr().err == f"{len(files)} files in canonical form\n"
 
 
 def test_engines_name_no_rover_vocabulary() -> None:
