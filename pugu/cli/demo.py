@@ -3,8 +3,8 @@
 Each scenario (navigation, obstacles, delivery, selection) is planned; every
 ranked plan is printed as the paper's Table 3, then one summary line (plans,
 motion plans and states of the best plan, its average utility, the planning
-CPU time). The folder ``--out`` (default ``pugu-demo``) receives, for each
-scenario NAME:
+CPU time). The folder ``-o/--output`` (also spelled ``--out``, as before;
+default ``pugu-demo``) receives, for each scenario NAME:
 
 * ``NAME.txt``: the Table 3 renderings;
 * ``NAME.png``: the best plan in the world frame, one colour per motion plan;
@@ -14,7 +14,8 @@ and also ``obstacles-compare.png`` (the paper's Figure 1a against 1b: the
 planned motion plan against ``(move-to R1 O3)`` alone),
 ``selection-compare.png`` (the two ranked plans together) and
 ``obstacles.gif`` (an animation of the obstacle run). Every file is written
-atomically. A spinner shows progress only when stderr is a terminal.
+atomically and named on stderr (``wrote pugu-demo/navigation.png
+(trajectory)``). A spinner shows progress only when stderr is a terminal.
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ from rich.console import Console
 from pugu.cli.options import emit_json, inputs, json_option, load
 from pugu.cli.plot import parse_intention_set
 from pugu.cli.replay import primary_target
+from pugu.cli.written import present, say_wrote
 from pugu.errors import PugError
 from pugu.files import write_atomic
 from pugu.kb.load import Problem
@@ -62,7 +64,10 @@ class _Planned:
 
 @click.command("demo")
 @click.option(
+    "-o",
+    "--output",
     "--out",
+    "out",
     type=click.Path(file_okay=False, path_type=Path),
     default=Path("pugu-demo"),
     show_default=True,
@@ -72,13 +77,14 @@ class _Planned:
 def demo_command(out: Path, as_json: bool) -> int:
     """Plan, print and draw the paper's four rover scenarios.
 
-    Exit 0 when every scenario is solved, 1 otherwise, 2 when OUT cannot be
-    written.
+    Exit 0 when every scenario is solved, 1 otherwise, 2 when the folder
+    cannot be written.
     """
     _make_folder(out)
     progress = Console(stderr=True)
     planned: list[_Planned] = []
     files: list[dict[str, Any]] = []
+    before = _existing(out)
     for name in SCENARIOS:
         with _status(progress, f"planning rover/{name}"):
             item = _plan(name)
@@ -89,7 +95,10 @@ def demo_command(out: Path, as_json: bool) -> int:
             click.echo(_summary(item))
             click.echo("")
         with _status(progress, f"drawing rover/{name}"):
-            files += _draw(item, out)
+            drawn = _draw(item, out)
+        for entry in drawn:
+            say_wrote(entry["path"], entry["kind"], Path(entry["path"]) in before)
+        files += drawn
     if as_json:
         emit_json(
             {
@@ -99,11 +108,17 @@ def demo_command(out: Path, as_json: bool) -> int:
             }
         )
     else:
-        click.echo(f"wrote {len(files)} files to {out}:")
-        for entry in files:
-            click.echo(f"  {entry['path']}  ({entry['kind']})")
+        click.echo(f"{len(files)} files in {out}")
     solved = all(p.result.status is PlanStatus.SOLVED for p in planned)
     return 0 if solved else 1
+
+
+def _existing(out: Path) -> frozenset[Path]:
+    """The files in the folder before the demo writes (to say which it replaced)."""
+    try:
+        return present(out.iterdir())
+    except OSError:  # a folder that can be written but not listed
+        return frozenset()
 
 
 def _make_folder(out: Path) -> None:

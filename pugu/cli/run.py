@@ -13,6 +13,7 @@ from pugu.cli.tracing import finish, run_trace, trace_option
 from pugu.cli.world_options import choose, world_file_option
 from pugu.cli.world_options import noise_option as noise_option  # re-exported
 from pugu.cli.world_options import world_option as world_option  # re-exported
+from pugu.cli.written import present, say_wrote
 from pugu.errors import PugError
 from pugu.execution.execute import Execution, Options
 from pugu.execution.worlds import run_in_world
@@ -49,7 +50,11 @@ def cycle_limit_option(function: Any) -> Any:
     "--animate", type=click.Path(path_type=Path), help="Write an animation (GIF)."
 )
 @click.option(
-    "-o", "output", type=click.Path(path_type=Path), help="Write a picture (PNG)."
+    "-o",
+    "--output",
+    "output",
+    type=click.Path(path_type=Path),
+    help="Write a picture of the run (PNG).",
 )
 @set_option
 @quiet_option
@@ -105,7 +110,11 @@ def run_command(
     if output is not None or animate is not None:
         from pugu.execution.picture import draw_execution
 
+        before = present([output, animate])
         draw_execution(problem, result, output, animate)
+        for path, kind in ((output, "picture"), (animate, "animation")):
+            if path is not None:
+                say_wrote(path, kind, path in before)
     if as_json:
         emit_json(
             {"scenario": problem.name, "world": chosen.name, **summary(result)},

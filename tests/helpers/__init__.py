@@ -6,14 +6,16 @@ shipped PID domain), `helpers.faults` (a
 scenario whose expressions fail numerically), `helpers.worlds` (worlds and
 executions), `helpers.sweeps`, `helpers.tasks` (the task planner's line
 worlds), `helpers.processes` (programs in subprocesses), `helpers.copies`
-(shipped scenarios changed for a test) and `helpers.lsp` (a scripted
-language-server client). Tests import what they need from
+(shipped scenarios changed for a test), `helpers.lsp` (a scripted
+language-server client) and `helpers.expected` (golden files of messages).
+Tests import what they need from
 `helpers` itself.
 """
 
 from __future__ import annotations
 
 from helpers.copies import misspelt_vacuum, rover_copy
+from helpers.expected import expected_text
 from helpers.faults import FAULTY_DEFAULTS, FAULTY_KNOWLEDGE, faulty_scenario
 from helpers.lsp import LspClient
 from helpers.mooring import THRUST, ProcessWorld, boat_x, holding, mooring
@@ -72,4 +74,5 @@ __all__ = [
     "FAR",
     "bounded_run",
     "LspClient",
+    "expected_text",
 ]
