@@ -29,6 +29,7 @@ import contextlib
 import os
 import signal
 import sys
+from collections.abc import Callable, Iterator
 from types import FrameType
 
 COMMAND_SCRIPTS = frozenset({"pugu", "pugu.exe", "pugu-script.py"})
@@ -108,3 +109,39 @@ def exit_now(signum: int, frame: FrameType | None) -> None:
     with contextlib.suppress(OSError):  # no standard error: the code says it
         os.write(2, message.encode())
     os._exit(stop_exit_code(signum))
+
+
+Handler = Callable[[int, FrameType | None], object] | int | None
+
+
+@contextlib.contextmanager
+def signals_deferred() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM while the block runs; then deliver the first held.
+
+    For a moment a stop must not cut in two: starting a worker process,
+    whose new interpreter reads its start-up data from a pipe its parent
+    writes (a parent stopped in between leaves the child printing the
+    traceback of a broken read). Once the block is done, the handlers the
+    process had are back, and a signal that came meanwhile is raised again
+    for them. Outside the main thread nothing is held.
+    """
+    held: list[int] = []
+
+    def hold(signum: int, frame: FrameType | None) -> None:
+        del frame
+        if not held:
+            held.append(signum)
+
+    numbers = (signal.SIGINT, signal.SIGTERM)
+    try:
+        previous: dict[int, Handler] = {n: signal.signal(n, hold) for n in numbers}
+    except ValueError:  # not the main thread: signals cannot be held here
+        yield
+        return
+    try:
+        yield
+    finally:
+        for number, handler in previous.items():
+            signal.signal(number, signal.SIG_DFL if handler is None else handler)
+        if held:
+            signal.raise_signal(held[0])

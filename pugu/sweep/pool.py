@@ -22,6 +22,8 @@ from collections.abc import Callable
 from concurrent.futures import InvalidStateError, ProcessPoolExecutor
 from types import TracebackType
 
+from pugu.start import signals_deferred
+
 POOL_SOURCE = os.path.join("concurrent", "futures", "process.py")
 """Where the pool's manager thread runs (`quiet_cancelled`)."""
 
@@ -42,6 +44,17 @@ class LocalPool(ProcessPoolExecutor):
             initializer=start_worker,
             initargs=(os.getpid(),),
         )
+
+    def _spawn_process(self) -> None:
+        """Start one worker, with no stop in the middle (`signals_deferred`).
+
+        A SIGINT or SIGTERM while the new interpreter waits for the data its
+        parent writes to it would end the sweep before the worker is listed,
+        leaving it to print a traceback of its broken read; held until the
+        worker is started and listed, the stop then ends it with the others.
+        """
+        with signals_deferred():
+            super()._spawn_process()  # type: ignore[misc]
 
     def stop(self) -> None:
         """Cancel the queued cells and end the workers, abandoning cells in flight.
