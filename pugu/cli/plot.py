@@ -40,7 +40,9 @@ from pugu.lang.reader import read_text
 from pugu.lang.sexpr import SAtom, SList
 from pugu.mind.intentions import Intention
 from pugu.mind.state import Percepts
+from pugu.lang.syntax import PositionDef
 from pugu.notation import parse_intention
+from pugu.plots.positions import declared_positions, place_positions
 from pugu.plots.world import (
     Motion,
     Run,
@@ -135,11 +137,12 @@ def plot_command(
     output = output or Path(f"{name}-series.png" if series else f"{name}.png")
     read = [f.path for f in drawing.problem.files] + [Path(source)]
     refuse_inputs([output, animation], [*read, *([plan_path] if plan_path else [])])
-    world = world_of(drawing.first, scene=not series)
+    declared = declared_positions(drawing.problem)
+    world = world_of(drawing.first, scene=not series and not declared)
     runs = [place_run(world, drawing.label, drawing.motions)]
     runs += [_compare_run(drawing.problem, world, text) for text in compare]
     if animation is not None:
-        world_of(drawing.first)  # a scene to animate
+        _check_animation(drawing, declared)
     files = draw_files(drawing, world, runs, output, series, animation)
     if as_json:
         emit_json(
@@ -167,6 +170,20 @@ def _check_destinations(output: Path | None, animation: Path | None) -> None:
     if animation is not None and animation.suffix.lower() != ".gif":
         raise PugError(f"cannot animate to {animation}: expected a name ending in .gif")
     refuse_inputs([output, animation], [])  # a folder, not a device, ...
+
+
+def _check_animation(drawing: Drawing, declared: dict[str, PositionDef]) -> None:
+    """An animation is of the rover's egocentric scene: fail early, saying so."""
+    try:
+        world_of(drawing.first)  # a scene to animate
+    except PugScenarioError:
+        if not declared:
+            raise
+        raise PugScenarioError(
+            "cannot animate this scenario: --animate draws the rover's egocentric "
+            "scene (a robot and percepts with ^distance and ^angle), and this one "
+            "is placed by its (positions ...) declaration: leave out --animate"
+        ) from None
 
 
 def _drawing(
@@ -256,9 +273,12 @@ def draw_files(
 
     problem = drawing.problem
     title = f"{problem.name}: {drawing.label}"
+    declared = declared_positions(problem)
     if series:
         beliefs = series_beliefs(problem, drawing.motions)
         save_figure(draw_series(runs[0], beliefs, title), output)
+    elif declared:
+        save_figure(_positions_figure(drawing, runs, declared, title), output)
     else:
         save_figure(draw_trajectory(world, runs, title), output)
     files: list[dict[str, Any]] = [
@@ -270,6 +290,28 @@ def draw_files(
         frames = animate_run(world, runs[0], animation, title)
         files.append({"path": str(animation), "kind": "animation", "frames": frames})
     return files
+
+
+def _positions_figure(
+    drawing: Drawing, runs: list[Run], declared: dict[str, PositionDef], title: str
+) -> Any:
+    """The world-frame picture of a domain that declares its positions."""
+    from pugu.plots.positions_figure import draw_positions
+
+    placed = [
+        place_positions(
+            declared, run.label, [(s.label, s.steps) for s in run.segments], drawing.first
+        )
+        for run in runs
+    ]
+    if not placed[0].entities:
+        kinds = ", ".join(declared)
+        raise PugScenarioError(
+            f"nothing to draw in a world frame: no percept of the types whose "
+            f"positions are declared ({kinds}) has numbers at its declared "
+            "attributes; --series still draws the run over time"
+        )
+    return draw_positions(placed, list(declared), title)
 
 
 def run_json(run: Run) -> dict[str, Any]:

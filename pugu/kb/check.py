@@ -46,6 +46,7 @@ E116  id-count               a belief pattern with the wrong number of ids
 E117  expression-depth       an expression nested past the compiler's limit
 E118  call-depth             a chain of function calls past the compiler's
                              limit of 100
+E119  duplicate-position     a type's ``(positions ...)`` declared twice
 W201  unbound-parameter      a skill or process parameter no pattern binds
 W202  missing-attribute      a pattern needing an attribute no percept has
 W203  unknown-type           an ``:elements`` type nothing else mentions
@@ -61,6 +62,10 @@ W210  missing-head-attribute a pattern asking a concept for an attribute
                              its head does not give
 W211  negated-attribute      an attribute in ``(not (CONCEPT ...))``, which
                              is not matched: negation tests the ids alone
+W212  unknown-position-type  a position declared for a type nothing
+                             mentions
+W213  position-value         a percept of a declared type without a number
+                             at a declared position attribute
 ====  =====================  ==============================================
 """
 
@@ -92,6 +97,7 @@ from pugu.kb.check_index import (
     walk,
     warning,
 )
+from pugu.kb.check_positions import check_positions
 from pugu.kb.check_scenario import check_scenario
 from pugu.kb.check_scope import check_function_scope, check_rule_scope
 from pugu.kb.diagnostics import Diagnostic
@@ -134,6 +140,7 @@ def check_documents(documents: Sequence[Document]) -> list[Diagnostic]:
         *check_call_depth(index),
         *check_negation_cycles(index),
         *check_unused(index),
+        *check_positions(index),
     ]
     for label, rule in index.rules():
         found.extend(check_rule_scope(label, rule, index))

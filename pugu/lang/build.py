@@ -1,9 +1,10 @@
 """The builder: s-expressions to frozen syntax records, one builder per form.
 
 A knowledge file is a sequence of sections, ``(concepts RULE ...)``,
-``(skills ...)``, ``(motives ...)``, ``(processes ...)``, ``(functions ...)``
-and ``(parameters (NAME VALUE) ...)``; inside a section each rule is written
-as in the paper: ``(HEAD :field VALUE :field VALUE ...)``. A problem file holds
+``(skills ...)``, ``(motives ...)``, ``(processes ...)``, ``(functions ...)``,
+``(parameters (NAME VALUE) ...)`` and ``(positions (TYPE ^X ^Y) ...)``;
+inside a section each rule is written as in the paper: ``(HEAD :field VALUE
+:field VALUE ...)``. A problem file holds
 one ``(scenario NAME :field VALUE ...)`` form and may hold sections too.
 Every rule field has its own builder; unknown and duplicate fields are
 rejected with the field's span and the list of fields the form accepts.
@@ -14,6 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from pugu.lang.build_positions import build_position
 from pugu.lang.build_scenario import SCENARIO_FIELDS, build_scenario, build_setting
 from pugu.lang.build_terms import (
     as_list,
@@ -207,6 +209,7 @@ _SECTIONS: dict[Section, Callable[[SExpr], Any]] = {
     Section.SKILLS: build_skill,
     Section.MOTIVES: build_motive,
     Section.PROCESSES: build_process,
+    Section.POSITIONS: build_position,
 }
 
 
@@ -244,6 +247,7 @@ def build_document(sfile: SFile) -> Document:
         skills=tuple(found[Section.SKILLS]),
         motives=tuple(found[Section.MOTIVES]),
         processes=tuple(found[Section.PROCESSES]),
+        positions=tuple(found[Section.POSITIONS]),
     )
     return Document(module, scenario)
 

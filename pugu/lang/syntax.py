@@ -215,6 +215,22 @@ class ParameterDef:
     span: Span = field(compare=False, repr=False)
 
 
+@record(kw_only=True)
+class PositionDef:
+    """Which attributes of an entity type are its world-frame position.
+
+    ``(drone ^x ^y)``, optionally ``(zone ^x ^y :radius ^radius)``: the
+    pictures place every entity of `kind` at (`x`, `y`), to scale when a
+    `radius` attribute is named (docs/language.md).
+    """
+
+    kind: str
+    x: str
+    y: str
+    radius: str | None = None
+    span: Span = field(compare=False, repr=False)
+
+
 Definition = ConceptDef | SkillDef | MotiveDef | ProcessDef | FunctionDef | ParameterDef
 
 
@@ -227,6 +243,7 @@ class Section(StrEnum):
     SKILLS = "skills"
     MOTIVES = "motives"
     PROCESSES = "processes"
+    POSITIONS = "positions"
 
 
 @record
@@ -283,3 +300,4 @@ class Module:
     skills: tuple[SkillDef, ...] = ()
     motives: tuple[MotiveDef, ...] = ()
     processes: tuple[ProcessDef, ...] = ()
+    positions: tuple[PositionDef, ...] = ()

@@ -1,11 +1,14 @@
-"""Time series of a run: veracities, controls and utility, state by state.
+"""Time series of a run: veracities, state, controls and utility, state by state.
 
 The x axis counts simulated states as a task plan does (the state shared by
 consecutive motion plans appears at the end of one and the start of the
 next). The top row shows the veracities of the beliefs asked for (the goals
-and the motion plans' targets), then one row per control attribute (one line
-per entity; the last state of a motion plan has no control, so its lines
-break there), and at the bottom the utility: each non-zero motive value as a
+and the motion plans' targets); then every numeric attribute that changes
+along the run, grouped by entity (`pugu.plots.changes`; any domain, the
+rover's egocentric distances and angles as the vacuum's position and
+battery); then one row per control attribute (one line per entity; the last
+state of a motion plan has no control, so its lines break there), and at
+the bottom the utility: each non-zero motive value as a
 stem (green positive, red negative) and the running total. Dotted lines mark
 where each numbered motion plan starts; the numbers are spelled out below.
 
@@ -22,6 +25,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from pugu.mind.beliefs import BeliefKey, key_text
+from pugu.plots.changes import StateRow, StateRows, state_rows
 from pugu.plots.figure import (
     OBSTACLE_COLOUR,
     PATH_COLOURS,
@@ -39,18 +43,21 @@ def draw_series(run: Run, beliefs: Sequence[BeliefKey], title: str) -> Figure:
     steps = [step for segment in run.segments for step in segment.steps]
     controls = _controls(steps)
     attributes = sorted({attr for (_, _, attr) in controls})
-    rows = 2 + len(attributes)
-    figure = new_figure(8.0, 1.2 + 1.55 * rows)
+    state = state_rows(steps, controls)
+    rows = 2 + len(state.rows) + len(attributes)
+    figure = new_figure(8.0, 1.2 + (1.55 if rows <= 6 else 1.25) * rows)
     axes: list[Axes] = list(figure.subplots(rows, 1, sharex=True, squeeze=False)[:, 0])
     xs = list(range(len(steps)))
     _veracities(axes[0], steps, beliefs, xs)
-    for ax, attr in zip(axes[1:-1], attributes, strict=True):
+    for ax, row in zip(axes[1:], state.rows, strict=False):
+        _state_row(ax, row, xs)
+    for ax, attr in zip(axes[1 + len(state.rows) : -1], attributes, strict=True):
         _control_row(ax, steps, [c for c in controls if c[2] == attr], xs, attr)
     _utility_row(axes[-1], steps, xs)
     if len(run.segments) >= 2:
         mark_motion_plans(axes, [len(segment.steps) for segment in run.segments])
     figure.suptitle(title, fontsize="medium")
-    figure.supxlabel(_caption(run), fontsize="small")
+    figure.supxlabel(_caption(run, state), fontsize="small")
     return figure
 
 
@@ -73,6 +80,19 @@ def _veracities(
         )
     ax.set_ylabel("veracity")
     ax.set_ylim(-0.05, 1.05)
+    _legend(ax)
+
+
+def _state_row(ax: Axes, row: StateRow, xs: list[int]) -> None:
+    for number, line in enumerate(row.lines):
+        ax.plot(
+            xs,
+            list(line.values),
+            color=PATH_COLOURS[number % len(PATH_COLOURS)],
+            linewidth=1.4,
+            label=line.label,
+        )
+    ax.set_ylabel(row.label, fontsize="small")
     _legend(ax)
 
 
@@ -129,11 +149,15 @@ def _utility_row(ax: Axes, steps: Sequence[Step], xs: list[int]) -> None:
     _legend(ax)
 
 
-def _caption(run: Run) -> str:
+def _caption(run: Run, state: StateRows) -> str:
     plans = "  ".join(
         f"{number}: {segment.label}" for number, segment in enumerate(run.segments, 1)
     )
     text = f"simulated state; motion plans {plans}"
+    if not state.by_entity:
+        text += "; state attributes by type, one line per entity"
+    if state.left_out:
+        text += f" ({state.left_out} more attributes that change not drawn)"
     return "\n".join(textwrap.wrap(text, 110))
 
 

@@ -191,13 +191,22 @@ def world_of(
 ) -> World:
     """The scene of a first state, with the robot at the origin heading +x.
 
-    With `scene`, a state with nothing egocentric to place (no entity with
-    a distance and an angle) is an error rather than an empty picture.
+    With `scene`, a state with no robot or nothing egocentric to place (no
+    entity with a distance and an angle) is an error rather than an empty
+    picture; without it (a time series), a state with no robot gives a world
+    with no robot and no scene, whose runs stay at the origin.
     """
     kin = kinematics
     robots = percepts.of_kind(kin.robot)
+    if not robots and not scene:  # a time series needs no robot (any domain)
+        return World(robot="", robot_radius=0.0, statics=(), kinematics=kinematics)
     if not robots:
-        raise PugScenarioError(f"nothing to draw: the scenario has no {kin.robot!r}")
+        raise PugScenarioError(
+            f"nothing to draw in a world frame: the scenario has no {kin.robot!r} "
+            "with egocentric coordinates (as in the rover domain), and its knowledge "
+            "declares no (positions (TYPE ^X ^Y) ...); --series still draws the run "
+            "over time"
+        )
     statics = tuple(
         disc
         for p in percepts.of_kind(kin.static)
@@ -208,7 +217,8 @@ def world_of(
         raise PugScenarioError(
             "nothing to draw in a world frame: no percept has ^"
             f"{kin.distance} and ^{kin.angle} (egocentric coordinates, as in the "
-            "rover domain); --series still draws the run over time"
+            "rover domain), and the knowledge declares no (positions (TYPE ^X ^Y) "
+            "...); --series still draws the run over time"
         )
     robot = robots[0]
     return World(
