@@ -8,7 +8,8 @@ scenario NAME:
 
 * ``NAME.txt``: the Table 3 renderings;
 * ``NAME.png``: the best plan in the world frame, one colour per motion plan;
-* ``NAME-series.png``: veracities, controls and utility over time;
+* ``NAME-series.png``: veracities, the state attributes that change, controls
+  and utility over time;
 
 and also ``obstacles-compare.png`` (the paper's Figure 1a against 1b: the
 planned motion plan against ``(move-to R1 O3)`` alone),

@@ -38,9 +38,9 @@ from pugu.files import refuse_inputs
 from pugu.kb.load import Problem
 from pugu.lang.reader import read_text
 from pugu.lang.sexpr import SAtom, SList
+from pugu.lang.syntax import PositionDef
 from pugu.mind.intentions import Intention
 from pugu.mind.state import Percepts
-from pugu.lang.syntax import PositionDef
 from pugu.notation import parse_intention
 from pugu.plots.positions import declared_positions, place_positions
 from pugu.plots.world import (
@@ -300,7 +300,10 @@ def _positions_figure(
 
     placed = [
         place_positions(
-            declared, run.label, [(s.label, s.steps) for s in run.segments], drawing.first
+            declared,
+            run.label,
+            [(s.label, s.steps) for s in run.segments],
+            drawing.first,
         )
         for run in runs
     ]

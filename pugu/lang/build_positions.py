@@ -51,7 +51,7 @@ def build_position(sexpr: SExpr) -> PositionDef:
                 key,
             )
         if key.name in options:
-            raise fail(f"duplicate :{key.name}", f"each option once", key)
+            raise fail(f"duplicate :{key.name}", "each option once", key)
         if index + 1 >= len(rest):
             raise fail(f":{key.name} has no value", ":radius ^ATTRIBUTE", key)
         options[key.name] = _attribute(rest[index + 1], kind)

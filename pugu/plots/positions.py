@@ -108,12 +108,14 @@ def place_positions(
     states = [step.state.percepts for _, steps in plans for step in steps]
     states = states or [first]
     idents = sorted(
-        {(p.kind, p.ident) for state in states for p in state.items if p.kind in declared}
+        {
+            (p.kind, p.ident)
+            for state in states
+            for p in state.items
+            if p.kind in declared
+        }
     )
-    entities = tuple(
-        _placed(declared[kind], ident, states)
-        for kind, ident in idents
-    )
+    entities = tuple(_placed(declared[kind], ident, states) for kind, ident in idents)
     return PlacedRun(
         label=label,
         plans=tuple(name for name, _ in plans),

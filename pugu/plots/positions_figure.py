@@ -202,7 +202,9 @@ def _symbols(colours: dict[str, str], run: PlacedRun) -> list[Patch | Line2D]:
                 markeredgecolor="black",
                 label="motion plan starts (numbered)",
             ),
-            Patch(fill=False, linestyle="--", edgecolor="black", label=f"{names} at start"),
+            Patch(
+                fill=False, linestyle="--", edgecolor="black", label=f"{names} at start"
+            ),
             Patch(fill=False, edgecolor="black", label=f"{names} at end"),
         ]
     return symbols

@@ -158,7 +158,7 @@ def test_obstacle_centres_are_painted_in_the_obstacle_colour(
     assert [p.name for p in tmp_path.iterdir()] == ["figure.png"]  # no temporaries
 
 
-def test_series_has_a_row_per_control_attribute(
+def test_series_has_rows_for_changing_attributes_then_controls(
     tmp_path: Path, obstacles: tuple[Problem, World, Run]
 ) -> None:
     problem, _, run = obstacles
@@ -167,7 +167,15 @@ def test_series_has_a_row_per_control_attribute(
     assert beliefs[0] == ("robot-at", ("R1", "O3"))
     figure = draw_series(run, beliefs, "series")
     labels = [ax.get_ylabel() for ax in figure.axes]
-    assert labels == ["veracity", "move-rate", "turn-rate", "utility"]
+    # Every numeric attribute that changes, grouped by entity (the robot's
+    # radius and the objects' radii and types do not), then each control.
+    assert labels == [
+        "veracity",
+        *(f"{o} ^{a}" for o in ("O1", "O2", "O3") for a in ("angle", "distance")),
+        "move-rate",
+        "turn-rate",
+        "utility",
+    ]
     path = tmp_path / "series.svg"
     save_figure(figure, path)
     assert path.read_text(encoding="utf-8").lstrip().startswith("<?xml")
