@@ -42,9 +42,11 @@ from pugu.files import refuse_inputs
 from pugu.kb.load import Problem
 from pugu.lang.reader import read_text
 from pugu.lang.sexpr import SAtom, SList
+from pugu.lang.syntax import PositionDef
 from pugu.mind.intentions import Intention
 from pugu.mind.state import Percepts
 from pugu.notation import parse_intention
+from pugu.plots.positions import declared_positions, place_positions
 from pugu.plots.world import (
     Motion,
     Run,
@@ -137,11 +139,12 @@ def plot_command(
     output = output or Path(f"{name}-series.png" if series else f"{name}.png")
     read = [f.path for f in drawing.problem.files] + [Path(source)]
     refuse_inputs([output, animation], [*read, *([plan_path] if plan_path else [])])
-    world = world_of(drawing.first, scene=not series)
+    declared = declared_positions(drawing.problem)
+    world = world_of(drawing.first, scene=not series and not declared)
     runs = [place_run(world, drawing.label, drawing.motions)]
     runs += [_compare_run(drawing.problem, world, text) for text in compare]
     if animation is not None:
-        world_of(drawing.first)  # a scene to animate
+        _check_animation(drawing, declared)
     before = present([output, animation])
     files = draw_files(drawing, world, runs, output, series, animation)
     for item in files:
@@ -170,6 +173,20 @@ def _check_destinations(output: Path | None, animation: Path | None) -> None:
     if animation is not None and animation.suffix.lower() != ".gif":
         raise PugError(f"cannot animate to {animation}: expected a name ending in .gif")
     refuse_inputs([output, animation], [])  # a folder, not a device, ...
+
+
+def _check_animation(drawing: Drawing, declared: dict[str, PositionDef]) -> None:
+    """An animation is of the rover's egocentric scene: fail early, saying so."""
+    try:
+        world_of(drawing.first)  # a scene to animate
+    except PugScenarioError:
+        if not declared:
+            raise
+        raise PugScenarioError(
+            "cannot animate this scenario: --animate draws the rover's egocentric "
+            "scene (a robot and percepts with ^distance and ^angle), and this one "
+            "is placed by its (positions ...) declaration: leave out --animate"
+        ) from None
 
 
 def _drawing(
@@ -259,12 +276,15 @@ def draw_files(
 
     problem = drawing.problem
     title = f"{problem.name}: {drawing.label}"
+    declared = declared_positions(problem)
     if series and len(runs) > 1:
         beliefs = series_beliefs(problem, drawing.motions)
         save_figure(draw_compared_series(runs, beliefs, title), output)
     elif series:
         beliefs = series_beliefs(problem, drawing.motions)
         save_figure(draw_series(runs[0], beliefs, title), output)
+    elif declared:
+        save_figure(_positions_figure(drawing, runs, declared, title), output)
     else:
         save_figure(draw_trajectory(world, runs, title), output)
     files: list[dict[str, Any]] = [
@@ -276,6 +296,31 @@ def draw_files(
         frames = animate_run(world, runs[0], animation, title)
         files.append({"path": str(animation), "kind": "animation", "frames": frames})
     return files
+
+
+def _positions_figure(
+    drawing: Drawing, runs: list[Run], declared: dict[str, PositionDef], title: str
+) -> Any:
+    """The world-frame picture of a domain that declares its positions."""
+    from pugu.plots.positions_figure import draw_positions
+
+    placed = [
+        place_positions(
+            declared,
+            run.label,
+            [(s.label, s.steps) for s in run.segments],
+            drawing.first,
+        )
+        for run in runs
+    ]
+    if not placed[0].entities:
+        kinds = ", ".join(declared)
+        raise PugScenarioError(
+            f"nothing to draw in a world frame: no percept of the types whose "
+            f"positions are declared ({kinds}) has numbers at its declared "
+            "attributes; --series still draws the run over time"
+        )
+    return draw_positions(placed, list(declared), title)
 
 
 def run_json(run: Run) -> dict[str, Any]:

@@ -54,6 +54,7 @@ E120  unknown-attribute      a ``:noise`` or ``:tolerances`` entry naming a
                              type or attribute no entity has
 E121  symbol-value           a motive's ``:function`` or a concept's
                              ``:veracity`` that is a bare symbol
+E122  duplicate-position     a type's ``(positions ...)`` declared twice
 W201  unbound-parameter      a skill or process parameter no pattern binds
 W202  missing-attribute      a pattern needing an attribute no percept has
 W203  unknown-type           an ``:elements`` type nothing else mentions
@@ -75,6 +76,10 @@ W213  id-count-differs       rules of one concept relating different numbers
                              of ids
 W214  target-variable        a skill's ``:target`` id that is a variable but
                              not one of its parameters
+W215  unknown-position-type  a position declared for a type nothing
+                             mentions
+W216  position-value         a percept of a declared type without a number
+                             at a declared position attribute
 ====  =====================  ==============================================
 """
 
@@ -108,6 +113,7 @@ from pugu.kb.check_index import (
     walk,
     warning,
 )
+from pugu.kb.check_positions import check_positions
 from pugu.kb.check_scenario import check_scenario
 from pugu.kb.check_scope import check_function_scope, check_rule_scope
 from pugu.kb.diagnostics import Diagnostic
@@ -153,6 +159,7 @@ def check_documents(documents: Sequence[Document]) -> list[Diagnostic]:
         *check_negation_cycles(index),
         *check_unused(index),
         *check_gains(index),
+        *check_positions(index),
     ]
     for label, rule in index.rules():
         found.extend(check_rule_scope(label, rule, index))

@@ -9,9 +9,11 @@ signal for the moment of the start; `LocalPool` starts each worker in it.
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import signal
 from collections.abc import Iterator
+from multiprocessing.process import BaseProcess
 from types import FrameType
 
 import pytest
@@ -59,10 +61,10 @@ def test_a_stop_while_a_worker_starts_comes_once_it_is_listed(
     raising: list[int], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     pool = LocalPool(1)
-    process_type = pool._mp_context.Process  # type: ignore[attr-defined]
+    process_type = multiprocessing.get_context("spawn").Process
     real_start = process_type.start
 
-    def start(self: object) -> None:
+    def start(self: BaseProcess) -> None:
         os.kill(os.getpid(), signal.SIGINT)  # in the middle of the start
         real_start(self)
 
@@ -71,7 +73,7 @@ def test_a_stop_while_a_worker_starts_comes_once_it_is_listed(
         with pytest.raises(Stop):
             pool.submit(os.getpid)
         assert raising == [signal.SIGINT]
-        started = list(pool._processes.values())  # type: ignore[attr-defined]
+        started = list(pool._processes.values())
         assert len(started) == 1 and started[0].is_alive()
     finally:
         monkeypatch.undo()
