@@ -122,3 +122,39 @@ def test_simulating_the_saved_plan_replays_it(
         "plan: 2 motion plans, 28 states, utility 10, average 0.3571; every target "
         "reached",
     ]
+
+
+def _run(capsys: pytest.CaptureFixture[str], *args: str) -> dict[str, object]:
+    capsys.readouterr()
+    assert main(["run", *args, "--json"]) == 0
+    report: dict[str, object] = json.loads(capsys.readouterr().out)
+    return report
+
+
+@pytest.mark.parametrize(
+    ("scenario", "cycles"), [("deliver", 42), ("recharge-first", 54), ("no-fly", 26)]
+)
+def test_the_drone_runs_closed_loop_in_its_knowledge_world(
+    capsys: pytest.CaptureFixture[str], scenario: str, cycles: int
+) -> None:
+    report = _run(capsys, f"drone/{scenario}")
+    assert report["world"] == "knowledge" and report["success"] is True
+    assert (report["cycles"], report["replans"], report["violations"]) == (
+        cycles,
+        0,
+        0,
+    )
+    assert report["clean"] is True
+
+
+def test_a_drained_battery_makes_the_drone_replan_and_recharge(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """The README's surprise: at cycle 10 the battery holds 0.4; the agent
+    replans from what it perceives, recharges and still delivers both."""
+    plain = _run(capsys, "drone/deliver")
+    drained = _run(capsys, "drone/deliver", "--surprise", "set:D1:battery=0.4@10")
+    assert drained["success"] is True and drained["clean"] is True
+    assert drained["replans"] == 1 and plain["replans"] == 0
+    assert isinstance(drained["cycles"], int) and isinstance(plain["cycles"], int)
+    assert drained["cycles"] > plain["cycles"]  # the way back to the pad

@@ -123,10 +123,10 @@ def test_a_domain_with_no_robot_draws_its_series(
     problem = load_problem(tmp_path / "scenario.pug")
     assert not initial_percepts(problem).of_kind("robot")
     out = tmp_path / "tank.png"
-    code, text, _ = run(
+    code, _, err = run(
         capsys, "plot", str(tmp_path / "scenario.pug"), "--series", "-o", str(out)
     )
-    assert code == 0 and "wrote" in text
+    assert code == 0 and f"wrote {out} (series)" in err
     image = decoded(out)
     assert image.width == 1200
     figure = series_figure(problem)
@@ -134,7 +134,7 @@ def test_a_domain_with_no_robot_draws_its_series(
     assert [ax.get_ylabel() for ax in figure.axes] == [
         "veracity",
         "T1 ^level",
-        "inflow",
+        "inflow\n(per cycle)",
         "utility",
     ]
     level = figure.axes[1].get_lines()[0].get_ydata()
@@ -171,9 +171,9 @@ def test_series_rows_are_grouped_by_entity_for_the_vacuum() -> None:
         "C2 ^dirt",
         "V1 ^battery",
         "V1 ^x",
-        "charge-rate",
-        "speed",
-        "suction",
+        "charge-rate\n(per cycle)",
+        "speed\n(m/cycle)",
+        "suction\n(per cycle)",
         "utility",
     ]
     # Every motion plan's start is a dotted line on every row.
