@@ -36,7 +36,7 @@ def test_domain_is_clean_when_strict_and_canonical(
     assert len(files) == 4
     assert main(["check", "--strict", *files]) == 0
     assert main(["fmt", "--check", *files]) == 0
-    assert capsys.readouterr().err == ""
+    assert capsys.readouterr().err == "4 files in canonical form\n"
 
 
 EXPECTED = {

@@ -156,7 +156,9 @@ def _clean(err: str) -> None:
     assert "Traceback" not in err, err
     assert "Exception ignored" not in err, err
     assert "internal error" not in err, err
-    assert len(err.strip().splitlines()) == 1, err
+    # one line besides those naming the files written (`wrote PATH (KIND)`)
+    said = [line for line in err.strip().splitlines() if not line.startswith("wrote ")]
+    assert len(said) == 1, err
 
 
 def _full_device() -> int:
