@@ -16,7 +16,7 @@ from __future__ import annotations
 from collections.abc import Iterator, Set
 from functools import partial
 
-from pugu.fast.decline import Decline
+from pugu.fast.decline import Decline, decline_sampled
 from pugu.fast.simulation import Runner
 from pugu.faults import check_controls
 from pugu.inference import infer
@@ -48,13 +48,22 @@ def reference_cycle(
     utilities = tuple(score_state(problem.kb, state, index, threshold, goals, done))
     if _ends(state, index, target, settings):
         return Step(index, state, utilities, (), ()), None
-    sums, active = processing.controls(state)
+    sums, active = processing.controls(_seen(processing, state))
     check_controls(sums, active)
     prediction = predict(processing, state, sums)
     step = _step(index, state, utilities, active, prediction, record)
     if prediction.percepts is None:
         return step, None
     return step, infer(problem.kb, prediction.percepts, settings, since=state)
+
+
+def _seen(processing: Processing, state: State) -> State:
+    """The state controls follow: in a sampled future, perceived with noise."""
+    sampler = processing.sampler
+    if sampler is None or not sampler.perceives:
+        return state
+    problem = processing.problem
+    return infer(problem.kb, sampler.seen(state.percepts), problem.settings)
 
 
 def _ends(state: State, index: int, target: Target, settings: Settings) -> bool:
@@ -123,6 +132,7 @@ def runner(processing: Processing) -> Runner | None:
     """The fast tier's loop for these intentions, or None where it declines."""
     problem = processing.problem
     try:
+        decline_sampled(processing.sampler is not None)
         return Runner.of(
             problem, processing.skills, processing.caps, partial(_infer, problem)
         )

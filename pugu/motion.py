@@ -27,11 +27,24 @@ from pugu.kb.load import Problem
 from pugu.kb.model import Skill
 from pugu.mind.beliefs import BeliefKey, key_text
 from pugu.mind.intentions import Intention, Target, target_of
-from pugu.mind.state import State
+from pugu.mind.state import Percepts, State
 from pugu.plans import MotionPlan
 from pugu.records import record
-from pugu.simulation import Shared, Simulation, Step, shared_with, simulate
-from pugu.trace.events import MotionCandidate, MotionPlanned, source_summary
+from pugu.sampling import SampleStats
+from pugu.simulation import (
+    Shared,
+    Simulation,
+    Step,
+    sample_futures,
+    shared_with,
+    simulate,
+)
+from pugu.trace.events import (
+    MotionCandidate,
+    MotionPlanned,
+    MotionSampled,
+    source_summary,
+)
 from pugu.trace.tracer import NullTracer, Tracer
 
 SimKey = tuple[object, tuple[Intention, ...], Target, frozenset[BeliefKey]]
@@ -45,6 +58,8 @@ class Simulations:
     tracer: Tracer = field(default_factory=NullTracer)
     runs: int = 0
     states: int = 0
+    sampled: int = 0
+    """States simulated in sampled futures (``plan-samples``)."""
     memo: dict[SimKey, Simulation] = field(default_factory=dict)
     trajectories: dict[SimKey, tuple[Step, ...]] = field(default_factory=dict)
 
@@ -70,11 +85,21 @@ class Simulations:
                 self._shared(key),
             )
             self._keep(key, found.trajectory)
-            found = replace(found, trajectory=())
+            found = replace(found, trajectory=(), samples=self._samples(key))
             self.memo[key] = found
             self.runs += 1
             self.states += found.steps
+            if found.samples is not None:
+                self.sampled += sum(found.samples.steps)
         return found
+
+    def _samples(self, key: SimKey) -> SampleStats | None:
+        """The run's sampled futures, with ``plan-samples`` set."""
+        if not self.problem.settings.plan_samples:
+            return None
+        start, intentions, target, achieved = key
+        assert isinstance(start, Percepts)
+        return sample_futures(self.problem, start, intentions, target, achieved)
 
     def forget(self) -> None:
         """Drop the steps kept for sharing (the summaries stay memoised)."""
@@ -160,16 +185,16 @@ def _bind_target(skill: Skill, ids: tuple[str, ...]) -> tuple[str, ...] | None:
 
 
 def _score(problem: Problem, run: Simulation) -> tuple[object, ...]:
-    """Sort key, best first: reached, higher average, fewer states, order."""
+    """Sort key, best first: reached, higher average (or score), fewer states, order."""
     supporting = run.intentions[1:]
     orders = tuple(_order(problem, i) for i in supporting)
-    return (not run.satisfied, -run.average_utility, run.steps, orders)
+    return (not run.satisfied, -run.score, run.steps, orders)
 
 
 def _better(new: Simulation, old: Simulation) -> bool:
     if new.satisfied != old.satisfied:
         return new.satisfied
-    return new.satisfied and new.average_utility > old.average_utility
+    return new.satisfied and new.score > old.score
 
 
 @record
@@ -198,7 +223,7 @@ def plan_motion(
     context = _Context(problem, start, target, achieved, sims)
     first = sims.run(start, (primary,), target, achieved)
     current, best = _greedy(context, (primary,), first)
-    if best.negative and problem.settings.repair_depth >= 2:
+    if _sources(best) and problem.settings.repair_depth >= 2:
         tried = _two_step(context, primary, first)
         wider = _winner(context, tried, best)
         _trace(sims, current, best, None, tried, wider)
@@ -218,6 +243,7 @@ def plan_motion(
                 negative_sources=_negative_json(best),
             )
         )
+        _trace_samples(sims.tracer, "motion_plan", current, best)
     return MotionResult(plan, best)
 
 
@@ -301,11 +327,18 @@ def _two_step(context: _Context, primary: Intention, first: Simulation) -> list[
 
 
 def _sources(run: Simulation) -> list[BeliefKey]:
-    """Distinct negative-utility beliefs, earliest first."""
+    """Distinct negative-utility beliefs, earliest first.
+
+    With sampled futures, those of the samples too (at the earliest step
+    any sample has them), after the run's own at the same step.
+    """
+    found = [(e.step, 0, e.key) for e in run.negative]
+    if run.samples is not None:
+        found.extend((step, 1, key) for key, step in run.samples.sources)
     seen: list[BeliefKey] = []
-    for event in sorted(run.negative, key=lambda e: (e.step, e.key)):
-        if event.key not in seen:
-            seen.append(event.key)
+    for _, _, key in sorted(found):
+        if key not in seen:
+            seen.append(key)
     return seen
 
 
@@ -328,6 +361,8 @@ def _trace(
     repaired = [s for s in _negative_json(base_run) if s["belief"] == text]
     first = min((s["first_step"] for s in repaired), default=None)
     lost = sum(s["utility"] for s in repaired) if repaired else None
+    if tried:
+        _trace_samples(sims.tracer, "base", base, base_run)
     for intentions, run in tried:
         sims.tracer.emit(
             MotionCandidate(
@@ -351,3 +386,28 @@ def _trace(
                 chosen=winner is not None and winner[0] == intentions,
             )
         )
+        _trace_samples(sims.tracer, "motion_candidate", intentions, run)
+
+
+def _trace_samples(
+    tracer: Tracer, of: str, intentions: tuple[Intention, ...], run: Simulation
+) -> None:
+    """A `MotionSampled` event after `of`'s event, when `run` was sampled.
+
+    For ``base`` (the set a repair attempt extends), before its candidates.
+    """
+    if run.samples is None:
+        return
+    figures = run.samples.to_json()
+    tracer.emit(
+        MotionSampled(
+            of=of,
+            intentions=tuple(i.text() for i in intentions),
+            samples=figures["samples"],
+            expected_average_utility=figures["expected_average_utility"],
+            average_utility_sd=figures["average_utility_sd"],
+            score=figures["score"],
+            satisfied=figures["satisfied"],
+            negative=tuple(figures["negative"]),
+        )
+    )

@@ -11,6 +11,7 @@ right subplan). `PlanResult` says how the search ended with a `PlanStatus`.
 from __future__ import annotations
 
 from collections.abc import Iterator
+from dataclasses import field
 from enum import StrEnum
 
 from pugu import display
@@ -19,6 +20,7 @@ from pugu.mind.beliefs import BeliefKey
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import State
 from pugu.records import record
+from pugu.sampling import SampleStats, combined
 from pugu.simulation import Simulation, Step, trajectory
 from pugu.utility import UtilityEvent
 
@@ -37,6 +39,8 @@ class MotionPlan:
     negative: tuple[UtilityEvent, ...]
     achieved_before: frozenset[BeliefKey]
     achieved_after: frozenset[BeliefKey]
+    samples: SampleStats | None = field(default=None, compare=False, repr=False)
+    """With ``plan-samples`` set: what its sampled futures say."""
 
     @property
     def intentions(self) -> tuple[Intention, ...]:
@@ -47,6 +51,11 @@ class MotionPlan:
     def average_utility(self) -> float:
         """Utility per simulated state."""
         return self.utility / self.steps
+
+    @property
+    def score(self) -> float:
+        """What planners compare: the sampled score, else the average utility."""
+        return self.average_utility if self.samples is None else self.samples.score
 
     def trajectory(self, problem: Problem) -> Iterator[Step]:
         """Regenerate every step from the initial state and the intentions."""
@@ -75,6 +84,7 @@ class MotionPlan:
             negative=simulation.negative,
             achieved_before=achieved,
             achieved_after=simulation.achieved,
+            samples=simulation.samples,
         )
 
 
@@ -148,6 +158,20 @@ class TaskPlan:
         return self.utility / self.steps if self.steps else 0.0
 
     @property
+    def samples(self) -> SampleStats | None:
+        """With ``plan-samples`` set, the plan's sampled futures (`combined`)."""
+        parts = [m.samples for m in self.motion_plans]
+        if not parts or any(p is None for p in parts):
+            return None
+        return combined([p for p in parts if p is not None])
+
+    @property
+    def score(self) -> float:
+        """What ranking compares: the sampled score, else the average utility."""
+        samples = self.samples
+        return self.average_utility if samples is None else samples.score
+
+    @property
     def motion_plans(self) -> tuple[MotionPlan, ...]:
         """Every motion plan in execution order."""
         return self.root.motion_plans()
@@ -177,6 +201,8 @@ class SearchStats:
     simulated_states: int
     motion_plans: int
     seconds: float
+    sampled_states: int = 0
+    """States simulated in sampled futures (``plan-samples``), besides those."""
 
 
 @record(kw_only=True)

@@ -37,6 +37,7 @@ from pugu.mind.state import Percepts, State
 from pugu.mind.steps import ActiveIntention as ActiveIntention  # engines use it here
 from pugu.mind.steps import Caps, Found
 from pugu.records import record
+from pugu.sampling import Sampler
 
 
 def initial_percepts(problem: Problem) -> Percepts:
@@ -64,9 +65,15 @@ class Processing:
     problem: Problem
     skills: tuple[tuple[Intention, Skill], ...]  # the intentions whose skill exists
     caps: Caps
+    sampler: Sampler | None = None
+    """For a sampled run: distributions draw and written controls get noise."""
 
     @staticmethod
-    def of(problem: Problem, intentions: Sequence[Intention] = ()) -> Processing:
+    def of(
+        problem: Problem,
+        intentions: Sequence[Intention] = (),
+        sampler: Sampler | None = None,
+    ) -> Processing:
         """Skills looked up and control caps arranged by entity type, once."""
         skills: list[tuple[Intention, Skill]] = []
         for intention in intentions:
@@ -77,7 +84,7 @@ class Processing:
             (kind, tuple((a, s.low, s.high) for a, s in sorted(specs.items())))
             for kind, specs in sorted(_caps_by_kind(problem.controls).items())
         )
-        return Processing(problem, tuple(skills), caps)
+        return Processing(problem, tuple(skills), caps, sampler)
 
     def controls(
         self, state: State
@@ -89,7 +96,7 @@ class Processing:
         sums: dict[EntityAttr, float] = {}
         active: list[ActiveIntention] = []
         for intention, skill in self.skills:
-            found = _skill_by_matching(skill, scene, intention)
+            found = _skill_by_matching(skill, scene, intention, self.sampler)
             if found is not None:
                 add_controls(intention, found, sums, active)
         return sums, tuple(active)
@@ -106,6 +113,8 @@ class Processing:
         values = self.capped(percepts, sums)
         for entity_attr, value in sums.items():
             values.setdefault(entity_attr, value)  # undeclared: no cap
+        if self.sampler is not None:
+            values = self.sampler.actuated(values)
         return _with_values_checked(percepts, values, add=False), values
 
     def capped(
@@ -127,7 +136,8 @@ class Processing:
         deltas: dict[EntityAttr, float] = {}
         for process in self.problem.kb.processes:
             for env in match_rule(process.rule, scene):
-                for entity_attr, value in _evaluate_updates(process.changes, env, 0.0):
+                updates = _evaluate_updates(process.changes, env, 0.0, self.sampler)
+                for entity_attr, value in updates:
                     deltas[entity_attr] = added(deltas.get(entity_attr, 0.0), value)
         return deltas
 
@@ -174,7 +184,7 @@ def apply_changes(percepts: Percepts, deltas: Mapping[EntityAttr, float]) -> Per
 
 
 def _skill_by_matching(
-    skill: Skill, scene: Scene, intention: Intention
+    skill: Skill, scene: Scene, intention: Intention, sampler: Sampler | None = None
 ) -> Found | None:
     env = next(match_rule(skill.rule, scene, bind_skill(skill, intention.args)), None)
     if env is None:
@@ -185,11 +195,14 @@ def _skill_by_matching(
         (skill.target.predicate, ids), skill.target.negated, scene.beliefs
     )
     found = mismatch(veracity)
-    return found, tuple(_evaluate_updates(skill.control, env, found))
+    return found, tuple(_evaluate_updates(skill.control, env, found, sampler))
 
 
 def _evaluate_updates(
-    updates: Iterable[Update], env: Env, mismatch: float
+    updates: Iterable[Update],
+    env: Env,
+    mismatch: float,
+    sampler: Sampler | None = None,
 ) -> list[tuple[EntityAttr, float]]:
     values: list[tuple[EntityAttr, float]] = []
     for update in updates:
@@ -198,8 +211,13 @@ def _evaluate_updates(
             if update.ident.var is None
             else env.get(update.ident.var)
         )
+        spreads = dict(update.spreads) if sampler is not None else {}
         for attr, evaluator in update.values:
-            value = evaluator(env, mismatch)
+            spread = spreads.get(attr)
+            if spread is not None and sampler is not None:
+                value: Value | bool = sampler.draw(spread, env, mismatch)
+            else:
+                value = evaluator(env, mismatch)
             values.append(((update.kind, str(ident), attr), _as_number(value, attr)))
     return values
 

@@ -43,7 +43,7 @@ def rank(
     plans.sort(
         key=lambda p: (
             -len(p.held),  # all the same for complete plans
-            -p.average_utility,
+            -p.score,  # the average utility unless sampled
             p.steps,
             [_intention_order(problem, m.primary) for m in p.motion_plans],
         )
@@ -68,6 +68,7 @@ def rank(
                         "goals_unmet": [g.text() for g in p.unmet],
                         "goals_undone": [key_text(k) for k in p.undone],
                         "negative_states": p.negative_states,
+                        **sampled_json(p),
                     }
                     for rank, p in enumerate(plans, 1)
                 )
@@ -150,7 +151,17 @@ def _motion_json(problem: Problem, motion: MotionPlan) -> dict[str, Any]:
             for key in achieved
         ],
         "negative_sources": source_summary(e.to_json() for e in motion.negative),
+        **sampled_json(motion),
     }
+
+
+def sampled_json(plan: MotionPlan | TaskPlan) -> dict[str, Any]:
+    """``{"samples": ...}`` for a sampled plan or motion plan, else nothing.
+
+    Unsampled output is unchanged: the field is left out.
+    """
+    samples = plan.samples
+    return {} if samples is None else {"samples": samples.to_json()}
 
 
 def _intention_order(

@@ -50,6 +50,12 @@ class Settings:
     max_file_bytes: int = 10_000_000
     max_depth: int = 200
     any_knowledge_file: int = 0
+    plan_samples: int = 0
+    plan_seed: int = 0
+    plan_risk: float = 0.0
+    plan_act_noise: float = 0.0
+    plan_dist_noise: float = 0.0
+    plan_angle_noise: float = 0.0
     parameters: Mapping[str, Value] = field(
         default_factory=lambda: MappingProxyType({})
     )
@@ -209,8 +215,72 @@ SETTINGS: dict[str, SettingSpec] = {
         "0: a knowledge file a problem names must be a regular .pug file "
         "(symbolic links resolved); 1: any regular file (0; command line only)",
     ),
+    "plan-samples": SettingSpec(
+        "plan_samples",
+        int,
+        0,
+        1e6,
+        "0: mental simulation is deterministic (a distribution gives its "
+        "nominal value); K >= 1: every candidate the planners compare is also "
+        "simulated K times, seeded, sampling the knowledge's distributions and "
+        "the plan-*-noise settings, and compared by expected average utility (0)",
+    ),
+    "plan-seed": SettingSpec(
+        "plan_seed",
+        int,
+        0,
+        2**53,
+        "the seed of the sampled simulations; pugu run and evaluate use each "
+        "run's --seed (0)",
+    ),
+    "plan-risk": SettingSpec(
+        "plan_risk",
+        float,
+        0.0,
+        100.0,
+        "k in the sampled score: the mean of the samples' average utilities "
+        "minus k standard deviations; 0: the expected average utility (0)",
+    ),
+    "plan-act-noise": SettingSpec(
+        "plan_act_noise",
+        float,
+        0.0,
+        1e6,
+        "sampled simulations scale each written control by 1 + N(0, this), "
+        "as --noise act does in a world; pugu run and evaluate set it from "
+        "--noise when plan-samples is set (0)",
+    ),
+    "plan-dist-noise": SettingSpec(
+        "plan_dist_noise",
+        float,
+        0.0,
+        1e6,
+        "sampled simulations add N(0, this) to each start ^distance, as "
+        "--noise dist does in a world (0)",
+    ),
+    "plan-angle-noise": SettingSpec(
+        "plan_angle_noise",
+        float,
+        0.0,
+        1e6,
+        "sampled simulations add N(0, this) degrees to each start ^angle, as "
+        "--noise angle does in a world (0)",
+    ),
 }
 """Every setting by the name used in problem files and on the command line."""
+
+SAMPLING_SETTINGS = frozenset(
+    {
+        "plan_samples",
+        "plan_seed",
+        "plan_risk",
+        "plan_act_noise",
+        "plan_dist_noise",
+        "plan_angle_noise",
+    }
+)
+"""The attributes of the sampling settings, which act only with plan-samples
+set (reports leave them out otherwise, so unsampled output is unchanged)."""
 
 READING_SETTINGS = frozenset({"max-file-bytes", "max-depth", "any-knowledge-file"})
 """Settings that bound how files are read: given on the command line only."""

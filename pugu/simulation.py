@@ -27,11 +27,12 @@ from pugu.inference import infer
 from pugu.kb.load import Problem
 from pugu.lang.syntax import MotiveKind
 from pugu.memory import CHECK_EVERY, check_memory
-from pugu.mind.beliefs import BeliefKey
+from pugu.mind.beliefs import BeliefKey, key_text
 from pugu.mind.intentions import Intention, Target, ground_goal
 from pugu.mind.state import Percepts, State
 from pugu.processing import Processing
 from pugu.records import record
+from pugu.sampling import Sampler, SampleStats
 from pugu.trace.events import SimulationFinished, TraceLevel
 from pugu.trace.tracer import NullTracer, Tracer, wants
 from pugu.utility import UtilityEvent
@@ -60,6 +61,13 @@ class Simulation:
     achieved: frozenset[BeliefKey]
     trajectory: tuple[Step, ...] = field(default=(), compare=False, repr=False)
     """Every step (controls and changes only when it was traced)."""
+    samples: SampleStats | None = field(default=None, compare=False, repr=False)
+    """With ``plan-samples`` set: what the sampled futures of this run say."""
+
+    @property
+    def score(self) -> float:
+        """What planners compare: the sampled score, else the average utility."""
+        return self.average_utility if self.samples is None else self.samples.score
 
     @property
     def satisfied(self) -> bool:
@@ -108,15 +116,17 @@ def _steps(
     *,
     record: bool,
     resume: tuple[State, int] | None = None,
+    sampler: Sampler | None = None,
 ) -> Iterator[Step]:
     """The steps; without `record`, a step's controls and changes are left empty.
 
     `resume` starts from an inferred state at a step index instead of from
     `start` (`achieved` then holds what was achieved before that step).
+    With `sampler`, the run is one sampled future (`pugu.sampling`).
     """
     goals = frozenset(g.key for g in problem_goals(problem))
     done = set(achieved)
-    processing = Processing.of(problem, intentions)
+    processing = Processing.of(problem, intentions, sampler)
     index = 0 if resume is None else resume[1]
     try:
         if resume is None:
@@ -136,6 +146,74 @@ def _steps(
             f"{error.message} (at step {index} of simulating {_text(intentions)})",
             error.span,
         ) from None
+
+
+def sampled_trajectory(
+    problem: Problem,
+    start: Percepts,
+    intentions: Sequence[Intention],
+    target: Target,
+    index: int,
+    achieved: Set[BeliefKey] = frozenset(),
+) -> Iterator[Step]:
+    """Every step of sampled future `index` (seeded by ``plan-seed``), lazily."""
+    sampler = Sampler(problem.settings, index)
+    begin = sampler.perceived(start)
+    return _steps(
+        problem, begin, intentions, target, achieved, record=True, sampler=sampler
+    )
+
+
+def sample_futures(
+    problem: Problem,
+    start: Percepts,
+    intentions: Sequence[Intention],
+    target: Target,
+    achieved: Set[BeliefKey] = frozenset(),
+) -> SampleStats:
+    """The ``plan-samples`` sampled futures of a run, summarised."""
+    averages: list[float] = []
+    utilities: list[float] = []
+    steps: list[int] = []
+    satisfied = 0
+    counts: dict[BeliefKey, int] = {}
+    first: dict[BeliefKey, int] = {}
+    for index in range(problem.settings.plan_samples):
+        sampler = Sampler(problem.settings, index)
+        begin = sampler.perceived(start)
+        run = summarize(
+            problem,
+            _steps(
+                problem,
+                begin,
+                intentions,
+                target,
+                achieved,
+                record=False,
+                sampler=sampler,
+            ),
+            start,
+            intentions,
+            target,
+            achieved,
+        )
+        averages.append(run.average_utility)
+        utilities.append(run.utility)
+        steps.append(run.steps)
+        satisfied += run.satisfied
+        for event in run.negative:
+            first[event.key] = min(first.get(event.key, event.step), event.step)
+        for key in {e.key for e in run.negative}:
+            counts[key] = counts.get(key, 0) + 1
+    return SampleStats(
+        averages=tuple(averages),
+        utilities=tuple(utilities),
+        steps=tuple(steps),
+        satisfied=satisfied,
+        negative=tuple(sorted((key_text(k), n) for k, n in counts.items())),
+        sources=tuple(sorted(first.items(), key=lambda pair: (pair[1], pair[0]))),
+        risk=problem.settings.plan_risk,
+    )
 
 
 def _text(intentions: Sequence[Intention]) -> str:

@@ -71,6 +71,7 @@ def plan_task(problem: Problem, tracer: Tracer | None = None) -> PlanResult:
         nodes=search.nodes,
         simulations=search.sims.runs,
         simulated_states=search.sims.states,
+        sampled_states=search.sims.sampled,
         motion_plans=sum(len(p.motion_plans) for p in plans),
         seconds=time.process_time() - search.started,
     )
@@ -284,7 +285,7 @@ def _estimate(
     if motion is None:
         return (2, 0, 0.0)
     left = search.remaining(motion.final, focus.goals)
-    return (0, left, -motion.average_utility)
+    return (0, left, -motion.score)
 
 
 def _child(

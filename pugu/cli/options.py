@@ -17,7 +17,12 @@ from pugu import __version__
 from pugu.cli.signals import arm_cpu_limit
 from pugu.domains import resolve
 from pugu.kb.load import Problem, load_problem
-from pugu.settings import Settings, apply_settings, parse_assignment
+from pugu.settings import (
+    SAMPLING_SETTINGS,
+    Settings,
+    apply_settings,
+    parse_assignment,
+)
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -75,7 +80,9 @@ def settings_json(problem: Problem) -> dict[str, Any]:
     """The settings in force, parameters included, as JSON values."""
     settings = problem.settings
     values: dict[str, Any] = {
-        f.name: getattr(settings, f.name) for f in fields(settings)
+        f.name: getattr(settings, f.name)
+        for f in fields(settings)
+        if settings.plan_samples or f.name not in SAMPLING_SETTINGS
     }
     values["parameters"] = dict(sorted(settings.parameters.items()))
     return values

@@ -10,6 +10,7 @@ import click
 from pugu.cli.options import emit_json, inputs, json_option, load, set_option
 from pugu.cli.tracing import finish, run_trace, settings_json, trace_option
 from pugu.plans import PlanResult, PlanStatus, TaskPlan
+from pugu.ranking import sampled_json
 from pugu.task import plan_task
 from pugu.trace.render import (
     node_json,
@@ -18,6 +19,7 @@ from pugu.trace.render import (
     plan_heading,
     render_plan,
     result_summary,
+    sampled_lines,
 )
 
 EXIT_CODES = {
@@ -82,6 +84,8 @@ def _stats(result: PlanResult, timed: bool, limit: bool = False) -> dict[str, An
         "simulations": result.stats.simulations,
         "simulated_states": result.stats.simulated_states,
     }
+    if result.stats.sampled_states:
+        stats["sampled_states"] = result.stats.sampled_states
     if timed:
         stats["seconds"] = result.stats.seconds
     if limit:
@@ -102,17 +106,21 @@ def _plan_json(rank: int, plan: TaskPlan, threshold: float) -> dict[str, Any]:
                 "target": m.target.text(),
                 "steps": m.steps,
                 "utility": m.utility,
+                **sampled_json(m),
             }
             for m in plan.motion_plans
         ],
         "tree": node_json(plan.root, threshold),
         **outcome_json(plan),
+        **sampled_json(plan),
     }
 
 
 def _print(result: PlanResult, threshold: float, detail: bool) -> None:
     for rank, plan in enumerate(result.plans, 1):
         click.echo(plan_heading(plan, rank))
+        for line in sampled_lines(plan):
+            click.echo(line)
         click.echo(render_plan(plan, threshold, detail))
         if detail:
             click.echo("\n".join(outcome_lines(plan)))

@@ -18,6 +18,7 @@ imported only when a picture is drawn, so other commands start fast.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -41,6 +42,7 @@ from pugu.lang.sexpr import SAtom, SList
 from pugu.mind.intentions import Intention
 from pugu.mind.state import Percepts
 from pugu.notation import parse_intention
+from pugu.plans import TaskPlan
 from pugu.plots.world import (
     Motion,
     Run,
@@ -48,6 +50,7 @@ from pugu.plots.world import (
     intentions_label,
     motions_of,
     place_run,
+    sampled_runs,
     world_of,
 )
 from pugu.processing import initial_percepts
@@ -69,6 +72,7 @@ class Drawing:
     problem: Problem
     label: str
     motions: tuple[Motion, ...]
+    plan: TaskPlan | None = None  # the plan drawn, when a SCENARIO was planned
 
     @property
     def first(self) -> Percepts:
@@ -109,6 +113,14 @@ class Drawing:
     metavar="OUT.gif",
     help="Also write an animated GIF of the run.",
 )
+@click.option(
+    "--samples",
+    type=click.IntRange(1, 10_000),
+    default=None,
+    metavar="N",
+    help="Also draw N sampled futures of the plan (a fan), seeded by plan-seed, "
+    "with the plan-*-noise settings and the knowledge's distributions.",
+)
 @set_option
 @json_option
 def plot_command(
@@ -119,6 +131,7 @@ def plot_command(
     compare: tuple[str, ...],
     series: bool,
     animation: Path | None,
+    samples: int | None,
     sets: tuple[str, ...],
     as_json: bool,
 ) -> int:
@@ -129,6 +142,11 @@ def plot_command(
     """
     if series and compare:
         raise click.UsageError("--series draws one run: leave out --compare")
+    if samples is not None and (series or plan_path or source.endswith(".jsonl")):
+        raise click.UsageError(
+            "--samples draws the sampled futures of a planned SCENARIO's picture: "
+            "leave out --series, --plan and a TRACE"
+        )
     _check_destinations(output, animation)  # before any work
     drawing = _drawing(source, sets, plan_path, rank)
     name = drawing.problem.name
@@ -140,7 +158,10 @@ def plot_command(
     runs += [_compare_run(drawing.problem, world, text) for text in compare]
     if animation is not None:
         world_of(drawing.first)  # a scene to animate
-    files = draw_files(drawing, world, runs, output, series, animation)
+    fan: tuple[Run, ...] = ()
+    if samples is not None and drawing.plan is not None:
+        fan = sampled_runs(drawing.problem, world, drawing.plan, samples)
+    files = draw_files(drawing, world, runs, output, series, animation, fan)
     if as_json:
         emit_json(
             {
@@ -148,12 +169,18 @@ def plot_command(
                 "source": source,
                 "runs": [run_json(run) for run in runs],
                 "files": files,
+                **({"samples": [run_json(run) for run in fan]} if fan else {}),
             },
             drawing.problem,
         )
     else:
         for run in runs:
             click.echo(run_summary(run))
+        if fan:
+            hit = sum(1 for run in fan if run.collisions)
+            click.echo(
+                f"{count(len(fan), 'sampled future')} drawn, {hit} with a collision"
+            )
         for item in files:
             click.echo(f"wrote {item['path']} ({item['kind']})")
     return 0
@@ -197,7 +224,8 @@ def _drawing(
                 f"{result.status.value}"
             )
         motions = motions_of(problem, result.plans[0])
-        return Drawing(problem, _plan_label("plan 1", motions), motions)
+        label = _plan_label("plan 1", motions)
+        return Drawing(problem, label, motions, result.plans[0])
     motions = tuple(
         Motion(intentions_label(r.motion.intentions), r.motion.target, r.steps)
         for r in replayed
@@ -247,8 +275,12 @@ def draw_files(
     output: Path,
     series: bool,
     animation: Path | None,
+    fan: Sequence[Run] = (),
 ) -> list[dict[str, Any]]:
-    """Draw and write the pictures; what was written, for the report."""
+    """Draw and write the pictures; what was written, for the report.
+
+    `fan` are sampled futures drawn under the runs (``--samples``).
+    """
     from pugu.plots.figure import draw_trajectory
     from pugu.plots.save import save_figure
     from pugu.plots.series import draw_series
@@ -260,7 +292,7 @@ def draw_files(
         beliefs = series_beliefs(problem, drawing.motions)
         save_figure(draw_series(runs[0], beliefs, title), output)
     else:
-        save_figure(draw_trajectory(world, runs, title), output)
+        save_figure(draw_trajectory(world, runs, title, fan), output)
     files: list[dict[str, Any]] = [
         {"path": str(output), "kind": "series" if series else "trajectory"}
     ]

@@ -15,10 +15,10 @@ Entry point: `motion_searches`.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
-from pugu.trace.events import Event, MotionCandidate, MotionPlanned
+from pugu.trace.events import Event, MotionCandidate, MotionPlanned, MotionSampled
 
 TWO_STEP = "(two-step search)"
 """The source named by candidates of the two-step search."""
@@ -36,6 +36,32 @@ class Source:
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
+class Sampled:
+    """What a run's sampled futures said (``plan-samples``; `MotionSampled`)."""
+
+    samples: int
+    mean: float
+    spread: float
+    score: float
+    negative: tuple[tuple[str, int], ...]  # belief, futures it cost utility in
+
+    def futures(self, belief: str) -> int:
+        """In how many futures `belief` cost utility."""
+        return next((n for b, n in self.negative if b == belief), 0)
+
+    @staticmethod
+    def of(event: MotionSampled) -> Sampled:
+        """The figures of a ``samples`` event."""
+        return Sampled(
+            samples=event.samples,
+            mean=event.expected_average_utility,
+            spread=event.average_utility_sd,
+            score=event.score,
+            negative=tuple((n["belief"], n["samples"]) for n in event.negative),
+        )
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
 class Alternative:
     """One intention set tried in a repair attempt, with its score."""
 
@@ -48,6 +74,7 @@ class Alternative:
     ending: str
     chosen: bool
     remaining: tuple[Source, ...]  # negative utility its run still has
+    sampled: Sampled | None = None
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -65,6 +92,7 @@ class Repair:
     base_average_utility: float
     base_reached_target: bool
     alternatives: tuple[Alternative, ...]
+    base_sampled: Sampled | None = None
 
     @property
     def chosen(self) -> Alternative | None:
@@ -94,6 +122,7 @@ class MotionSearch:
     remaining: tuple[Source, ...]
     repairs: tuple[Repair, ...]
     additions: tuple[Addition, ...]
+    sampled: Sampled | None = None
 
     @property
     def average_utility(self) -> float:
@@ -114,19 +143,37 @@ def motion_searches(events: Iterable[Event]) -> tuple[MotionSearch, ...]:
     """Every motion-planner call in the trace, in order."""
     found: list[MotionSearch] = []
     pending: list[MotionCandidate] = []
+    sampled: dict[int, Sampled] = {}  # by id of the candidate (or plan) event
+    bases: dict[int, Sampled] = {}  # by id of the candidate after a base's
+    base: Sampled | None = None
+    last: Event | None = None
     for event in events:
         if isinstance(event, MotionCandidate):
             pending.append(event)
+            if base is not None:
+                bases[id(event)], base = base, None
         elif isinstance(event, MotionPlanned):
-            found.append(_search(len(found) + 1, event, pending))
-            pending = []
+            found.append(_search(len(found) + 1, event, pending, sampled, bases))
+            pending, sampled, bases = [], {}, {}  # ids of live events only
+        elif isinstance(event, MotionSampled):
+            if event.of == "base":
+                base = Sampled.of(event)
+            elif event.of == "motion_plan" and isinstance(last, MotionPlanned):
+                found[-1] = replace(found[-1], sampled=Sampled.of(event))
+            elif isinstance(last, MotionCandidate):
+                sampled[id(last)] = Sampled.of(event)
+        last = event
     return tuple(found)
 
 
 def _search(
-    number: int, result: MotionPlanned, candidates: list[MotionCandidate]
+    number: int,
+    result: MotionPlanned,
+    candidates: list[MotionCandidate],
+    sampled: Mapping[int, Sampled],
+    bases: Mapping[int, Sampled],
 ) -> MotionSearch:
-    repairs = _repairs(candidates)
+    repairs = _repairs(candidates, sampled, bases)
     credited: dict[str, int] = {}
     for repair in repairs:
         chosen = repair.chosen
@@ -152,7 +199,11 @@ def _search(
     )
 
 
-def _repairs(candidates: list[MotionCandidate]) -> list[Repair]:
+def _repairs(
+    candidates: list[MotionCandidate],
+    sampled: Mapping[int, Sampled],
+    bases: Mapping[int, Sampled],
+) -> list[Repair]:
     groups: list[list[MotionCandidate]] = []
     for candidate in candidates:
         last = groups[-1][0] if groups else None
@@ -163,10 +214,17 @@ def _repairs(candidates: list[MotionCandidate]) -> list[Repair]:
             groups[-1].append(candidate)
         else:
             groups.append([candidate])
-    return [_repair(number, group) for number, group in enumerate(groups, 1)]
+    return [
+        _repair(number, group, sampled, bases) for number, group in enumerate(groups, 1)
+    ]
 
 
-def _repair(number: int, group: list[MotionCandidate]) -> Repair:
+def _repair(
+    number: int,
+    group: list[MotionCandidate],
+    sampled: Mapping[int, Sampled],
+    bases: Mapping[int, Sampled],
+) -> Repair:
     first = group[0]
     return Repair(
         number=number,
@@ -190,7 +248,9 @@ def _repair(number: int, group: list[MotionCandidate]) -> Repair:
                 ending=c.ending,
                 chosen=c.chosen,
                 remaining=sources(c.negative_sources),
+                sampled=sampled.get(id(c)),
             )
             for c in group
         ),
+        base_sampled=bases.get(id(first)),
     )

@@ -18,7 +18,7 @@ from dataclasses import asdict
 from typing import Any
 
 from pugu.explain.answers import Comparison, Explanation, RankedPlan, succeeded
-from pugu.explain.motions import Alternative, MotionSearch, Repair, Source
+from pugu.explain.motions import Alternative, MotionSearch, Repair, Sampled, Source
 from pugu.explain.tasks import FORWARD, Candidate, Node, Pass
 
 Line = tuple[str, str]
@@ -240,10 +240,37 @@ def _repaired(repair: Repair) -> str:
     if repair.source_step is not None:
         parts.append(f"from step {repair.source_step}")
     cost = f" ({', '.join(parts)})" if parts else ""
+    run = (
+        f"the run of {' '.join(repair.base)} (utility {repair.base_utility:g} "
+        f"over {repair.base_steps} states)"
+    )
+    risk = _risk(repair.base_sampled, repair.source)
+    if risk and not parts:
+        return (
+            f"the risk of {repair.source}: {risk} of {run}, though not in "
+            "its deterministic run"
+        )
+    text = f"the negative utility of {repair.source}{cost} in {run}"
+    return f"{text}; {risk}" if risk else text
+
+
+def _risk(sampled: Sampled | None, belief: str) -> str:
+    """``collision in 4 of 16 sampled futures``-style words, or nothing."""
+    futures = sampled.futures(belief) if sampled is not None else 0
+    if sampled is None or not futures:
+        return ""
+    return f"negative utility in {futures} of {sampled.samples} sampled futures"
+
+
+def _sampled(sampled: Sampled | None) -> str:
+    if sampled is None:
+        return ""
+    risks = "".join(
+        f"; {belief} in {number} of them" for belief, number in sampled.negative
+    )
     return (
-        f"the negative utility of {repair.source}{cost} in the run of "
-        f"{' '.join(repair.base)} (utility {repair.base_utility:g} over "
-        f"{repair.base_steps} states)"
+        f"; expected {sampled.mean:.4f} (sd {sampled.spread:.4f}) over "
+        f"{sampled.samples} sampled futures{risks}"
     )
 
 
@@ -263,7 +290,7 @@ def _alternative(a: Alternative, whole: bool) -> str:
     )
     return (
         f"{mark} {added}: average utility {a.average_utility:.4f} (utility "
-        f"{a.utility:g} over {a.steps} states), {reached}{left}"
+        f"{a.utility:g} over {a.steps} states), {reached}{left}{_sampled(a.sampled)}"
     )
 
 

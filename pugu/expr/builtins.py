@@ -115,6 +115,20 @@ def _or(*xs: Any) -> Any:
     return result
 
 
+def _gaussian(mean: float, sd: float) -> float:
+    """A Gaussian's nominal value: its mean (a sampled run draws instead)."""
+    if not sd >= 0.0:
+        raise ValueError("a negative standard deviation")
+    return mean
+
+
+def _uniform(low: float, high: float) -> float:
+    """A uniform distribution's nominal value: its midpoint."""
+    if not low <= high:
+        raise ValueError("a lower bound above the upper bound")
+    return (low + high) / 2.0
+
+
 def _table(*builtins: Builtin) -> dict[str, Builtin]:
     return {builtin.name: builtin for builtin in builtins}
 
@@ -149,8 +163,16 @@ BUILTINS: dict[str, Builtin] = _table(
     Builtin("exp", 1, 1, Emit.CALL, math.exp),
     Builtin("log", 1, 1, Emit.CALL, math.log),
     Builtin("floor", 1, 1, Emit.CALL, _floor, of_float=math.floor),
+    Builtin("gaussian", 2, 2, Emit.CALL, _gaussian),
+    Builtin("uniform", 2, 2, Emit.CALL, _uniform),
 )
 """Every operator and function the language provides, by name."""
+
+DISTRIBUTIONS = ("gaussian", "uniform")
+"""The builtins that name a distribution: ``(gaussian MEAN SD)`` and
+``(uniform LOW HIGH)``, allowed only as the whole value of a control or a
+change (`pugu.kb.check_scope`); their value is the nominal one, and a
+sampled simulation draws from them instead (`pugu.sampling`)."""
 
 SPECIAL_FORMS = ("cond", "if")
 """Forms handled by the builder rather than the table."""

@@ -6,7 +6,9 @@ bools from the Python API), more beliefs than the limit, and any fault in
 the user's arithmetic (a division by zero, an overflow, a symbol where a
 number belongs) raised inside generated code. The reference engines then
 do the same work and report such a fault as the located error they always
-give, so the fast tier never has to word one.
+give, so the fast tier never has to word one. It also declines every sampled
+run (`decline_sampled`): the reference engines draw its numbers, so a
+sampled future is defined once.
 
 `as_decline` draws the line between a fault and a bug. An exception counts
 as a fault of the user's knowledge, and becomes `Decline`, when it is a
@@ -43,6 +45,12 @@ GENERATED = "<pugu "
 _EXPRESSIONS = str(Path(pugu.expr.__file__).parent)
 _PACKAGE = Path(pugu.expr.__file__).parent.parent
 _RUNTIME = str(Path(__file__).with_name("ruleruntime.py"))
+
+
+def decline_sampled(sampled: bool) -> None:
+    """Decline a sampled run (``plan-samples``): the reference simulates it."""
+    if sampled:
+        raise Decline("a sampled run is simulated by the reference engines")
 
 
 def as_decline(error: Exception) -> Decline:

@@ -46,6 +46,8 @@ E116  id-count               a belief pattern with the wrong number of ids
 E117  expression-depth       an expression nested past the compiler's limit
 E118  call-depth             a chain of function calls past the compiler's
                              limit of 100
+E119  misplaced-distribution a ``gaussian`` or ``uniform`` that is not the
+                             whole value of a :control or :changes attribute
 W201  unbound-parameter      a skill or process parameter no pattern binds
 W202  missing-attribute      a pattern needing an attribute no percept has
 W203  unknown-type           an ``:elements`` type nothing else mentions

@@ -14,13 +14,15 @@ variables. A function body sees its parameters and its earlier binds.
 Expressions are checked node by node: every call names a builtin or a
 function of the knowledge file with the right number of arguments, no
 arithmetic takes a symbol constant, ``$MISMATCH`` appears only in a skill's
-``:control``, every other ``$name`` is a declared parameter, and no
-expression nests deeper than the compiler's limit.
+``:control``, every other ``$name`` is a declared parameter, a distribution
+(``gaussian``, ``uniform``) is the whole value of a ``:control`` or process
+``:changes`` attribute and nowhere else, and no expression nests deeper than
+the compiler's limit.
 """
 
 from __future__ import annotations
 
-from pugu.expr.builtins import BUILTINS, Builtin, Emit
+from pugu.expr.builtins import BUILTINS, DISTRIBUTIONS, Builtin, Emit
 from pugu.expr.validate import MAX_NESTING
 from pugu.kb.check_index import (
     Index,
@@ -63,9 +65,16 @@ class _Place:
     bound: frozenset[str]
     binders: str
     mismatch: bool = False
+    top: Expr | None = None
+    """The value of a control or change: the one node a distribution may be."""
 
     def at(self, field: str, bound: set[str], *, mismatch: bool = False) -> _Place:
         return _Place(self.label, field, frozenset(bound), self.binders, mismatch)
+
+    def valued(self, top: Expr) -> _Place:
+        return _Place(
+            self.label, self.field, self.bound, self.binders, self.mismatch, top
+        )
 
 
 def check_rule_scope(label: str, rule: RuleDef, index: Index) -> list[Diagnostic]:
@@ -173,7 +182,7 @@ def _check_update(
     if isinstance(update.ident, Var) and update.ident.name not in bound:
         out.append(_unbound(update.ident, inner))
     for _, expr in update.values:
-        out.extend(check_expr(expr, inner, index))
+        out.extend(check_expr(expr, inner.valued(expr), index))
     return out
 
 
@@ -258,6 +267,8 @@ def _check_special(node: Special, place: _Place, index: Index) -> list[Diagnosti
 
 def _check_call(node: Call, place: _Place, index: Index) -> list[Diagnostic]:
     builtin = BUILTINS.get(node.op)
+    if builtin is not None and node.op in DISTRIBUTIONS and node is not place.top:
+        return [_misplaced_distribution(node, place)]
     if builtin is not None:
         return _check_builtin_call(node, builtin, place)
     function = index.functions.get(node.op)
@@ -299,6 +310,16 @@ def _check_builtin_call(
                 )
             )
     return out
+
+
+def _misplaced_distribution(node: Call, place: _Place) -> Diagnostic:
+    return error(
+        "E119",
+        f"distribution ({node.op} ...) in {place.field} of {place.label}: "
+        "expected a distribution only as the whole value of a skill's :control "
+        "or a process's :changes attribute, as in ^turn-rate (gaussian MEAN SD)",
+        node.span,
+    )
 
 
 def _arity(node: Call, expected: str, signature: str) -> Diagnostic:

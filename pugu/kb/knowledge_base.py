@@ -16,6 +16,7 @@ from dataclasses import field
 from types import MappingProxyType
 from typing import TypeVar
 
+from pugu.expr.builtins import DISTRIBUTIONS
 from pugu.expr.compile import Evaluator, compile_expr
 from pugu.expr.library import FunctionLibrary, build_library
 from pugu.kb.model import (
@@ -28,6 +29,7 @@ from pugu.kb.model import (
     Rule,
     Skill,
     Slot,
+    Spread,
     Update,
 )
 from pugu.kb.strata import Stratum, stratify
@@ -203,7 +205,12 @@ class _Unit:
 
     def update(self, update: syn.Update, label: str) -> Update:
         values = tuple((a, self.expr(e, f"{label} ^{a}")) for a, e in update.values)
-        return Update(update.kind, slot("id", update.ident), values)
+        spreads = tuple(
+            (a, Spread(e.op, *(self.expr(x, f"{label} ^{a}") for x in e.args)))
+            for a, e in update.values
+            if isinstance(e, syn.Call) and e.op in DISTRIBUTIONS
+        )
+        return Update(update.kind, slot("id", update.ident), values, spreads)
 
     def concept(self, c: syn.ConceptDef, order: int) -> Concept:
         label = f"concept {c.name}"

@@ -71,12 +71,29 @@ class Rule:
 
 
 @record
+class Spread:
+    """A distribution written as an attribute's whole value: its two parameters.
+
+    `kind` is ``gaussian`` (`first` the mean, `second` the standard
+    deviation) or ``uniform`` (`first` the low, `second` the high bound).
+    The attribute's evaluator gives the nominal value; a sampled simulation
+    evaluates these two and draws (`pugu.sampling`).
+    """
+
+    kind: str
+    first: Evaluator
+    second: Evaluator
+
+
+@record
 class Update:
     """New values for one entity's attributes (a control or a change)."""
 
     kind: str
     ident: Slot
     values: tuple[tuple[str, Evaluator], ...]
+    spreads: tuple[tuple[str, Spread], ...] = ()
+    """The attributes whose value is a distribution, with its parameters."""
 
 
 @record

@@ -22,6 +22,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch
 
+from pugu.plots.fan import draw_fan
 from pugu.plots.world import ORIGIN, Disc, Frame, Run, World
 
 OBSTACLE_COLOUR = "#c0392b"
@@ -61,12 +62,18 @@ def new_figure(
     return figure
 
 
-def draw_trajectory(world: World, runs: Sequence[Run], title: str) -> Figure:
-    """The picture of `runs` in `world`: one figure, one axes, equal aspect."""
-    bounds = scene_bounds(world, runs)
+def draw_trajectory(
+    world: World, runs: Sequence[Run], title: str, fan: Sequence[Run] = ()
+) -> Figure:
+    """The picture of `runs` in `world`: one figure, one axes, equal aspect.
+
+    `fan` are sampled futures, drawn as thin grey paths under the runs.
+    """
+    bounds = scene_bounds(world, [*runs, *fan])
     figure = new_figure(*figure_size(bounds, _path_rows(runs)))
     ax = figure.add_subplot()
     symbols = draw_scene(ax, world, bounds)
+    symbols += draw_fan(ax, fan)
     by_segment = len(runs) == 1
     starts: list[tuple[float, float]] = []  # where start labels are, to offset
     for number, run in enumerate(runs):

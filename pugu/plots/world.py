@@ -35,7 +35,7 @@ from pugu.mind.beliefs import BeliefKey, Percept
 from pugu.mind.intentions import Intention, Target
 from pugu.mind.state import Percepts
 from pugu.plans import TaskPlan
-from pugu.simulation import Step, problem_goals
+from pugu.simulation import Step, problem_goals, sampled_trajectory
 
 
 @dataclass(frozen=True, slots=True)
@@ -58,6 +58,38 @@ def motions_of(problem: Problem, plan: TaskPlan) -> tuple[Motion, ...]:
         Motion(intentions_label(m.intentions), m.target, tuple(m.trajectory(problem)))
         for m in plan.motion_plans
     )
+
+
+def sampled_runs(
+    problem: Problem, world: World, plan: TaskPlan, count: int
+) -> tuple[Run, ...]:
+    """`count` sampled futures of `plan` in the world frame (a fan to draw).
+
+    Future j runs each motion plan's sampled future j (``plan-seed``, the
+    ``plan-*-noise`` settings and the knowledge's distributions), each from
+    the pose where the previous one ended.
+    """
+    runs: list[Run] = []
+    for index in range(count):
+        motions = tuple(
+            Motion(
+                intentions_label(m.intentions),
+                m.target,
+                tuple(
+                    sampled_trajectory(
+                        problem,
+                        m.start.percepts,
+                        m.intentions,
+                        m.target,
+                        index,
+                        m.achieved_before,
+                    )
+                ),
+            )
+            for m in plan.motion_plans
+        )
+        runs.append(place_run(world, f"sampled future {index + 1}", motions))
+    return tuple(runs)
 
 
 def series_beliefs(problem: Problem, motions: Sequence[Motion]) -> list[BeliefKey]:

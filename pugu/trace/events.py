@@ -147,6 +147,32 @@ class MotionPlanned(Event):
 
 
 @record(kw_only=True)
+class MotionSampled(Event):
+    """What the sampled futures of a motion candidate or plan say (plan-samples).
+
+    It follows the ``motion_candidate`` or ``motion_plan`` event of the same
+    `intentions` (`of` says which), or, `of` ``base``, comes before the
+    candidates of a repair attempt, for the set they extend. `samples`
+    futures were simulated; their average utilities have the mean
+    `expected_average_utility` and the standard deviation
+    `average_utility_sd`; `score` is what the planner
+    compared (the mean minus ``plan-risk`` deviations); `satisfied` futures
+    reached the target; `negative` counts, per belief, the futures in which
+    it cost utility. Traces of unsampled planning have no such event.
+    """
+
+    kind: ClassVar[str] = "samples"
+    of: str  # base, motion_candidate or motion_plan
+    intentions: tuple[str, ...]
+    samples: int
+    expected_average_utility: float
+    average_utility_sd: float
+    score: float
+    satisfied: int
+    negative: tuple[dict[str, Any], ...]
+
+
+@record(kw_only=True)
 class TaskNode(Event):
     """A task-planner node: a (sub)problem expanded, failed or solved.
 
@@ -232,6 +258,7 @@ EVENTS: dict[str, type[Event]] = {
         StateSimulated,
         SimulationFinished,
         MotionCandidate,
+        MotionSampled,
         MotionPlanned,
         TaskNode,
         PlansRanked,

@@ -18,6 +18,7 @@ from pugu.mind.beliefs import Belief, key_text
 from pugu.mind.semantics import satisfied
 from pugu.mind.state import State
 from pugu.plans import MotionPlan, PlanNode, PlanResult, TaskPlan
+from pugu.sampling import SampleStats
 
 
 def satisfied_beliefs(state: State, threshold: float) -> list[Belief]:
@@ -43,9 +44,41 @@ def _beliefs_line(state: State, threshold: float, detail: bool) -> str:
 def _mplan_line(motion: MotionPlan, detail: bool, forward: bool) -> str:
     text = f"({''.join(i.text() for i in motion.intentions)})"
     notes = [f"{motion.steps} states, utility {motion.utility:g}"] if detail else []
+    if motion.samples is not None:
+        notes.append(_expected(motion.samples))
     if forward:
         notes.append(FORWARD_NOTE)
     return f"{text}  ; {', '.join(notes)}" if notes else text
+
+
+def _expected(samples: SampleStats) -> str:
+    """``expected 0.1025, sd 0.0587, over 16 sampled futures``."""
+    return (
+        f"expected {samples.mean:.4f}, sd {samples.spread:.4f}, over "
+        f"{count(samples.count, 'sampled future')}"
+    )
+
+
+def sampled_lines(plan: TaskPlan) -> list[str]:
+    """What a sampled plan's futures say, after its heading; none if unsampled.
+
+    ``Sampled:`` the expected average utility and its standard deviation
+    (and the risk-aware score when ``plan-risk`` is set); ``Risk:`` each
+    belief that cost utility in some futures, with how many.
+    """
+    samples = plan.samples
+    if samples is None:
+        return []
+    line = f"Sampled: average utility {_expected(samples)}"
+    if samples.risk:
+        line += f"; score {samples.score:.4f} (plan-risk {samples.risk:g})"
+    lines = [line]
+    for belief, number in samples.negative:
+        lines.append(
+            f"Risk:    {belief} costs utility in {number} of "
+            f"{count(samples.count, 'sampled future')}"
+        )
+    return lines
 
 
 FORWARD_NOTE = "by forward chaining"
@@ -164,4 +197,9 @@ def result_summary(result: PlanResult) -> str:
         f"status: {result.status.value}{limit}; {count(len(result.plans), 'plan')}, "
         f"{count(stats.nodes, 'node')}, {count(stats.simulations, 'simulation')}, "
         f"{count(stats.simulated_states, 'simulated state')}"
+        + (
+            f", {count(stats.sampled_states, 'sampled state')}"
+            if stats.sampled_states
+            else ""
+        )
     )

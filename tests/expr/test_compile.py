@@ -115,6 +115,8 @@ VALUES: list[tuple[str, dict[str, Value], Value]] = [
     ("(log 10)", {}, math.log(10.0)),
     ("(floor -2.5)", {}, -3.0),
     ("(floor 2.5)", {}, 2.0),
+    ("(gaussian (* 2 ?x) 0.5)", {"x": 1.5}, 3.0),  # the nominal value: the mean
+    ("(uniform 1 ?x)", {"x": 2.0}, 1.5),  # the midpoint
     ("(* 1.0 ?a $MISMATCH)", {"a": 8.0}, 2.0),
 ]
 
