@@ -1,0 +1,224 @@
+"""Sampled mental simulation (paper section 7): the draws of one sampled future.
+
+A `Sampler` is what one sampled trajectory draws from: a distribution
+written as a control's or a change's value (``(gaussian MEAN SD)``,
+``(uniform LOW HIGH)``, `pugu.kb.model.Spread`) gives a draw instead of its
+nominal value, every written control is scaled by ``1 + N(0, act)`` (the
+actuation noise of a world, ``plan-act-noise``) and the start state's
+``^distance`` and ``^angle`` values get ``N(0, dist)`` and ``N(0, angle)``
+(its perception noise, ``plan-dist-noise`` and ``plan-angle-noise``), as
+does, each cycle, the state the intentions' controls are computed from (the
+agent acts on what it perceives; motives and targets score the state as it
+is).
+
+Sample `index` of a planning call draws from generators seeded by
+``plan-seed`` and `index` alone, so every candidate is compared on the same
+random numbers (common random numbers), and a result never depends on the
+order or the worker that simulates it. The start state and the cycles draw
+from separate generators, so the start of sample `index` is the same for
+every candidate whatever its cycles draw.
+
+Entry points: `Sampler`, `SampleStats`, `combined`.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from pugu.errors import PugEvaluationError
+from pugu.kb.model import Spread
+from pugu.lang.syntax import Value
+from pugu.mind.beliefs import BeliefKey, Percept
+from pugu.mind.state import EntityAttr, Percepts
+from pugu.records import record
+from pugu.settings import Settings
+
+
+class Sampler:
+    """The seeded draws of one sampled trajectory."""
+
+    __slots__ = ("act", "angle", "dist", "random", "start_random")
+
+    def __init__(self, settings: Settings, index: int) -> None:
+        seed = f"pugu plan-seed {settings.plan_seed} sample {index}"
+        self.random = random.Random(f"{seed} cycles")
+        self.start_random = random.Random(f"{seed} start")
+        self.act = settings.plan_act_noise
+        self.dist = settings.plan_dist_noise
+        self.angle = settings.plan_angle_noise
+
+    def draw(self, spread: Spread, env: Mapping[str, Value], mismatch: float) -> float:
+        """A draw from `spread`, its parameters evaluated under `env`."""
+        first = _number(spread.first(env, mismatch), spread.kind)
+        second = _number(spread.second(env, mismatch), spread.kind)
+        if spread.kind == "gaussian":
+            if not second >= 0.0:
+                raise PugEvaluationError(
+                    f"gaussian given the standard deviation {second}: expected "
+                    "a number of at least 0"
+                )
+            return first if second == 0.0 else self.random.gauss(first, second)
+        if not first <= second:
+            raise PugEvaluationError(
+                f"uniform given the bounds {first} and {second}: expected the "
+                "low bound first"
+            )
+        return first if first == second else self.random.uniform(first, second)
+
+    def actuated(self, values: dict[EntityAttr, float]) -> dict[EntityAttr, float]:
+        """Written controls as executed: each non-zero one scaled by 1 + N(0, act)."""
+        if self.act == 0.0:
+            return values
+        return {
+            key: value
+            if value == 0.0
+            else value * (1.0 + self.random.gauss(0, self.act))
+            for key, value in values.items()
+        }
+
+    @property
+    def perceives(self) -> bool:
+        """Whether there is perception noise to draw."""
+        return self.dist > 0.0 or self.angle > 0.0
+
+    def perceived(self, start: Percepts) -> Percepts:
+        """The start state as it may be: perception noise drawn for it."""
+        return self._noisy(start, self.start_random)
+
+    def seen(self, percepts: Percepts) -> Percepts:
+        """A cycle's state as the agent perceives it, which its controls follow."""
+        return self._noisy(percepts, self.random)
+
+    def _noisy(self, percepts: Percepts, rng: random.Random) -> Percepts:
+        """`percepts` with perception noise on every ``^distance`` and ``^angle``.
+
+        As in a world: an entity at distance 0 (held, or at the robot's
+        centre) is left exact, a distance stays at least 0, and an angle is
+        brought into (-180, 180]. Distance is drawn before angle.
+        """
+        if not self.perceives:
+            return percepts
+        made = []
+        for percept in percepts.items:
+            distance = percept.attr("distance")
+            angle = percept.attr("angle")
+            if not _numeric(distance) or not _numeric(angle) or distance == 0.0:
+                made.append(percept)
+                continue
+            assert isinstance(distance, float | int) and isinstance(angle, float | int)
+            values = dict(percept.attrs)
+            values["distance"] = max(0.0, distance + _gauss(rng, self.dist))
+            values["angle"] = _wrap(angle + _gauss(rng, self.angle))
+            made.append(Percept.make(percept.kind, percept.ident, values))
+        return Percepts.of(made)
+
+
+def _gauss(rng: random.Random, sd: float) -> float:
+    return rng.gauss(0.0, sd) if sd > 0.0 else 0.0
+
+
+def _numeric(value: object) -> bool:
+    return isinstance(value, float | int) and not isinstance(value, bool)
+
+
+def _number(value: Value | bool, kind: str) -> float:
+    if isinstance(value, str):
+        raise PugEvaluationError(
+            f"{kind} given the symbol {value!r}: expected a number"
+        )
+    return float(value)
+
+
+def _wrap(angle: float) -> float:
+    """An angle brought into (-180, 180]."""
+    if -180.0 < angle <= 180.0:
+        return angle
+    return angle - 360.0 * math.floor((angle + 180.0) / 360.0)
+
+
+@record(kw_only=True)
+class SampleStats:
+    """What K sampled futures of one candidate say.
+
+    `averages` and `utilities` hold each sample's average utility and
+    utility, `steps` its states, `satisfied` how many reached the target;
+    `negative` counts, per negative-utility belief (its text), the samples
+    where it cost utility, and `sources` gives each such belief with the
+    earliest step it did so in any sample, earliest first. `score` is what
+    the planners compare: the mean average utility minus ``plan-risk``
+    standard deviations.
+    """
+
+    averages: tuple[float, ...]
+    utilities: tuple[float, ...]
+    steps: tuple[int, ...]
+    satisfied: int
+    negative: tuple[tuple[str, int], ...]
+    sources: tuple[tuple[BeliefKey, int], ...] = ()
+    risk: float = 0.0
+
+    @property
+    def count(self) -> int:
+        """How many futures were sampled."""
+        return len(self.averages)
+
+    @property
+    def mean(self) -> float:
+        """The expected average utility."""
+        return math.fsum(self.averages) / len(self.averages)
+
+    @property
+    def spread(self) -> float:
+        """The standard deviation of the samples' average utilities (0 for one)."""
+        return _deviation(self.averages)
+
+    @property
+    def score(self) -> float:
+        """The risk-aware score: mean minus `risk` standard deviations."""
+        return self.mean - self.risk * self.spread if self.risk else self.mean
+
+    def to_json(self) -> dict[str, Any]:
+        """The figures reports give: samples, mean, spread, score, risks."""
+        return {
+            "samples": self.count,
+            "expected_average_utility": self.mean,
+            "average_utility_sd": self.spread,
+            "score": self.score,
+            "satisfied": self.satisfied,
+            "negative": [{"belief": b, "samples": n} for b, n in self.negative],
+        }
+
+
+def _deviation(values: Sequence[float]) -> float:
+    if len(values) < 2:
+        return 0.0
+    mean = math.fsum(values) / len(values)
+    return math.sqrt(math.fsum((v - mean) ** 2 for v in values) / (len(values) - 1))
+
+
+def combined(parts: Sequence[SampleStats]) -> SampleStats:
+    """A task plan's samples from its motion plans': sample j sums theirs.
+
+    Sample j of the plan is the j-th sample of each motion plan (the same
+    seeds): its utility is their sum and its average that over their states.
+    """
+    utilities = tuple(
+        math.fsum(column) for column in zip(*(p.utilities for p in parts), strict=True)
+    )
+    steps = tuple(sum(column) for column in zip(*(p.steps for p in parts), strict=True))
+    counts: dict[str, int] = {}
+    for part in parts:
+        for belief, count in part.negative:
+            counts[belief] = max(counts.get(belief, 0), count)
+    return SampleStats(
+        averages=tuple(u / n for u, n in zip(utilities, steps, strict=True)),
+        utilities=utilities,
+        steps=steps,
+        satisfied=min(p.satisfied for p in parts),
+        negative=tuple(sorted(counts.items())),
+        sources=tuple(s for p in parts for s in p.sources),
+        risk=parts[0].risk,
+    )

@@ -1,0 +1,32 @@
+"""A scenario whose deterministic plan is risky: an obstacle just off the path."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pugu.domains import resolve
+
+NOISY = (
+    "plan-act-noise=0.02",
+    "plan-dist-noise=0.01",
+    "plan-angle-noise=0.5",
+)
+"""``--set`` values giving sampled planning the default world noise (--noise 1)."""
+
+
+def narrow_scenario(folder: Path) -> Path:
+    """A target 6 units ahead and an obstacle whose edge the straight path
+    misses by 0.01: no collision in deterministic simulation, a risk in noise."""
+    rover = resolve("rover/rover")
+    path = folder / "narrow.pug"
+    path.write_text(
+        f'(scenario narrow :knowledge ("{rover}")\n'
+        "  :percepts ((robot ^id R1 ^radius 0.15)\n"
+        "             (object ^id O1 ^type obstacle ^distance 2.562 ^angle 12.626\n"
+        "                     ^radius 0.4)\n"
+        "             (object ^id O2 ^type target ^distance 6.0 ^angle 0.0\n"
+        "                     ^radius 0.4))\n"
+        "  :controls ((robot ^move-rate (-0.5 0.5) ^turn-rate (-15.0 15.0)))\n"
+        "  :goals ((robot-at ^id (R1 O2))))\n"
+    )
+    return path
