@@ -3,9 +3,10 @@
 One module per subject: `helpers.rover` (the shipped rover domain),
 `helpers.strategies` (random knowledge and scenes), `helpers.faults` (a
 scenario whose expressions fail numerically), `helpers.worlds` (worlds and
-executions), `helpers.sweeps`, `helpers.tasks` (the task planner's line
-worlds), `helpers.processes` (programs in subprocesses) and `helpers.lsp`
-(a scripted language-server client). Tests import what they need from
+executions), `helpers.risk` (a scenario whose plan is risky in noise),
+`helpers.sweeps`, `helpers.tasks` (the task planner's line worlds),
+`helpers.processes` (programs in subprocesses) and `helpers.lsp` (a
+scripted language-server client). Tests import what they need from
 `helpers` itself.
 """
 
@@ -14,6 +15,7 @@ from __future__ import annotations
 from helpers.faults import FAULTY_DEFAULTS, FAULTY_KNOWLEDGE, faulty_scenario
 from helpers.lsp import LspClient
 from helpers.processes import FAR, KILLED_WRITE, bounded_run
+from helpers.risk import NOISY, drifting_scenario, narrow_scenario
 from helpers.rover import intention, primary_target, rover, run, start_state
 from helpers.strategies import (
     NUMBERS,
@@ -52,6 +54,9 @@ __all__ = [
     "TURN",
     "number",
     "straight_scenario",
+    "NOISY",
+    "narrow_scenario",
+    "drifting_scenario",
     "write",
     "stored",
     "LINE",

@@ -30,3 +30,23 @@ def narrow_scenario(folder: Path) -> Path:
         "  :goals ((robot-at ^id (R1 O2))))\n"
     )
     return path
+
+
+def drifting_scenario(folder: Path, drift: str) -> Path:
+    """A target 8 units straight ahead whose bearing also changes by `drift`
+    each cycle (a process of the problem file's own, such as a distribution)."""
+    rover = resolve("rover/rover")
+    path = folder / "drifting.pug"
+    path.write_text(
+        "(processes\n"
+        "  ((drift ?o)\n"
+        "   :elements ((object ^id ?o ^angle ?a))\n"
+        f"   :changes ((object ^id ?o ^angle {drift}))))\n"
+        f'(scenario drifting :knowledge ("{rover}")\n'
+        "  :percepts ((robot ^id R1 ^radius 0.15)\n"
+        "             (object ^id O1 ^type target ^distance 8.0 ^angle 0.0\n"
+        "                     ^radius 0.4))\n"
+        "  :controls ((robot ^move-rate (-0.5 0.5) ^turn-rate (-15.0 15.0)))\n"
+        "  :goals ((robot-at ^id (R1 O1))))\n"
+    )
+    return path

@@ -210,6 +210,34 @@ KNOWLEDGE_CASES = [
         " :changes ((robot ^id ?r ^x $MISMATCH))))",
         ["E109"],
     ),
+    ("distribution-in-veracity", concept(":veracity (gaussian 0.5 0.1)"), ["E119"]),
+    ("distribution-in-tests", concept(":tests ((< (uniform 0 1) 0.5))"), ["E119"]),
+    (
+        "distribution-in-function",
+        "(functions ((f ?x) :value (gaussian ?x 1.0)))" + concept(":veracity (f ?d)"),
+        ["E119"],
+    ),
+    (
+        "distribution-inside-a-control",
+        BASE + SKILL.replace("(* 0.5 $MISMATCH)", "(* 0.5 (gaussian $MISMATCH 0.1))"),
+        ["E119"],
+    ),
+    (
+        "distribution-in-a-distribution",
+        BASE + SKILL.replace("(* 0.5 $MISMATCH)", "(gaussian (uniform 0 1) 0.1)"),
+        ["E119"],
+    ),
+    (
+        "distribution-as-a-control",
+        BASE + SKILL.replace("(* 0.5 $MISMATCH)", "(gaussian (* 0.5 $MISMATCH) 0.05)"),
+        [],
+    ),
+    (
+        "distribution-as-a-change",
+        "(processes ((p ?r) :elements ((robot ^id ?r ^x ?x))"
+        " :changes ((robot ^id ?r ^x (uniform (- ?x) ?x)))))",
+        [],
+    ),
     ("unknown-parameter", concept(":veracity $gain"), ["E110"]),
     ("symbol-in-arithmetic", concept(":veracity (+ target 1.0)"), ["E111"]),
     ("symbol-in-comparison", concept(":tests ((= ?a target) (/= ?a t))"), []),
