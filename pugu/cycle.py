@@ -52,6 +52,9 @@ def reference_cycle(
     check_controls(sums, active)
     prediction = predict(processing, state, sums)
     step = _step(index, state, utilities, active, prediction, record)
+    sampler = processing.sampler
+    if sampler is not None and sampler.waits(prediction.percepts is None):
+        return step, state  # a sampled agent perceives again before it stops
     if prediction.percepts is None:
         return step, None
     return step, infer(problem.kb, prediction.percepts, settings, since=state)

@@ -37,10 +37,15 @@ from pugu.records import record
 from pugu.settings import Settings
 
 
+WAIT = 20
+"""Still cycles in a row after which a sampled future with perception noise
+stops (as execution lets a motion plan run 20 cycles past its prediction)."""
+
+
 class Sampler:
     """The seeded draws of one sampled trajectory."""
 
-    __slots__ = ("act", "angle", "dist", "random", "start_random")
+    __slots__ = ("act", "angle", "dist", "random", "start_random", "still")
 
     def __init__(self, settings: Settings, index: int) -> None:
         seed = f"pugu plan-seed {settings.plan_seed} sample {index}"
@@ -49,6 +54,18 @@ class Sampler:
         self.act = settings.plan_act_noise
         self.dist = settings.plan_dist_noise
         self.angle = settings.plan_angle_noise
+        self.still = 0
+
+    def waits(self, still: bool) -> bool:
+        """Whether a cycle in which nothing changed lets the future go on.
+
+        With perception noise the agent perceives afresh each cycle, so a
+        still cycle (a skill whose conditions it did not see hold) need not
+        be the last: up to `WAIT` still cycles in a row, the future goes on
+        from the same state.
+        """
+        self.still = self.still + 1 if still else 0
+        return still and self.perceives and self.still <= WAIT
 
     def draw(self, spread: Spread, env: Mapping[str, Value], mismatch: float) -> float:
         """A draw from `spread`, its parameters evaluated under `env`."""
