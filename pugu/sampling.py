@@ -36,7 +36,6 @@ from pugu.mind.state import EntityAttr, Percepts
 from pugu.records import record
 from pugu.settings import Settings
 
-
 WAIT = 20
 """Still cycles in a row after which a sampled future with perception noise
 stops (as execution lets a motion plan run 20 cycles past its prediction)."""

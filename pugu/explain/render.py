@@ -198,7 +198,8 @@ def _attempt(search: MotionSearch, repair: Repair) -> str:
     credited = search.credited(repair)
     if credited:
         verb = "was" if len(credited) == 1 else "were"
-        return f"{' and '.join(credited)} {verb} added {_why_added(repair)}"
+        added = f"{' and '.join(credited)} {verb} added {_why_added(repair)}"
+        return added + _because_of_risk(repair)
     chosen = repair.chosen
     if chosen is not None:
         added = " ".join(chosen.added)
@@ -252,6 +253,23 @@ def _repaired(repair: Repair) -> str:
         )
     text = f"the negative utility of {repair.source}{cost} in {run}"
     return f"{text}; {risk}" if risk else text
+
+
+def _because_of_risk(repair: Repair) -> str:
+    """Why the chosen set beat one as good without noise: its sampled futures."""
+    chosen = repair.chosen
+    if chosen is None or chosen.sampled is None:
+        return ""
+    for other in repair.alternatives:
+        if other.chosen or other.sampled is None or not other.reached_target:
+            continue
+        if other.average_utility >= chosen.average_utility and other.sampled.negative:
+            belief, futures = other.sampled.negative[0]
+            return (
+                f"; preferred to {' '.join(other.added)} because of risk: {belief} "
+                f"in {futures} of its {other.sampled.samples} sampled futures"
+            )
+    return ""
 
 
 def _risk(sampled: Sampled | None, belief: str) -> str:

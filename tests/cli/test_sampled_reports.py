@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from helpers import NOISY, narrow_scenario
+from helpers import NOISY, narrow_scenario, wide_scenario
 
 from pugu.cli import main
 
@@ -103,6 +103,22 @@ def test_explain_says_an_intention_was_added_because_of_risk(
     assert '"samples"' not in plain.read_text()
     _, unsampled = _run(capsys, "explain", str(plain))
     assert "sampled" not in unsampled
+
+
+def test_explain_says_a_plan_was_preferred_because_of_risk(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = str(wide_scenario(tmp_path))
+    trace = tmp_path / "wide.jsonl"
+    args = ["--trace", str(trace), "--trace-level", "plan"]
+    assert _run(capsys, "plan", path, *SAMPLED, *args)[0] == 0
+    code, out = _run(capsys, "explain", str(trace))
+    assert code == 0
+    added = next(line for line in out.splitlines() if "wide-on-left R1 O1) was" in line)
+    assert added.endswith(
+        "; preferred to (avoid-on-left R1 O1) because of risk: "
+        "(approaching ^id (R1 O1)) in 1 of its 16 sampled futures"
+    )
 
 
 def test_plot_draws_a_fan_of_sampled_futures(

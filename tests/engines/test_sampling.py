@@ -15,6 +15,7 @@ from helpers import (
     primary_target,
     rover,
     start_state,
+    wide_scenario,
 )
 
 from pugu.cycle import runner
@@ -221,3 +222,20 @@ def test_unsampled_planning_keeps_every_figure(tmp_path: Path) -> None:
     assert one.plans == two.plans
     assert one.stats.sampled_states == two.stats.sampled_states == 0
     assert one.stats.simulated_states == two.stats.simulated_states
+
+
+def test_a_plan_is_preferred_because_of_risk(tmp_path: Path) -> None:
+    path = wide_scenario(tmp_path)
+    plain = plan_task(_load(path)).plans[0].motion_plans[0]
+    assert [i.text() for i in plain.supporting] == [
+        "(avoid-on-left R1 O1)",
+        "(avoid-on-right R1 O2)",
+    ]  # the paper's plan: as good as the wide one without noise, earlier skill
+    sampled = plan_task(_load(path, "plan-samples=16", *NOISY)).plans[0]
+    motion = sampled.motion_plans[0]
+    assert [i.text() for i in motion.supporting] == [
+        "(avoid-on-right R1 O2)",
+        "(avoid-wide-on-left R1 O1)",
+    ]
+    assert motion.steps == plain.steps and motion.utility == plain.utility
+    assert motion.samples is not None and motion.samples.negative == ()

@@ -15,7 +15,13 @@ from __future__ import annotations
 from helpers.faults import FAULTY_DEFAULTS, FAULTY_KNOWLEDGE, faulty_scenario
 from helpers.lsp import LspClient
 from helpers.processes import FAR, KILLED_WRITE, bounded_run
-from helpers.risk import NOISY, drifting_scenario, narrow_scenario
+from helpers.risk import (
+    NOISY,
+    WIDE_SKILL,
+    drifting_scenario,
+    narrow_scenario,
+    wide_scenario,
+)
 from helpers.rover import intention, primary_target, rover, run, start_state
 from helpers.strategies import (
     NUMBERS,
@@ -57,6 +63,8 @@ __all__ = [
     "NOISY",
     "narrow_scenario",
     "drifting_scenario",
+    "WIDE_SKILL",
+    "wide_scenario",
     "write",
     "stored",
     "LINE",

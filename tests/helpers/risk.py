@@ -50,3 +50,33 @@ def drifting_scenario(folder: Path, drift: str) -> Path:
         "  :goals ((robot-at ^id (R1 O1))))\n"
     )
     return path
+
+
+WIDE_SKILL = """(skills
+  ((avoid-wide-on-left ?r ?o)
+   :elements ((robot ^id ?r ^radius ?rr)
+              (object ^id ?o ^type obstacle ^distance ?d ^angle ?a ^radius ?or))
+   :tests ((< (abs ?a) 90.0) (< ?d $look-ahead))
+   :binds ((?c (+ ?rr ?or $avoid-margin 0.1))
+           (?b (if (<= ?d ?c) 90.0 (degrees (asin (/ ?c ?d))))))
+   :control ((robot ^id ?r
+                    ^turn-rate (* $avoid-gain
+                                  (cond ((>= (abs ?a) ?b) 0.0)
+                                        (t (/ (min (+ ?a ?b) (- ?b ?a)) 90.0))))))
+   :target (not (approaching ^id (?r ?o)))))
+"""
+"""A second way to pass an obstacle on its left, clearing it by 0.1 more."""
+
+
+def wide_scenario(folder: Path) -> Path:
+    """The paper's obstacle scenario (its margin) with `WIDE_SKILL` besides.
+
+    Without noise both ways past O1 take 86 states, and skill order picks
+    the paper's; in sampled futures the paper's touches O1 now and then.
+    """
+    obstacles = resolve("rover/obstacles").read_text(encoding="utf-8")
+    rover = resolve("rover/rover")
+    text = obstacles.replace('"../rover.pug"', f'"{rover}"')
+    path = folder / "obstacles-wide.pug"
+    path.write_text(WIDE_SKILL + text, encoding="utf-8")
+    return path
