@@ -30,7 +30,7 @@ from pugu.mind.intentions import Intention, Target, target_of
 from pugu.mind.state import Percepts, State
 from pugu.plans import MotionPlan
 from pugu.records import record
-from pugu.sampling import SampleStats
+from pugu.sampling import SampleStats, trace_samples
 from pugu.simulation import (
     Shared,
     Simulation,
@@ -39,12 +39,7 @@ from pugu.simulation import (
     shared_with,
     simulate,
 )
-from pugu.trace.events import (
-    MotionCandidate,
-    MotionPlanned,
-    MotionSampled,
-    source_summary,
-)
+from pugu.trace.events import MotionCandidate, MotionPlanned, source_summary
 from pugu.trace.tracer import NullTracer, Tracer
 
 SimKey = tuple[object, tuple[Intention, ...], Target, frozenset[BeliefKey]]
@@ -243,7 +238,7 @@ def plan_motion(
                 negative_sources=_negative_json(best),
             )
         )
-        _trace_samples(sims.tracer, "motion_plan", current, best)
+        trace_samples(sims.tracer, "motion_plan", _texts(current), best.samples)
     return MotionResult(plan, best)
 
 
@@ -362,7 +357,7 @@ def _trace(
     first = min((s["first_step"] for s in repaired), default=None)
     lost = sum(s["utility"] for s in repaired) if repaired else None
     if tried:
-        _trace_samples(sims.tracer, "base", base, base_run)
+        trace_samples(sims.tracer, "base", _texts(base), base_run.samples)
     for intentions, run in tried:
         sims.tracer.emit(
             MotionCandidate(
@@ -386,28 +381,8 @@ def _trace(
                 chosen=winner is not None and winner[0] == intentions,
             )
         )
-        _trace_samples(sims.tracer, "motion_candidate", intentions, run)
+        trace_samples(sims.tracer, "motion_candidate", _texts(intentions), run.samples)
 
 
-def _trace_samples(
-    tracer: Tracer, of: str, intentions: tuple[Intention, ...], run: Simulation
-) -> None:
-    """A `MotionSampled` event after `of`'s event, when `run` was sampled.
-
-    For ``base`` (the set a repair attempt extends), before its candidates.
-    """
-    if run.samples is None:
-        return
-    figures = run.samples.to_json()
-    tracer.emit(
-        MotionSampled(
-            of=of,
-            intentions=tuple(i.text() for i in intentions),
-            samples=figures["samples"],
-            expected_average_utility=figures["expected_average_utility"],
-            average_utility_sd=figures["average_utility_sd"],
-            score=figures["score"],
-            satisfied=figures["satisfied"],
-            negative=tuple(figures["negative"]),
-        )
-    )
+def _texts(intentions: tuple[Intention, ...]) -> tuple[str, ...]:
+    return tuple(i.text() for i in intentions)

@@ -18,7 +18,7 @@ order or the worker that simulates it. The start state and the cycles draw
 from separate generators, so the start of sample `index` is the same for
 every candidate whatever its cycles draw.
 
-Entry points: `Sampler`, `SampleStats`, `combined`.
+Entry points: `Sampler`, `SampleStats`, `combined`, `trace_samples`.
 """
 
 from __future__ import annotations
@@ -35,6 +35,8 @@ from pugu.mind.beliefs import BeliefKey, Percept
 from pugu.mind.state import EntityAttr, Percepts
 from pugu.records import record
 from pugu.settings import Settings
+from pugu.trace.events import MotionSampled
+from pugu.trace.tracer import Tracer
 
 WAIT = 20
 """Still cycles in a row after which a sampled future with perception noise
@@ -237,4 +239,28 @@ def combined(parts: Sequence[SampleStats]) -> SampleStats:
         negative=tuple(sorted(counts.items())),
         sources=tuple(s for p in parts for s in p.sources),
         risk=parts[0].risk,
+    )
+
+
+def trace_samples(
+    tracer: Tracer, of: str, intentions: tuple[str, ...], stats: SampleStats | None
+) -> None:
+    """A `MotionSampled` event after `of`'s event, when a run was sampled.
+
+    For ``base`` (the set a repair attempt extends), before its candidates.
+    """
+    if stats is None or not tracer.active:
+        return
+    figures = stats.to_json()
+    tracer.emit(
+        MotionSampled(
+            of=of,
+            intentions=intentions,
+            samples=figures["samples"],
+            expected_average_utility=figures["expected_average_utility"],
+            average_utility_sd=figures["average_utility_sd"],
+            score=figures["score"],
+            satisfied=figures["satisfied"],
+            negative=tuple(figures["negative"]),
+        )
     )

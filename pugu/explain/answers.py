@@ -59,6 +59,8 @@ class RankedPlan:
     goals_unmet: tuple[str, ...] | None = None
     goals_undone: tuple[str, ...] | None = None
     negative_states: int | None = None
+    score: float | None = None
+    """With ``plan-samples``: the sampled score the ranking compared."""
 
     @property
     def achieved(self) -> tuple[str, ...]:
@@ -203,6 +205,7 @@ def _plans(
             goals_unmet=_texts(plan.get("goals_unmet")),
             goals_undone=_texts(plan.get("goals_undone")),
             negative_states=plan.get("negative_states"),
+            score=plan["samples"]["score"] if "samples" in plan else None,
         )
         for plan in ranking.plans
     )
@@ -288,7 +291,16 @@ def _key(search: MotionSearch) -> tuple[object, ...]:
 
 def _compare(winner: RankedPlan, loser: RankedPlan) -> Comparison:
     """The first ranking criterion on which `winner` beats `loser`."""
-    if winner.average_utility != loser.average_utility:
+    if winner.score is not None and loser.score is not None:
+        if winner.score != loser.score:
+            return Comparison(
+                winner=winner.rank,
+                loser=loser.rank,
+                criterion="sampled score",
+                winner_value=winner.score,
+                loser_value=loser.score,
+            )
+    elif winner.average_utility != loser.average_utility:
         return Comparison(
             winner=winner.rank,
             loser=loser.rank,

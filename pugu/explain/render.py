@@ -135,6 +135,12 @@ def _outcome(plan: RankedPlan) -> Iterator[Line]:
 
 def _comparison(c: Comparison) -> str:
     lead = f"plan {c.winner} ranks above plan {c.loser}:"
+    if c.criterion == "sampled score":
+        return (
+            f"{lead} a higher score in its sampled futures ({c.winner_value:.4f} "
+            f"against {c.loser_value:.4f}), whatever its average utility "
+            "without noise"
+        )
     if c.criterion == "average utility":
         return (
             f"{lead} higher average utility ({c.winner_value:.4f} against "

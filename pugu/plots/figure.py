@@ -65,10 +65,7 @@ def new_figure(
 def draw_trajectory(
     world: World, runs: Sequence[Run], title: str, fan: Sequence[Run] = ()
 ) -> Figure:
-    """The picture of `runs` in `world`: one figure, one axes, equal aspect.
-
-    `fan` are sampled futures, drawn as thin grey paths under the runs.
-    """
+    """`runs` (over a `fan` of sampled futures) in `world`: one axes, equal aspect."""
     bounds = scene_bounds(world, [*runs, *fan])
     figure = new_figure(*figure_size(bounds, _path_rows(runs)))
     ax = figure.add_subplot()

@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from helpers import NOISY, narrow_scenario, wide_scenario
+from helpers import NOISY, TWO_PLACES, narrow_scenario, wide_scenario
 
 from pugu.cli import main
 
@@ -119,6 +119,22 @@ def test_explain_says_a_plan_was_preferred_because_of_risk(
         "; preferred to (avoid-on-left R1 O1) because of risk: "
         "(approaching ^id (R1 O1)) in 1 of its 16 sampled futures"
     )
+
+
+def test_explain_ranks_sampled_plans_by_their_score(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "two-places.pug"
+    path.write_text(TWO_PLACES, encoding="utf-8")
+    trace = tmp_path / "two.jsonl"
+    args = ["--set", "plan-samples=2", "--trace", str(trace)]
+    assert _run(capsys, "plan", str(path), *args)[0] == 1  # goals left unmet
+    _, out = _run(capsys, "explain", str(trace))
+    assert "plan 1 ranks above plan 2: a higher score in its sampled futures" in out
+    plain = tmp_path / "plain.jsonl"
+    _run(capsys, "plan", str(path), "--trace", str(plain))
+    _, unsampled = _run(capsys, "explain", str(plain))
+    assert "plan 1 ranks above plan 2: higher average utility" in unsampled
 
 
 def test_plot_draws_a_fan_of_sampled_futures(
