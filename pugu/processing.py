@@ -41,6 +41,7 @@ from pugu.mind.steps import ActiveIntention as ActiveIntention  # engines use it
 from pugu.mind.steps import Caps, Found
 from pugu.pid import pid_values
 from pugu.records import record
+from pugu.sampling import Sampler
 
 
 def initial_percepts(problem: Problem) -> Percepts:
@@ -68,9 +69,15 @@ class Processing:
     problem: Problem
     skills: tuple[tuple[Intention, Skill], ...]  # the intentions whose skill exists
     caps: Caps
+    sampler: Sampler | None = None
+    """For a sampled run: distributions draw and written controls get noise."""
 
     @staticmethod
-    def of(problem: Problem, intentions: Sequence[Intention] = ()) -> Processing:
+    def of(
+        problem: Problem,
+        intentions: Sequence[Intention] = (),
+        sampler: Sampler | None = None,
+    ) -> Processing:
         """Skills looked up and control caps arranged by entity type, once."""
         skills: list[tuple[Intention, Skill]] = []
         for intention in intentions:
@@ -81,7 +88,7 @@ class Processing:
             (kind, tuple((a, s.low, s.high) for a, s in sorted(specs.items())))
             for kind, specs in sorted(_caps_by_kind(problem.controls).items())
         )
-        return Processing(problem, tuple(skills), caps)
+        return Processing(problem, tuple(skills), caps, sampler)
 
     def controls(
         self, state: State
@@ -93,7 +100,9 @@ class Processing:
         sums: dict[EntityAttr, float] = {}
         active: list[ActiveIntention] = []
         for intention, skill in self.skills:
-            applied = _skill_by_matching(skill, scene, intention, state.memory)
+            applied = _skill_by_matching(
+                skill, scene, intention, state.memory, self.sampler
+            )
             if applied is not None:
                 add_controls(intention, applied[0], sums, active, applied[1])
         return sums, tuple(active)
@@ -110,6 +119,8 @@ class Processing:
         values = self.capped(percepts, sums)
         for entity_attr, value in sums.items():
             values.setdefault(entity_attr, value)  # undeclared: no cap
+        if self.sampler is not None:
+            values = self.sampler.actuated(values)
         return _with_values_checked(percepts, values, add=False), values
 
     def capped(
@@ -131,7 +142,8 @@ class Processing:
         deltas: dict[EntityAttr, float] = {}
         for process in self.problem.kb.processes:
             for env in match_rule(process.rule, scene):
-                for entity_attr, value in _evaluate_updates(process.changes, env, 0.0):
+                updates = _evaluate_updates(process.changes, env, 0.0, self.sampler)
+                for entity_attr, value in updates:
                     deltas[entity_attr] = added(deltas.get(entity_attr, 0.0), value)
         return deltas
 
@@ -179,9 +191,16 @@ def apply_changes(percepts: Percepts, deltas: Mapping[EntityAttr, float]) -> Per
 
 
 def _skill_by_matching(
-    skill: Skill, scene: Scene, intention: Intention, memory: Memory
+    skill: Skill,
+    scene: Scene,
+    intention: Intention,
+    memory: Memory,
+    sampler: Sampler | None = None,
 ) -> tuple[Found, PidTerms | None] | None:
-    """The mismatch and controls of the skill's first match (and its PID terms)."""
+    """The mismatch and controls of the skill's first match (and its PID terms).
+
+    With `sampler`, a distribution in ``:control`` draws (a sampled future).
+    """
     env = next(match_rule(skill.rule, scene, bind_skill(skill, intention.args)), None)
     if env is None:
         return None
@@ -191,7 +210,7 @@ def _skill_by_matching(
         (skill.target.predicate, ids), skill.target.negated, scene.beliefs
     )
     found = mismatch(veracity)
-    values = tuple(_evaluate_updates(skill.control, env, found))
+    values = tuple(_evaluate_updates(skill.control, env, found, sampler))
     if not skill.pid:
         return (found, values), None
     values, terms = pid_values(
@@ -205,7 +224,10 @@ def _skill_by_matching(
 
 
 def _evaluate_updates(
-    updates: Iterable[Update], env: Env, mismatch: float
+    updates: Iterable[Update],
+    env: Env,
+    mismatch: float,
+    sampler: Sampler | None = None,
 ) -> list[tuple[EntityAttr, float]]:
     values: list[tuple[EntityAttr, float]] = []
     for update in updates:
@@ -214,8 +236,13 @@ def _evaluate_updates(
             if update.ident.var is None
             else env.get(update.ident.var)
         )
+        spreads = dict(update.spreads) if sampler is not None else {}
         for attr, evaluator in update.values:
-            value = evaluator(env, mismatch)
+            spread = spreads.get(attr)
+            if spread is not None and sampler is not None:
+                value: Value | bool = sampler.draw(spread, env, mismatch)
+            else:
+                value = evaluator(env, mismatch)
             values.append(((update.kind, str(ident), attr), _as_number(value, attr)))
     return values
 

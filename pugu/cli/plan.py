@@ -17,6 +17,7 @@ from pugu.cli.options import (
 )
 from pugu.cli.tracing import finish, run_trace, settings_json, trace_option
 from pugu.plans import PlanResult, PlanStatus, TaskPlan
+from pugu.ranking import sampled_json
 from pugu.shortfall import shortfall
 from pugu.task import plan_task
 from pugu.trace.render import (
@@ -26,6 +27,7 @@ from pugu.trace.render import (
     plan_heading,
     render_plan,
     result_summary,
+    sampled_lines,
 )
 
 EXIT_CODES = {
@@ -96,6 +98,8 @@ def _stats(result: PlanResult, timed: bool, limit: bool = False) -> dict[str, An
         "simulations": result.stats.simulations,
         "simulated_states": result.stats.simulated_states,
     }
+    if result.stats.sampled_states:
+        stats["sampled_states"] = result.stats.sampled_states
     if timed:
         stats["seconds"] = result.stats.seconds
     if limit:
@@ -116,17 +120,21 @@ def _plan_json(rank: int, plan: TaskPlan, threshold: float) -> dict[str, Any]:
                 "target": m.target.text(),
                 "steps": m.steps,
                 "utility": m.utility,
+                **sampled_json(m),
             }
             for m in plan.motion_plans
         ],
         "tree": node_json(plan.root, threshold),
         **outcome_json(plan),
+        **sampled_json(plan),
     }
 
 
 def _print(result: PlanResult, threshold: float, detail: bool) -> None:
     for rank, plan in enumerate(result.plans, 1):
         click.echo(plan_heading(plan, rank))
+        for line in sampled_lines(plan):
+            click.echo(line)
         click.echo(render_plan(plan, threshold, detail))
         if detail:
             click.echo("\n".join(outcome_lines(plan)))

@@ -21,6 +21,7 @@ imported only when a picture is drawn, so other commands start fast.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -46,6 +47,7 @@ from pugu.lang.syntax import PositionDef
 from pugu.mind.intentions import Intention
 from pugu.mind.state import Percepts
 from pugu.notation import parse_intention
+from pugu.plans import TaskPlan
 from pugu.plots.positions import declared_positions, place_positions
 from pugu.plots.world import (
     Motion,
@@ -54,6 +56,7 @@ from pugu.plots.world import (
     intentions_label,
     motions_of,
     place_run,
+    sampled_runs,
     world_of,
 )
 from pugu.processing import initial_percepts
@@ -75,6 +78,7 @@ class Drawing:
     problem: Problem
     label: str
     motions: tuple[Motion, ...]
+    plan: TaskPlan | None = None  # the plan drawn, when a SCENARIO was planned
 
     @property
     def first(self) -> Percepts:
@@ -115,6 +119,14 @@ class Drawing:
     metavar="OUT.gif",
     help="Also write an animated GIF of the run.",
 )
+@click.option(
+    "--samples",
+    type=click.IntRange(1, 10_000),
+    default=None,
+    metavar="N",
+    help="Also draw N sampled futures of the plan (a fan), seeded by plan-seed, "
+    "with the plan-*-noise settings and the knowledge's distributions.",
+)
 @set_option
 @json_option
 def plot_command(
@@ -125,6 +137,7 @@ def plot_command(
     compare: tuple[str, ...],
     series: bool,
     animation: Path | None,
+    samples: int | None,
     sets: tuple[str, ...],
     as_json: bool,
 ) -> int:
@@ -133,6 +146,11 @@ def plot_command(
     Exit 0 when the pictures are written, 1 when there is no plan to draw,
     2 on bad input.
     """
+    if samples is not None and (series or plan_path or source.endswith(".jsonl")):
+        raise click.UsageError(
+            "--samples draws the sampled futures of a planned SCENARIO's picture: "
+            "leave out --series, --plan and a TRACE"
+        )
     _check_destinations(output, animation)  # before any work
     drawing = _drawing(source, sets, plan_path, rank)
     name = drawing.problem.name
@@ -145,8 +163,11 @@ def plot_command(
     runs += [_compare_run(drawing.problem, world, text) for text in compare]
     if animation is not None:
         _check_animation(drawing, declared)
+    fan: tuple[Run, ...] = ()
+    if samples is not None and drawing.plan is not None:
+        fan = sampled_runs(drawing.problem, world, drawing.plan, samples)
     before = present([output, animation])
-    files = draw_files(drawing, world, runs, output, series, animation)
+    files = draw_files(drawing, world, runs, output, series, animation, fan)
     for item in files:
         say_wrote(item["path"], item["kind"], Path(item["path"]) in before)
     if as_json:
@@ -156,12 +177,18 @@ def plot_command(
                 "source": source,
                 "runs": [run_json(run) for run in runs],
                 "files": files,
+                **({"samples": [run_json(run) for run in fan]} if fan else {}),
             },
             drawing.problem,
         )
     else:
         for run in runs:
             click.echo(run_summary(run))
+        if fan:
+            hit = sum(1 for run in fan if run.collisions)
+            click.echo(
+                f"{count(len(fan), 'sampled future')} drawn, {hit} with a collision"
+            )
     return 0
 
 
@@ -217,7 +244,8 @@ def _drawing(
                 f"{result.status.value}"
             )
         motions = motions_of(problem, result.plans[0])
-        return Drawing(problem, _plan_label("plan 1", motions), motions)
+        label = _plan_label("plan 1", motions)
+        return Drawing(problem, label, motions, result.plans[0])
     motions = tuple(
         Motion(intentions_label(r.motion.intentions), r.motion.target, r.steps)
         for r in replayed
@@ -267,8 +295,12 @@ def draw_files(
     output: Path,
     series: bool,
     animation: Path | None,
+    fan: Sequence[Run] = (),
 ) -> list[dict[str, Any]]:
-    """Draw and write the pictures; what was written, for the report."""
+    """Draw and write the pictures; what was written, for the report.
+
+    `fan` are sampled futures drawn under the runs (``--samples``).
+    """
     from pugu.plots.figure import draw_trajectory
     from pugu.plots.save import save_figure
     from pugu.plots.series import draw_compared_series, draw_series
@@ -286,7 +318,7 @@ def draw_files(
     elif declared:
         save_figure(_positions_figure(drawing, runs, declared, title), output)
     else:
-        save_figure(draw_trajectory(world, runs, title), output)
+        save_figure(draw_trajectory(world, runs, title, fan), output)
     files: list[dict[str, Any]] = [
         {"path": str(output), "kind": "series" if series else "trajectory"}
     ]

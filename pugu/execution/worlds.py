@@ -114,9 +114,14 @@ def run_in_world(
             problem); by default `problem`.
         profile: The knowledge world's per-attribute noise.
 
+    With ``plan-samples`` set, its planning samples futures seeded by
+    ``plan-seed`` plus `seed`, and (unless a ``plan-*-noise`` setting is
+    given) with the world's noise: the agent plans for the noise it meets.
+
     Raises:
         PugError: When the world cannot run the scenario or a surprise.
     """
+    problem = planning_for(problem, noise, seed)
     name = chosen_world(problem, world)
     reason = unfit(name, problem, dynamics)
     if reason is not None:
@@ -136,3 +141,23 @@ def run_in_world(
 
     with IrsimWorld(problem, noise=noise, seed=seed, surprises=surprises) as sim:
         return execute(problem, sim, options, tracer)
+
+
+def planning_for(problem: Problem, noise: Noise, seed: int) -> Problem:
+    """`problem` whose sampled planning knows the run's seed and noise."""
+    settings = problem.settings
+    if not settings.plan_samples:
+        return problem
+    changes: dict[str, float | int] = {"plan_seed": (settings.plan_seed + seed) % 2**53}
+    given = (
+        settings.plan_act_noise,
+        settings.plan_dist_noise,
+        settings.plan_angle_noise,
+    )
+    if not any(given):
+        changes.update(
+            plan_act_noise=noise.act,
+            plan_dist_noise=noise.dist,
+            plan_angle_noise=noise.angle,
+        )
+    return replace(problem, settings=replace(settings, **changes))  # type: ignore[arg-type]

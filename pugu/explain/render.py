@@ -18,7 +18,7 @@ from dataclasses import asdict
 from typing import Any
 
 from pugu.explain.answers import Comparison, Explanation, RankedPlan, succeeded
-from pugu.explain.motions import Alternative, MotionSearch, Repair, Source
+from pugu.explain.motions import Alternative, MotionSearch, Repair, Sampled, Source
 from pugu.explain.tasks import FORWARD, Candidate, Node, Pass
 
 Line = tuple[str, str]
@@ -135,6 +135,12 @@ def _outcome(plan: RankedPlan) -> Iterator[Line]:
 
 def _comparison(c: Comparison) -> str:
     lead = f"plan {c.winner} ranks above plan {c.loser}:"
+    if c.criterion == "sampled score":
+        return (
+            f"{lead} a higher score in its sampled futures ({c.winner_value:.4f} "
+            f"against {c.loser_value:.4f}), whatever its average utility "
+            "without noise"
+        )
     if c.criterion == "average utility":
         return (
             f"{lead} higher average utility ({c.winner_value:.4f} against "
@@ -198,7 +204,8 @@ def _attempt(search: MotionSearch, repair: Repair) -> str:
     credited = search.credited(repair)
     if credited:
         verb = "was" if len(credited) == 1 else "were"
-        return f"{' and '.join(credited)} {verb} added {_why_added(repair)}"
+        added = f"{' and '.join(credited)} {verb} added {_why_added(repair)}"
+        return added + _because_of_risk(repair)
     chosen = repair.chosen
     if chosen is not None:
         added = " ".join(chosen.added)
@@ -240,10 +247,54 @@ def _repaired(repair: Repair) -> str:
     if repair.source_step is not None:
         parts.append(f"from step {repair.source_step}")
     cost = f" ({', '.join(parts)})" if parts else ""
+    run = (
+        f"the run of {' '.join(repair.base)} (utility {repair.base_utility:g} "
+        f"over {_states(repair.base_steps)})"
+    )
+    risk = _risk(repair.base_sampled, repair.source)
+    if risk and not parts:
+        return (
+            f"the risk of {repair.source}: {risk} of {run}, though not in "
+            "its deterministic run"
+        )
+    text = f"the negative utility of {repair.source}{cost} in {run}"
+    return f"{text}; {risk}" if risk else text
+
+
+def _because_of_risk(repair: Repair) -> str:
+    """Why the chosen set beat one as good without noise: its sampled futures."""
+    chosen = repair.chosen
+    if chosen is None or chosen.sampled is None:
+        return ""
+    for other in repair.alternatives:
+        if other.chosen or other.sampled is None or not other.reached_target:
+            continue
+        if other.average_utility >= chosen.average_utility and other.sampled.negative:
+            belief, futures = other.sampled.negative[0]
+            return (
+                f"; preferred to {' '.join(other.added)} because of risk: {belief} "
+                f"in {futures} of its {other.sampled.samples} sampled futures"
+            )
+    return ""
+
+
+def _risk(sampled: Sampled | None, belief: str) -> str:
+    """``collision in 4 of 16 sampled futures``-style words, or nothing."""
+    futures = sampled.futures(belief) if sampled is not None else 0
+    if sampled is None or not futures:
+        return ""
+    return f"negative utility in {futures} of {sampled.samples} sampled futures"
+
+
+def _sampled(sampled: Sampled | None) -> str:
+    if sampled is None:
+        return ""
+    risks = "".join(
+        f"; {belief} in {number} of them" for belief, number in sampled.negative
+    )
     return (
-        f"the negative utility of {repair.source}{cost} in the run of "
-        f"{' '.join(repair.base)} (utility {repair.base_utility:g} over "
-        f"{_states(repair.base_steps)})"
+        f"; expected {sampled.mean:.4f} (sd {sampled.spread:.4f}) over "
+        f"{sampled.samples} sampled futures{risks}"
     )
 
 
@@ -280,6 +331,7 @@ def _alternative(a: Alternative, whole: bool) -> str:
     return (
         f"{mark} {added}: average utility {a.average_utility:.4f} (utility "
         f"{a.utility:g} over {_states(a.steps)}), {reached}{left}"
+        f"{_sampled(a.sampled)}"
     )
 
 

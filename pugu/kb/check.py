@@ -55,6 +55,8 @@ E120  unknown-attribute      a ``:noise`` or ``:tolerances`` entry naming a
 E121  symbol-value           a motive's ``:function`` or a concept's
                              ``:veracity`` that is a bare symbol
 E122  duplicate-position     a type's ``(positions ...)`` declared twice
+E123  misplaced-distribution a ``gaussian`` or ``uniform`` that is not the
+                             whole value of a :control or :changes attribute
 W201  unbound-parameter      a skill or process parameter no pattern binds
 W202  missing-attribute      a pattern needing an attribute no percept has
 W203  unknown-type           an ``:elements`` type nothing else mentions

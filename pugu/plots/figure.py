@@ -28,6 +28,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch
 from matplotlib.text import Annotation
 
+from pugu.plots.fan import draw_fan
 from pugu.plots.labels import SENSOR_OFFSETS, place_labels
 from pugu.plots.world import ORIGIN, Disc, Frame, Pose, Run, World
 
@@ -68,12 +69,15 @@ def new_figure(
     return figure
 
 
-def draw_trajectory(world: World, runs: Sequence[Run], title: str) -> Figure:
-    """The picture of `runs` in `world`: one figure, one axes, equal aspect."""
-    bounds = scene_bounds(world, runs)
+def draw_trajectory(
+    world: World, runs: Sequence[Run], title: str, fan: Sequence[Run] = ()
+) -> Figure:
+    """`runs` (over a `fan` of sampled futures) in `world`: one axes, equal aspect."""
+    bounds = scene_bounds(world, [*runs, *fan])
     figure = new_figure(*figure_size(bounds, _path_rows(runs)))
     ax = figure.add_subplot()
     symbols = draw_scene(ax, world, bounds)
+    symbols += draw_fan(ax, fan)
     by_segment = len(runs) == 1
     starts: list[tuple[float, float]] = []  # where start labels are, to offset
     labels: list[Annotation] = []  # sensor labels, placed off the rest below

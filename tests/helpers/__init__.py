@@ -4,11 +4,12 @@ One module per subject: `helpers.rover` (the shipped rover domain),
 `helpers.strategies` (random knowledge and scenes), `helpers.mooring` (the
 shipped PID domain), `helpers.faults` (a
 scenario whose expressions fail numerically), `helpers.worlds` (worlds and
-executions), `helpers.sweeps`, `helpers.tasks` (the task planner's line
-worlds), `helpers.processes` (programs in subprocesses), `helpers.copies`
-(shipped scenarios changed for a test), `helpers.lsp` (a scripted
-language-server client) and `helpers.expected` (golden files of messages).
-Tests import what they need from
+executions), `helpers.risk` (a scenario whose plan is risky in noise),
+`helpers.sweeps`, `helpers.tasks` (the task planner's line worlds),
+`helpers.processes` (programs in subprocesses), `helpers.copies` (shipped
+scenarios changed for a test), `helpers.lsp` (a scripted language-server
+client) and `helpers.expected` (golden files of messages). Tests import
+what they need from
 `helpers` itself.
 """
 
@@ -20,6 +21,13 @@ from helpers.faults import FAULTY_DEFAULTS, FAULTY_KNOWLEDGE, faulty_scenario
 from helpers.lsp import LspClient
 from helpers.mooring import THRUST, ProcessWorld, boat_x, holding, mooring
 from helpers.processes import FAR, KILLED_WRITE, bounded_run
+from helpers.risk import (
+    NOISY,
+    WIDE_SKILL,
+    drifting_scenario,
+    narrow_scenario,
+    wide_scenario,
+)
 from helpers.rover import intention, primary_target, rover, run, start_state
 from helpers.strategies import (
     NUMBERS,
@@ -66,6 +74,11 @@ __all__ = [
     "number",
     "straight_scenario",
     "drain_world",
+    "NOISY",
+    "narrow_scenario",
+    "drifting_scenario",
+    "WIDE_SKILL",
+    "wide_scenario",
     "write",
     "stored",
     "LINE",
