@@ -26,13 +26,19 @@ from pugu.settings import (
 
 F = TypeVar("F", bound=Callable[..., Any])
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 """The version of every ``--json`` object and of the trace schema.
 
 Version 2 added what holds at each plan's end (``goals_held``,
 ``goals_unmet``, ``goals_undone``, ``negative_states``) to ``pugu plan --json``
 and to the trace's ``ranking`` event, and the forward-chaining fallback's
-``task_node`` role and status ``forward``; everything of version 1 is kept.
+``task_node`` role and status ``forward``. Version 3 added sampled planning
+(the ``samples`` event, ``samples`` in ``ranking`` and in ``pugu plan
+--json``), ``violations``, ``clean`` and ``world`` in ``pugu run`` and
+``pugu evaluate --json``, ``why`` in ``pugu plan`` and ``pugu simulate
+--json``, each negative event's ``ids`` and ``value`` and the grouped
+``negative_sources`` in ``pugu simulate --json``, and the ``error`` object
+of a failing command's ``--json``. Everything of earlier versions is kept.
 """
 
 

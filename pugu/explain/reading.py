@@ -31,9 +31,9 @@ from pugu.trace.schema import check_event
 
 E = TypeVar("E", bound=Event)
 
-READABLE_VERSIONS = (1, 2)
-"""The trace schema versions this pugu reads (a version-1 trace lacks what
-version 2 added: see `pugu.cli.options.SCHEMA_VERSION`)."""
+READABLE_VERSIONS = (1, 2, 3)
+"""The trace schema versions this pugu reads (an earlier trace lacks what
+later versions added: see `pugu.cli.options.SCHEMA_VERSION`)."""
 
 
 class TraceError(PugError):

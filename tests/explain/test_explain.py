@@ -603,7 +603,7 @@ def test_a_newer_schema_version_is_refused(
     path = write_lines(tmp_path, json.dumps(start))
     code, _, err = run(capsys, str(path))
     assert code == 2
-    assert "trace schema version 99: this pugu reads versions 1, 2" in err
+    assert "trace schema version 99: this pugu reads versions 1, 2, 3" in err
 
 
 @pytest.mark.parametrize("kind", ["missing", "folder", "binary"])

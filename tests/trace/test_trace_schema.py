@@ -70,8 +70,8 @@ def test_the_schema_describes_every_field_of_every_event() -> None:
 
 def test_the_schema_version_is_the_one_outputs_carry() -> None:
     started = trace_schema()["$defs"]["run_started"]["properties"]
-    assert SCHEMA_VERSION == 2
-    assert started["schema_version"]["enum"] == [1, 2]  # version 1 is still read
+    assert SCHEMA_VERSION == 3
+    assert started["schema_version"]["enum"] == [1, 2, 3]  # earlier ones are read
     assert trace_schema()["$id"] == f"urn:pugu:trace-schema:{SCHEMA_VERSION}"
     assert f"Version {SCHEMA_VERSION} " in trace_schema()["description"]
 
@@ -321,7 +321,7 @@ def test_the_forward_role_and_status_are_valid() -> None:
     assert check_event({**node, "role": "sideways"}) is not None
 
 
-@pytest.mark.parametrize(("version", "valid"), [(1, True), (2, True), (3, False)])
+@pytest.mark.parametrize(("version", "valid"), [(1, True), (2, True), (3, True), (4, False)])
 def test_run_started_of_each_readable_version_is_valid(
     obstacles: dict[str, Path], version: int, valid: bool
 ) -> None:
