@@ -35,8 +35,9 @@ and to the trace's ``ranking`` event, and the forward-chaining fallback's
 ``task_node`` role and status ``forward``. Version 3 added sampled planning
 (the ``samples`` event, ``samples`` in ``ranking`` and in ``pugu plan
 --json``), ``violations``, ``clean`` and ``world`` in ``pugu run`` and
-``pugu evaluate --json``, ``why`` in ``pugu plan`` and ``pugu simulate
---json``, each negative event's ``ids`` and ``value`` and the grouped
+``pugu evaluate --json`` (and a failed run's ``ending``), ``why`` in
+``pugu plan`` and ``pugu simulate --json``, each negative event's ``ids``
+and ``value`` and the grouped
 ``negative_sources`` in ``pugu simulate --json``, and the ``error`` object
 of a failing command's ``--json``. Everything of earlier versions is kept.
 """

@@ -15,7 +15,13 @@ from pugu.cli.world_options import noise_option as noise_option  # re-exported
 from pugu.cli.world_options import world_option as world_option  # re-exported
 from pugu.cli.written import present, say_wrote
 from pugu.errors import PugError
-from pugu.execution.execute import Execution, Options
+from pugu.execution.execute import (
+    CYCLE_LIMIT,
+    NO_PLAN,
+    REPLAN_LIMIT,
+    Execution,
+    Options,
+)
 from pugu.execution.worlds import run_in_world
 from pugu.files import refuse_inputs
 from pugu.world.surprise import GRAMMAR, parse_surprise
@@ -126,7 +132,25 @@ def run_command(
             f"{result.cycles} cycles, {result.collisions} collisions, "
             f"{result.replans} replans"
         )
+        if not result.success:
+            click.echo(f"why: {why_failed(result, cycle_limit)}", err=True)
     return 0 if result.success else 1
+
+
+def why_failed(result: Execution, cycle_limit: int) -> str:
+    """Why a run did not succeed, in a sentence (its `ending`, the last divergence)."""
+    reasons = {
+        CYCLE_LIMIT: f"the goals did not hold within --cycle-limit {cycle_limit}",
+        REPLAN_LIMIT: "the world diverged from the plan once more after the last "
+        "allowed replan",
+        NO_PLAN: "planning from what the agent perceived found no plan",
+    }
+    text = reasons.get(result.ending, result.ending)
+    if result.divergences:
+        cycle, last = result.divergences[-1]
+        entity = f" of {last.entity}" if last.entity else ""
+        text += f" (last divergence at cycle {cycle}: {last.reason}{entity})"
+    return text
 
 
 def summary(result: Execution) -> dict[str, Any]:
@@ -138,4 +162,5 @@ def summary(result: Execution) -> dict[str, Any]:
         "replans": result.replans,
         "violations": result.violations,
         "clean": result.clean,
+        **({} if result.success else {"ending": result.ending}),
     }

@@ -88,6 +88,9 @@ class Execution:
     """Violation episodes in the true state (0 when the world gives none)."""
     states: tuple[Percepts, ...] = field(default=(), repr=False)
     """The world's true state at each cycle, when it gives one."""
+    ending: str = ""
+    """Why a run that did not succeed ended: `CYCLE_LIMIT`, `REPLAN_LIMIT` or
+    `NO_PLAN` (empty on success)."""
 
     @property
     def clean(self) -> bool:
@@ -142,6 +145,7 @@ def execute(
     path = [world.truth()]
     truths = _Truths(problem, world)
     success = False
+    ending = CYCLE_LIMIT
     cycle = 0
     while cycle < options.cycle_limit:
         state = _perceive(run)
@@ -149,6 +153,7 @@ def execute(
             success = True
             break
         if not _monitor(run, state, cycle):
+            ending = REPLAN_LIMIT if run.motions else NO_PLAN
             break
         _act(run, state, cycle)
         path.append(world.truth())
@@ -164,7 +169,16 @@ def execute(
         divergences=tuple(run.divergences),
         violations=truths.violations.episodes,
         states=tuple(truths.states),
+        ending="" if success else ending,
     )
+
+
+CYCLE_LIMIT = "cycle-limit"
+"""The goals did not hold within the cycle limit."""
+REPLAN_LIMIT = "replan-limit"
+"""The plan diverged once more after the replanning limit was used up."""
+NO_PLAN = "no-plan"
+"""Planning from the perceived state found no plan."""
 
 
 class _Truths:

@@ -122,3 +122,33 @@ def test_a_world_file_with_percepts_is_refused(
     world.write_text("(scenario w :percepts ((robot ^id V1 ^x 0.0)))\n")
     assert main(["run", "vacuum/doorway", "--world-file", str(world)]) == 2
     assert "gives :percepts" in capsys.readouterr().err
+
+
+def test_a_failed_run_says_why(capsys: pytest.CaptureFixture[str]) -> None:
+    """The issue's complaint: a failure line with no reason. The text gains a
+    `why:` line on standard error (standard output is as before) and the JSON
+    an `ending`."""
+    capsys.readouterr()
+    assert main(["run", "vacuum/recharge", "--cycle-limit", "20"]) == 1
+    out, err = capsys.readouterr()
+    assert out == "recharge: failure in 20 cycles, 0 collisions, 0 replans\n"
+    assert err == "why: the goals did not hold within --cycle-limit 20\n"
+    assert main(["run", "vacuum/recharge", "--cycle-limit", "20", "--json"]) == 1
+    report = json.loads(capsys.readouterr().out)
+    assert report["ending"] == "cycle-limit" and report["success"] is False
+    assert main(["run", "vacuum/recharge", "--json"]) == 0
+    assert "ending" not in json.loads(capsys.readouterr().out)
+
+
+def test_a_failed_run_names_its_last_divergence(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The battery drains 30% faster than recharge's knowledge says: the agent
+    replans again and again and never gets there (docs/execution.md)."""
+    world = drain_world(tmp_path, 1.3)
+    capsys.readouterr()
+    args = ["run", "vacuum/recharge", "--world-file", str(world), "--cycle-limit"]
+    assert main([*args, "300"]) == 1
+    _, err = capsys.readouterr()
+    assert err.startswith("why: the goals did not hold within --cycle-limit 300 ")
+    assert "(last divergence at cycle " in err and " of V1)" in err, err

@@ -321,7 +321,9 @@ def test_the_forward_role_and_status_are_valid() -> None:
     assert check_event({**node, "role": "sideways"}) is not None
 
 
-@pytest.mark.parametrize(("version", "valid"), [(1, True), (2, True), (3, True), (4, False)])
+@pytest.mark.parametrize(
+    ("version", "valid"), [(1, True), (2, True), (3, True), (4, False)]
+)
 def test_run_started_of_each_readable_version_is_valid(
     obstacles: dict[str, Path], version: int, valid: bool
 ) -> None:
