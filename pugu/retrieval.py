@@ -37,7 +37,7 @@ def retrieve(
     for skill in problem.kb.skills_for(goal.key[0]):
         if skill.target.negated != goal.negated:
             continue
-        env = _unify(skill.target, goal.key[1])
+        env = unify(skill.target, goal.key[1])
         if env is None:
             continue
         matches = match_rule(_applicability(applicable, skill), scene, env)
@@ -63,7 +63,8 @@ def bound(
         yield intention, match
 
 
-def _unify(pattern: BeliefPattern, ids: tuple[str, ...]) -> dict[str, Value] | None:
+def unify(pattern: BeliefPattern, ids: tuple[str, ...]) -> dict[str, Value] | None:
+    """A target pattern's variables bound to `ids`, or None where they clash."""
     if len(pattern.ids) != len(ids):
         return None
     env: dict[str, Value] = {}

@@ -15,20 +15,16 @@ Entry point: `shortfall`.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-
 from pugu.applies import first_failure, tests_text
 from pugu.inference import infer
 from pugu.kb.load import Problem
-from pugu.kb.model import BeliefPattern
-from pugu.lang.syntax import Value
 from pugu.match import Scene
 from pugu.mind.intentions import Target
 from pugu.mind.state import State
 from pugu.motion import Simulations
 from pugu.plans import PlanResult, PlanStatus
 from pugu.processing import initial_percepts
-from pugu.retrieval import retrieve
+from pugu.retrieval import retrieve, unify
 from pugu.search import Search
 from pugu.simulation import problem_goals
 from pugu.trace.tracer import NullTracer
@@ -109,7 +105,7 @@ def _unretrievable(problem: Problem, state: State, goal: Target) -> str:
     )
     reasons = []
     for skill in skills:
-        env = _unified(skill.target, goal.key[1])
+        env = unify(skill.target, goal.key[1])
         if env is None:
             reasons.append(f"skill {skill.name}'s :target does not fit its ids")
             continue
@@ -118,19 +114,3 @@ def _unretrievable(problem: Problem, state: State, goal: Target) -> str:
         )
         reasons.append(f"skill {skill.name}: {failure}")
     return "; ".join(reasons)
-
-
-def _unified(
-    pattern: BeliefPattern, ids: tuple[str, ...]
-) -> Mapping[str, Value] | None:
-    """The target's variables bound to `ids`, or None where they clash."""
-    if len(pattern.ids) != len(ids):
-        return None
-    env: dict[str, Value] = {}
-    for slot, name in zip(pattern.ids, ids, strict=True):
-        if slot.var is None:
-            if slot.const != name:
-                return None
-        elif env.setdefault(slot.var, name) != name:
-            return None
-    return env
