@@ -23,7 +23,7 @@ from matplotlib.patches import Circle, Patch
 from pugu.errors import PugError
 from pugu.execution.execute import Execution
 from pugu.kb.load import Problem
-from pugu.plots.figure import new_figure
+from pugu.plots.figure import legend_circle, new_figure
 from pugu.plots.save import DPI, save_figure, written_from_scratch
 
 Points = list[tuple[float, float]]
@@ -123,25 +123,12 @@ def _legend(ax: Axes, problem: Problem, result: Execution, robot: bool) -> None:
         handles.append(Circle((0, 0), fill=False, linewidth=1.2, label="robot at end"))
     ax.legend(
         handles=handles,
-        handler_map={Circle: HandlerPatch(patch_func=_legend_circle)},
+        handler_map={Circle: HandlerPatch(patch_func=legend_circle)},
         loc="upper left",
         bbox_to_anchor=(1.01, 1.0),
         fontsize="small",
         frameon=False,
     )
-
-
-def _legend_circle(
-    legend: object,
-    orig_handle: object,
-    xdescent: float,
-    ydescent: float,
-    width: float,
-    height: float,
-    fontsize: float,
-) -> Circle:
-    del legend, orig_handle, fontsize
-    return Circle((width / 2 - xdescent, height / 2 - ydescent), 0.7 * height)
 
 
 def _role(problem: Problem, ident: str) -> str:

@@ -86,7 +86,7 @@ def draw_trajectory(
     symbols += _run_symbols(runs)
     ax.legend(
         handles=symbols,
-        handler_map={Circle: HandlerPatch(patch_func=_legend_circle)},
+        handler_map={Circle: HandlerPatch(patch_func=legend_circle)},
         loc="upper left",
         bbox_to_anchor=(1.01, 1.0),
         fontsize="small",
@@ -99,7 +99,7 @@ def draw_trajectory(
     return figure
 
 
-def _legend_circle(
+def legend_circle(
     legend: object,
     orig_handle: object,
     xdescent: float,
