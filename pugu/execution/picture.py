@@ -23,7 +23,7 @@ from matplotlib.patches import Circle, Patch
 from pugu.errors import PugError
 from pugu.execution.execute import Execution
 from pugu.kb.load import Problem
-from pugu.plots.figure import legend_circle, new_figure
+from pugu.plots.frame import legend_circle, new_figure
 from pugu.plots.save import DPI, save_figure, written_from_scratch
 
 Points = list[tuple[float, float]]

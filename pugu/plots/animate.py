@@ -29,10 +29,9 @@ from pugu.plots.figure import (
     PATH_COLOURS,
     SENSOR_COLOUR,
     draw_scene,
-    figure_size,
-    new_figure,
     scene_bounds,
 )
+from pugu.plots.frame import figure_size, new_figure
 from pugu.plots.save import written_from_scratch
 from pugu.plots.world import ORIGIN, Frame, Run, World
 

@@ -21,7 +21,6 @@ import math
 from collections.abc import Sequence
 
 from matplotlib.axes import Axes
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.legend_handler import HandlerPatch
 from matplotlib.lines import Line2D
@@ -29,6 +28,12 @@ from matplotlib.patches import Circle, Patch
 from matplotlib.text import Annotation
 
 from pugu.plots.fan import draw_fan
+from pugu.plots.frame import (
+    figure_size,
+    frame_axes,
+    legend_circle,
+    new_figure,
+)
 from pugu.plots.labels import SENSOR_OFFSETS, place_labels
 from pugu.plots.world import ORIGIN, Disc, Frame, Pose, Run, World
 
@@ -52,21 +57,6 @@ PATH_COLOURS = (
 
 HEADING_MARKS = 24
 """About this many heading arrows per run."""
-
-AXES_WIDTH = 5.2
-AXES_HEIGHT = 5.6
-"""The largest axes, in inches; the scene is scaled to fit at equal aspect."""
-
-
-def new_figure(
-    width: float, height: float, dpi: float = 100.0, constrained: bool = True
-) -> Figure:
-    """A figure on the Agg canvas (no display, no pyplot)."""
-    figure = Figure(
-        figsize=(width, height), dpi=dpi, layout="constrained" if constrained else None
-    )
-    FigureCanvasAgg(figure)
-    return figure
 
 
 def draw_trajectory(
@@ -99,20 +89,6 @@ def draw_trajectory(
     return figure
 
 
-def legend_circle(
-    legend: object,
-    orig_handle: object,
-    xdescent: float,
-    ydescent: float,
-    width: float,
-    height: float,
-    fontsize: float,
-) -> Circle:
-    """A disc's legend symbol: a circle in the middle of the handle's box."""
-    del legend, orig_handle, fontsize
-    return Circle((width / 2 - xdescent, height / 2 - ydescent), 0.7 * height)
-
-
 def draw_scene(
     ax: Axes, world: World, bounds: tuple[float, float, float, float]
 ) -> list[Patch | Line2D]:
@@ -135,13 +111,7 @@ def draw_scene(
             },
             zorder=8,
         )
-    ax.set_xlim(bounds[0], bounds[1])
-    ax.set_ylim(bounds[2], bounds[3])
-    ax.set_aspect("equal", adjustable="box")
-    ax.set_xlabel("x (world units)")
-    ax.set_ylabel("y (world units)")
-    ax.grid(True, color="#e5e7e9", linewidth=0.6)
-    ax.set_axisbelow(True)
+    frame_axes(ax, bounds, "world units")
     roles = {d.role for d in world.statics}
     symbols: list[Patch | Line2D] = []
     if "obstacle" in roles:
@@ -390,20 +360,6 @@ def _run_symbols(runs: Sequence[Run]) -> list[Patch | Line2D]:
     return symbols
 
 
-def figure_size(
-    bounds: tuple[float, float, float, float], rows: int
-) -> tuple[float, float]:
-    """A figure size whose axes fit the scene at equal aspect, in inches.
-
-    `rows` is the number of legend rows under the axes; 3.6 inches of width
-    are kept for the y label and the legend on the right.
-    """
-    span_x, span_y = bounds[1] - bounds[0], bounds[3] - bounds[2]
-    scale = min(AXES_WIDTH / span_x, AXES_HEIGHT / span_y)
-    width = max(6.5, span_x * scale + 3.6)
-    return width, span_y * scale + 1.1 + 0.2 * rows
-
-
 def _path_rows(runs: Sequence[Run]) -> int:
     return len(runs) if len(runs) > 1 else len(runs[0].segments)
 
@@ -430,24 +386,3 @@ def scene_bounds(
     if y1 - y0 < 1.0:
         y0, y1 = y0 - 0.5, y1 + 0.5
     return (x0, x1, y0, y1)
-
-
-def mark_motion_plans(axes: Sequence[Axes], lengths: Sequence[int]) -> None:
-    """A dotted line where each motion plan starts, numbered on the top axes.
-
-    `lengths` are the motion plans' numbers of steps, in execution order.
-    """
-    start = 0
-    for number, length in enumerate(lengths, 1):
-        for ax in axes:
-            ax.axvline(start, color="#7f8c8d", linestyle=":", linewidth=0.9)
-        axes[0].annotate(
-            str(number),
-            (start, 1.0),
-            xycoords=("data", "axes fraction"),
-            xytext=(2, 2),
-            textcoords="offset points",
-            fontsize="x-small",
-            color="#515a5a",
-        )
-        start += length

@@ -27,9 +27,8 @@ from pugu.plots.figure import (
     PATH_COLOURS,
     SENSOR_COLOUR,
     TARGET_COLOUR,
-    figure_size,
-    new_figure,
 )
+from pugu.plots.frame import figure_size, frame_axes, new_figure
 from pugu.plots.positions import Placed, PlacedRun
 
 SCENE_COLOURS = (
@@ -59,13 +58,7 @@ def draw_positions(
         _static(ax, entity, colours[entity.kind])
     for number, run in enumerate(runs):
         _draw_run(ax, run, number, by_plan=len(runs) == 1)
-    ax.set_xlim(bounds[0], bounds[1])
-    ax.set_ylim(bounds[2], bounds[3])
-    ax.set_aspect("equal", adjustable="box")
-    ax.set_xlabel("x (world frame)")
-    ax.set_ylabel("y (world frame)")
-    ax.grid(True, color="#e5e7e9", linewidth=0.6)
-    ax.set_axisbelow(True)
+    frame_axes(ax, bounds, "world frame")
     ax.legend(
         handles=_symbols(colours, primary),
         loc="upper left",

@@ -33,13 +33,8 @@ from matplotlib.figure import Figure
 
 from pugu.mind.beliefs import BeliefKey, key_text
 from pugu.plots.changes import StateRow, StateRows, state_rows
-from pugu.plots.figure import (
-    OBSTACLE_COLOUR,
-    PATH_COLOURS,
-    TARGET_COLOUR,
-    mark_motion_plans,
-    new_figure,
-)
+from pugu.plots.figure import OBSTACLE_COLOUR, PATH_COLOURS, TARGET_COLOUR
+from pugu.plots.frame import mark_motion_plans, new_figure
 from pugu.plots.world import Run
 from pugu.processing import EntityAttr
 from pugu.simulation import Step

@@ -24,7 +24,8 @@ from matplotlib.figure import Figure
 
 from pugu.kb.load import Problem
 from pugu.plans import TaskPlan
-from pugu.plots.figure import PATH_COLOURS, mark_motion_plans, new_figure
+from pugu.plots.figure import PATH_COLOURS
+from pugu.plots.frame import mark_motion_plans, new_figure
 from pugu.simulation import Step
 
 CAPTION_WIDTH = 100
