@@ -24,9 +24,8 @@ Entry points: `Sampler`, `SampleStats`, `combined`, `trace_samples`.
 from __future__ import annotations
 
 import math
-import random
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pugu.errors import PugEvaluationError
 from pugu.kb.model import Spread
@@ -37,6 +36,9 @@ from pugu.records import record
 from pugu.settings import Settings
 from pugu.trace.events import MotionSampled
 from pugu.trace.tracer import Tracer
+
+if TYPE_CHECKING:
+    import random
 
 WAIT = 20
 """Still cycles in a row after which a sampled future with perception noise
@@ -49,6 +51,8 @@ class Sampler:
     __slots__ = ("act", "angle", "dist", "random", "start_random", "still")
 
     def __init__(self, settings: Settings, index: int) -> None:
+        import random  # only a sampled run draws: planning's start-up skips it
+
         seed = f"pugu plan-seed {settings.plan_seed} sample {index}"
         self.random = random.Random(f"{seed} cycles")
         self.start_random = random.Random(f"{seed} start")

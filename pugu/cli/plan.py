@@ -16,9 +16,9 @@ from pugu.cli.options import (
     set_option,
 )
 from pugu.cli.tracing import finish, run_trace, settings_json, trace_option
+from pugu.kb.load import Problem
 from pugu.plans import PlanResult, PlanStatus, TaskPlan
 from pugu.ranking import sampled_json
-from pugu.shortfall import shortfall
 from pugu.task import plan_task
 from pugu.trace.render import (
     node_json,
@@ -67,7 +67,7 @@ def plan_command(
         result = plan_task(problem, tracer)
         finish(tracer, result.status.value, _stats(result, timed=False, limit=True))
     threshold = problem.settings.satisfaction_threshold
-    why = shortfall(problem, result)
+    why = _why(problem, result)
     if as_json:
         emit_json(
             {
@@ -140,3 +140,12 @@ def _print(result: PlanResult, threshold: float, detail: bool) -> None:
             click.echo("\n".join(outcome_lines(plan)))
         click.echo("")
     click.echo(result_summary(result))
+
+
+def _why(problem: Problem, result: PlanResult) -> list[str]:
+    """Why `result` is not solved (`pugu.shortfall`, imported only then)."""
+    if result.status is PlanStatus.SOLVED:
+        return []
+    from pugu.shortfall import shortfall  # a solved plan's start-up skips it
+
+    return shortfall(problem, result)
