@@ -2,7 +2,9 @@
 
 Seeds are the shipped rover files: each scenario with its knowledge file
 inlined (one self-contained problem text), the knowledge file alone, and
-each top-level form and rule on its own (small inputs). A `Mutation` edits
+each top-level form and rule on its own (small inputs); and the vacuum,
+drone and mooring domains' files the same way (knowledge alone, scenarios
+inlined), for what the rover's do not use. A `Mutation` edits
 the tokens of a seed: deletes, duplicates or swaps tokens, adds a stray
 parenthesis, random unicode, a huge or non-finite number, a very long atom,
 or drops an ``^attribute value`` pair (a percept missing an attribute).
@@ -122,13 +124,28 @@ class Seed:
     with_knowledge: bool
 
 
+OTHER_DOMAINS = ("vacuum", "drone", "mooring")
+"""Shipped domains whose files use what the rover's do not: declared noise
+and tolerances, constraints (``:violation``), positions, PID gains."""
+
+
 def seeds() -> list[Seed]:
-    """Every seed, small ones (single forms) last."""
+    """Every seed, small ones (single forms) last.
+
+    The rover's files, then each other domain's knowledge file and its
+    scenarios made self-contained (`OTHER_DOMAINS`), then the rover's forms.
+    """
     out = [Seed("rover", rover_text(), False)]
     for path in SCENARIOS:
         scenario = path.read_text(encoding="utf-8")
         out.append(Seed(f"{path.stem}+rover", inline(scenario), False))
         out.append(Seed(path.stem, KNOWLEDGE_LINE.sub("", scenario), True))
+    for domain in OTHER_DOMAINS:
+        knowledge = (DOMAINS_DIR / domain / f"{domain}.pug").read_text(encoding="utf-8")
+        out.append(Seed(domain, knowledge, False))
+        for path in sorted((DOMAINS_DIR / domain / "scenarios").glob("*.pug")):
+            scenario = KNOWLEDGE_LINE.sub("", path.read_text(encoding="utf-8"))
+            out.append(Seed(f"{path.stem}+{domain}", f"{knowledge}\n{scenario}", False))
     for index, form in enumerate(_forms(rover_text())):
         out.append(Seed(f"rover-form-{index}", form, False))
     return out
