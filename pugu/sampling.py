@@ -166,21 +166,35 @@ class SampleStats:
     """What K sampled futures of one candidate say.
 
     `averages` and `utilities` hold each sample's average utility and
-    utility, `steps` its states, `satisfied` how many reached the target;
-    `negative` counts, per negative-utility belief (its text), the samples
-    where it cost utility, and `sources` gives each such belief with the
-    earliest step it did so in any sample, earliest first. `score` is what
-    the planners compare: the mean average utility minus ``plan-risk``
-    standard deviations.
+    utility, `steps` its states, `reached` whether it reached the target,
+    `costly` the negative-utility beliefs (their texts) that cost it
+    utility; `satisfied` and `negative` count them over the samples, and
+    `sources` gives each such belief with the earliest step it did so in
+    any sample, earliest first. `score` is what the planners compare: the
+    mean average utility minus ``plan-risk`` standard deviations.
     """
 
     averages: tuple[float, ...]
     utilities: tuple[float, ...]
     steps: tuple[int, ...]
-    satisfied: int
-    negative: tuple[tuple[str, int], ...]
+    reached: tuple[bool, ...]
+    costly: tuple[frozenset[str], ...]
     sources: tuple[tuple[BeliefKey, int], ...] = ()
     risk: float = 0.0
+
+    @property
+    def satisfied(self) -> int:
+        """How many samples reached the target."""
+        return sum(self.reached)
+
+    @property
+    def negative(self) -> tuple[tuple[str, int], ...]:
+        """Per negative-utility belief, in how many samples it cost utility."""
+        counts: dict[str, int] = {}
+        for beliefs in self.costly:
+            for belief in beliefs:
+                counts[belief] = counts.get(belief, 0) + 1
+        return tuple(sorted(counts.items()))
 
     @property
     def count(self) -> int:
@@ -222,25 +236,29 @@ def _deviation(values: Sequence[float]) -> float:
 
 
 def combined(parts: Sequence[SampleStats]) -> SampleStats:
-    """A task plan's samples from its motion plans': sample j sums theirs.
+    """A task plan's samples from its motion plans': sample j joins theirs.
 
     Sample j of the plan is the j-th sample of each motion plan (the same
-    seeds): its utility is their sum and its average that over their states.
+    seeds): its utility is their sum, its average that over their states; it
+    reaches the plan's targets if each of them reaches its own, and its
+    costly beliefs are all of theirs. (Each motion plan's samples start from
+    its deterministic start state, so a sample's error does not carry over
+    from one motion plan to the next.)
     """
     utilities = tuple(
         math.fsum(column) for column in zip(*(p.utilities for p in parts), strict=True)
     )
     steps = tuple(sum(column) for column in zip(*(p.steps for p in parts), strict=True))
-    counts: dict[str, int] = {}
-    for part in parts:
-        for belief, count in part.negative:
-            counts[belief] = max(counts.get(belief, 0), count)
+    reached = tuple(all(c) for c in zip(*(p.reached for p in parts), strict=True))
+    costly = tuple(
+        frozenset().union(*c) for c in zip(*(p.costly for p in parts), strict=True)
+    )
     return SampleStats(
         averages=tuple(u / n for u, n in zip(utilities, steps, strict=True)),
         utilities=utilities,
         steps=steps,
-        satisfied=min(p.satisfied for p in parts),
-        negative=tuple(sorted(counts.items())),
+        reached=reached,
+        costly=costly,
         sources=tuple(s for p in parts for s in p.sources),
         risk=parts[0].risk,
     )

@@ -175,8 +175,8 @@ def sample_futures(
     averages: list[float] = []
     utilities: list[float] = []
     steps: list[int] = []
-    satisfied = 0
-    counts: dict[BeliefKey, int] = {}
+    reached: list[bool] = []
+    costly: list[frozenset[str]] = []
     first: dict[BeliefKey, int] = {}
     for index in range(problem.settings.plan_samples):
         sampler = Sampler(problem.settings, index)
@@ -200,17 +200,16 @@ def sample_futures(
         averages.append(run.average_utility)
         utilities.append(run.utility)
         steps.append(run.steps)
-        satisfied += run.satisfied
+        reached.append(run.satisfied)
         for event in run.negative:
             first[event.key] = min(first.get(event.key, event.step), event.step)
-        for key in {e.key for e in run.negative}:
-            counts[key] = counts.get(key, 0) + 1
+        costly.append(frozenset(key_text(e.key) for e in run.negative))
     return SampleStats(
         averages=tuple(averages),
         utilities=tuple(utilities),
         steps=tuple(steps),
-        satisfied=satisfied,
-        negative=tuple(sorted((key_text(k), n) for k, n in counts.items())),
+        reached=tuple(reached),
+        costly=tuple(costly),
         sources=tuple(sorted(first.items(), key=lambda pair: (pair[1], pair[0]))),
         risk=problem.settings.plan_risk,
     )

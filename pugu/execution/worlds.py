@@ -116,7 +116,9 @@ def run_in_world(
 
     With ``plan-samples`` set, its planning samples futures seeded by
     ``plan-seed`` plus `seed`, and (unless a ``plan-*-noise`` setting is
-    given) with the world's noise: the agent plans for the noise it meets.
+    given) with the rover's noise model (`noise`): in the built-in and
+    ir-sim worlds, the noise it meets; a scenario's per-attribute `profile`
+    of the knowledge world is not handed to planning yet.
 
     Raises:
         PugError: When the world cannot run the scenario or a surprise.

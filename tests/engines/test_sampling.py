@@ -185,21 +185,27 @@ def test_a_task_plan_joins_future_j_of_each_motion_plan() -> None:
         averages=(1.0, 0.5),
         utilities=(10.0, 5.0),
         steps=(10, 10),
-        satisfied=2,
-        negative=(("(a)", 1),),
+        reached=(True, False),
+        costly=(frozenset(), frozenset({"(a)"})),
     )
     two = SampleStats(
         averages=(0.0, -1.0),
         utilities=(0.0, -20.0),
         steps=(10, 20),
-        satisfied=1,
-        negative=(("(a)", 2), ("(b)", 1)),
+        reached=(False, True),
+        costly=(frozenset({"(a)", "(b)"}), frozenset()),
     )
     joined = combined([one, two])
     assert joined.utilities == (10.0, -15.0)
     assert joined.averages == (0.5, -0.5)
-    assert joined.satisfied == 1
+    # each future misses one of the two targets, so none reaches both (each
+    # motion plan alone reaches in 1 of 2); (a) costs in future 1 of the first
+    # and future 0 of the second: in both futures of the plan
+    assert joined.reached == (False, False) and joined.satisfied == 0
+    assert joined.costly == (frozenset({"(a)", "(b)"}), frozenset({"(a)"}))
     assert joined.negative == (("(a)", 2), ("(b)", 1))
+    assert (one.satisfied, two.satisfied) == (1, 1)
+    assert one.negative == (("(a)", 1),)
 
 
 def test_a_run_in_a_world_plans_for_its_seed_and_noise() -> None:
