@@ -158,6 +158,13 @@ def plot_command(
     read = [f.path for f in drawing.problem.files] + [Path(source)]
     refuse_inputs([output, animation], [*read, *([plan_path] if plan_path else [])])
     declared = declared_positions(drawing.problem)
+    if samples is not None and declared:
+        raise PugScenarioError(
+            f"cannot draw sampled futures of {name}: --samples draws them in the "
+            "rover's egocentric picture, and this scenario is drawn by its "
+            "(positions ...) declaration, which does not draw them yet: leave "
+            "out --samples"
+        )
     world = world_of(drawing.first, scene=not series and not declared)
     runs = [place_run(world, drawing.label, drawing.motions)]
     runs += [_compare_run(drawing.problem, world, text) for text in compare]

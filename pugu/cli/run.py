@@ -14,7 +14,7 @@ from pugu.cli.world_options import choose, world_file_option
 from pugu.cli.world_options import noise_option as noise_option  # re-exported
 from pugu.cli.world_options import world_option as world_option  # re-exported
 from pugu.cli.written import present, say_wrote
-from pugu.errors import PugError
+from pugu.errors import PugError, PugScenarioError
 from pugu.execution.execute import (
     CYCLE_LIMIT,
     NO_PLAN,
@@ -91,6 +91,13 @@ def run_command(
     problem = load(scenario, sets, quiet)
     refuse_inputs([output, animate], [f.path for f in problem.files])
     chosen = choose(problem, world, world_file, noise, sets)
+    if chosen.name == "knowledge" and (output is not None or animate is not None):
+        raise PugScenarioError(
+            f"cannot draw the run of {problem.name}: the run picture draws the "
+            "rover's planar world (--world builtin or irsim), and this scenario "
+            "runs in the knowledge world: draw its plan with pugu plot "
+            f"{scenario} (--series for its attributes over time)"
+        )
     if chosen.dynamics is not None:
         refuse_inputs([output, animate], [f.path for f in chosen.dynamics.files])
     changes = tuple(parse_surprise(text) for text in surprises)

@@ -152,3 +152,16 @@ def test_a_failed_run_names_its_last_divergence(
     _, err = capsys.readouterr()
     assert err.startswith("why: the goals did not hold within --cycle-limit 300 ")
     assert "(last divergence at cycle " in err and " of V1)" in err, err
+
+
+def test_the_run_picture_of_a_knowledge_world_run_is_refused_before_running(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The run picture draws the rover's planar world; a drone's run there
+    would put the robot at the origin and draw no path (found in review)."""
+    picture = tmp_path / "run.png"
+    capsys.readouterr()
+    assert main(["run", "drone/deliver", "-o", str(picture)]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and not picture.exists()
+    assert "runs in the knowledge world: draw its plan with pugu plot" in err

@@ -300,3 +300,14 @@ def test_the_readme_picture_is_what_its_documented_command_draws(
     # colours cover nearly the same pixels.
     same = ImageChops.difference(shipped, drawn).convert("L").histogram()[0]
     assert same >= 0.98 * shipped.width * shipped.height
+
+
+def test_sampled_futures_of_a_positions_picture_are_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The fan is drawn only in the rover's egocentric picture: a drone's
+    picture said it drew four futures it did not draw (found in review)."""
+    out = tmp_path / "fan.png"
+    code, _, err = run(capsys, "plot", "drone/no-fly", "--samples", "4", "-o", str(out))
+    assert code == 2 and not out.exists()
+    assert "(positions ...) declaration, which does not draw them yet" in err
