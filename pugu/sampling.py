@@ -32,6 +32,7 @@ from pugu.kb.model import Spread
 from pugu.lang.syntax import Value
 from pugu.mind.beliefs import BeliefKey, Percept
 from pugu.mind.state import EntityAttr, Percepts
+from pugu.perturb import actuated, wrapped
 from pugu.records import record
 from pugu.settings import Settings
 from pugu.trace.events import MotionSampled
@@ -95,10 +96,7 @@ class Sampler:
         if self.act == 0.0:
             return values
         return {
-            key: value
-            if value == 0.0
-            else value * (1.0 + self.random.gauss(0, self.act))
-            for key, value in values.items()
+            key: actuated(value, self.act, self.random) for key, value in values.items()
         }
 
     @property
@@ -133,7 +131,7 @@ class Sampler:
             assert isinstance(distance, float | int) and isinstance(angle, float | int)
             values = dict(percept.attrs)
             values["distance"] = max(0.0, distance + _gauss(rng, self.dist))
-            values["angle"] = _wrap(angle + _gauss(rng, self.angle))
+            values["angle"] = wrapped(angle + _gauss(rng, self.angle))
             made.append(Percept.make(percept.kind, percept.ident, values))
         return Percepts.of(made)
 
@@ -152,13 +150,6 @@ def _number(value: Value | bool, kind: str) -> float:
             f"{kind} given the symbol {value!r}: expected a number"
         )
     return float(value)
-
-
-def _wrap(angle: float) -> float:
-    """An angle brought into (-180, 180]."""
-    if -180.0 < angle <= 180.0:
-        return angle
-    return angle - 360.0 * math.floor((angle + 180.0) / 360.0)
 
 
 @record(kw_only=True)

@@ -25,6 +25,7 @@ from pugu.kb.load import Problem
 from pugu.lang.syntax import Value
 from pugu.mind.beliefs import Percept
 from pugu.mind.state import Percepts
+from pugu.perturb import actuated
 from pugu.prediction import predict
 from pugu.processing import EntityAttr, Processing, initial_percepts
 from pugu.world.environment import Place, Truth
@@ -129,9 +130,7 @@ class KnowledgeWorld:
 
     def _actuated(self, key: EntityAttr, value: float) -> float:
         deviation = self.profile.act.get((key[0], key[2]), 0.0)
-        if deviation == 0.0 or value == 0.0:
-            return value
-        return value * (1.0 + self.random.gauss(0.0, deviation))
+        return actuated(value, deviation, self.random)
 
     def apply(self, surprise: Surprise) -> None:
         """Move, change or remove an entity of the true state now."""

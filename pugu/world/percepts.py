@@ -18,6 +18,8 @@ from dataclasses import dataclass
 
 from pugu.lang.syntax import Value
 from pugu.mind.beliefs import Percept
+from pugu.perturb import actuated as perturbed
+from pugu.perturb import wrapped
 from pugu.world.noise import Noise
 
 REACH = 0.25
@@ -30,12 +32,8 @@ def number(value: Value | None) -> float:
 
 
 def wrap(angle: float) -> float:
-    """An angle brought into (-180, 180]."""
-    return (
-        angle - 360.0 * math.floor((angle + 180.0) / 360.0)
-        if angle <= -180.0 or angle > 180.0
-        else angle
-    )
+    """An angle brought into (-180, 180] (`pugu.perturb.wrapped`)."""
+    return wrapped(angle)
 
 
 def radius_of(attrs: Mapping[str, Value]) -> float:
@@ -106,11 +104,10 @@ def perceive(
 def actuated(value: float, noise: Noise, rng: random.Random) -> float:
     """A control value as executed: scaled by ``1 + N(0, noise.act)``.
 
-    No number is drawn when there is no actuation noise or the value is 0.
+    No number is drawn when there is no actuation noise or the value is 0
+    (`pugu.perturb.actuated`).
     """
-    if noise.act == 0.0 or value == 0.0:
-        return value
-    return value * (1.0 + rng.gauss(0.0, noise.act))
+    return perturbed(value, noise.act, rng)
 
 
 def gripped(held: float, rate: float, distance: float, reach: float) -> float | None:
