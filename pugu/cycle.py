@@ -65,12 +65,17 @@ def reference_cycle(
 
 
 def _seen(processing: Processing, state: State) -> State:
-    """The state controls follow: in a sampled future, perceived with noise."""
+    """The state controls follow: in a sampled future, perceived with noise.
+
+    What PID intentions remember stays with it (the agent's own memory is
+    not perceived).
+    """
     sampler = processing.sampler
     if sampler is None or not sampler.perceives:
         return state
     problem = processing.problem
-    return infer(problem.kb, sampler.seen(state.percepts), problem.settings)
+    seen = infer(problem.kb, sampler.seen(state.percepts), problem.settings)
+    return State(seen.percepts, seen.beliefs, state.memory) if state.memory else seen
 
 
 def _ends(state: State, index: int, target: Target, settings: Settings) -> bool:

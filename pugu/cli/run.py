@@ -10,9 +10,12 @@ import click
 from pugu.cli.options import emit_json, json_option, load, quiet_option, set_option
 from pugu.cli.signals import rearm_cpu_limit
 from pugu.cli.tracing import finish, run_trace, trace_option
-from pugu.cli.world_options import choose, world_file_option
-from pugu.cli.world_options import noise_option as noise_option  # re-exported
-from pugu.cli.world_options import world_option as world_option  # re-exported
+from pugu.cli.world_options import (
+    choose,
+    noise_option,
+    world_file_option,
+    world_option,
+)
 from pugu.cli.written import present, say_wrote
 from pugu.errors import PugError, PugScenarioError
 from pugu.execution.execute import (

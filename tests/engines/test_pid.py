@@ -30,13 +30,14 @@ from pugu.cycle import runner
 from pugu.execution.execute import execute
 from pugu.inference import infer
 from pugu.kb.load import load_problem
-from pugu.mind.intentions import Intention
+from pugu.mind.intentions import Intention, target_of
 from pugu.mind.pid import PidMemory, PidTerms
 from pugu.mind.semantics import changed, integrated, pid_control
 from pugu.mind.state import State
 from pugu.mind.steps import ActiveIntention
 from pugu.pid import remembered
 from pugu.processing import Processing, initial_percepts
+from pugu.simulation import sample_futures
 from pugu.task import plan_task
 
 KI, KD = 0.2, 0.5
@@ -234,3 +235,23 @@ def test_without_anti_windup_the_boat_overshoots(
     assert len(kept) == 15 and len(wound) == 34
     assert max(boat_x(s.state.percepts) for s in kept) < 3.11
     assert max(boat_x(s.state.percepts) for s in wound) == pytest.approx(4.96, abs=0.01)
+
+
+def test_a_sampled_future_keeps_what_pid_intentions_remember() -> None:
+    """With perception noise set, a future perceives each cycle's state again;
+    the boat has no ^distance or ^angle to blur, so its one future must be
+    the deterministic run. (Found in review: the state perceived again lost
+    the memory, so each cycle's integral started at 0.)"""
+    problem = mooring(plan_samples=1, plan_dist_noise=0.01)
+    plain = holding(mooring())
+    rule = problem.kb.skill("hold-pid")
+    assert rule is not None
+    intention = Intention("hold-pid", ("B1", "M1"))
+    future = sample_futures(
+        problem,
+        initial_percepts(problem),
+        [intention],
+        target_of(rule, intention.args),
+    )
+    assert future.steps == (len(plain),) and future.reached == (True,)
+    assert future.utilities == (math.fsum(u.value for s in plain for u in s.utilities),)
