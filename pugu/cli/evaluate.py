@@ -45,6 +45,7 @@ class Evaluation:
     stopped: str | None = None
     violations: int = 0
     clean: float = 0.0
+    world: str = ""  # the world the runs were in (``--world auto`` resolved)
 
 
 def evaluate(
@@ -88,6 +89,7 @@ def evaluate(
     done = max(len(results), 1)  # no run finished: every figure is 0
     return Evaluation(
         scenario=problem.name,
+        world=world,
         runs=len(results),
         success_rate=sum(r.success for r in results) / done,
         collisions=sum(r.collisions for r in results),

@@ -165,3 +165,15 @@ def test_the_run_picture_of_a_knowledge_world_run_is_refused_before_running(
     out, err = capsys.readouterr()
     assert out == "" and not picture.exists()
     assert "runs in the knowledge world: draw its plan with pugu plot" in err
+
+
+def test_each_evaluation_says_its_world(capsys: pytest.CaptureFixture[str]) -> None:
+    """`--world auto` over a knowledge-world and a rover scenario: the top
+    `world` stays `auto`, and each result names the world it ran in."""
+    args = ["evaluate", "vacuum/doorway", "rover/navigation", "--runs", "1", "--json"]
+    code, body = run_json(args, capsys)
+    assert code == 0 and body["world"] == "auto"
+    assert [(r["scenario"], r["world"]) for r in body["results"]] == [
+        ("doorway", "knowledge"),
+        ("navigation", "builtin"),
+    ]
