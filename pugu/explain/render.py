@@ -17,7 +17,8 @@ from collections.abc import Iterator
 from dataclasses import asdict
 from typing import Any
 
-from pugu.explain.answers import Comparison, Explanation, RankedPlan, succeeded
+from pugu.explain.answers import Comparison, Explanation, RankedPlan
+from pugu.explain.failures import succeeded
 from pugu.explain.motions import Alternative, MotionSearch, Repair, Sampled, Source
 from pugu.explain.render_tasks import Line, nodes_lines
 

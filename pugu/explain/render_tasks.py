@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-from pugu.explain.answers import Explanation, succeeded
+from pugu.explain.answers import Explanation
+from pugu.explain.failures import succeeded
 from pugu.explain.tasks import FORWARD, Candidate, Node, Pass
 
 Line = tuple[str, str]
