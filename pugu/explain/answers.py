@@ -91,9 +91,10 @@ class Comparison:
 
     winner: int
     loser: int
-    criterion: str  # average utility, states, skill order
+    criterion: str  # sampled score, average utility, states, skill order
     winner_value: float | None
     loser_value: float | None
+    sampled: bool = False  # the plans were compared by their sampled scores
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -298,6 +299,7 @@ def _compare(winner: RankedPlan, loser: RankedPlan) -> Comparison:
             winner_value=winner.average_utility,
             loser_value=loser.average_utility,
         )
+    sampled = winner.score is not None and loser.score is not None
     if winner.steps != loser.steps:
         return Comparison(
             winner=winner.rank,
@@ -305,6 +307,7 @@ def _compare(winner: RankedPlan, loser: RankedPlan) -> Comparison:
             criterion="states",
             winner_value=winner.steps,
             loser_value=loser.steps,
+            sampled=sampled,
         )
     return Comparison(
         winner=winner.rank,
@@ -312,4 +315,5 @@ def _compare(winner: RankedPlan, loser: RankedPlan) -> Comparison:
         criterion="skill order",
         winner_value=None,
         loser_value=None,
+        sampled=sampled,
     )

@@ -71,7 +71,7 @@ def _ranking(e: Explanation) -> Iterator[Line]:
     if len(e.plans) == 1 and e.subject is None:
         yield "", "  it is the only plan found"
     for comparison in e.comparisons:
-        yield "", f"  {_comparison(comparison)}"
+        yield "", f"  {comparison_text(comparison)}"
 
 
 def _plan(plan: RankedPlan) -> Iterator[Line]:
@@ -131,7 +131,8 @@ def _outcome(plan: RankedPlan) -> Iterator[Line]:
         )
 
 
-def _comparison(c: Comparison) -> str:
+def comparison_text(c: Comparison) -> str:
+    """Why plan `c.winner` ranks above plan `c.loser`, in a sentence."""
     lead = f"plan {c.winner} ranks above plan {c.loser}:"
     if c.criterion == "sampled score":
         return (
@@ -144,15 +145,13 @@ def _comparison(c: Comparison) -> str:
             f"{lead} higher average utility ({c.winner_value:.4f} against "
             f"{c.loser_value:.4f})"
         )
+    equal = "equal sampled score" if c.sampled else "equal average utility"
     if c.criterion == "states":
         return (
-            f"{lead} equal average utility and fewer states ({c.winner_value:g} "
+            f"{lead} {equal} and fewer states ({c.winner_value:g} "
             f"against {c.loser_value:g})"
         )
-    return (
-        f"{lead} equal average utility and states; its skills come first in the "
-        "knowledge file"
-    )
+    return f"{lead} {equal} and states; its skills come first in the knowledge file"
 
 
 def _searches(e: Explanation) -> Iterator[Line]:

@@ -158,3 +158,29 @@ def test_plot_samples_needs_a_planned_scenario(
     path = str(narrow_scenario(tmp_path))
     assert main(["plot", path, "--samples", "3", "--series"]) == 2
     assert "--samples draws the sampled futures" in capsys.readouterr().err
+
+
+def test_a_tie_on_the_sampled_score_is_worded_as_such() -> None:
+    """Sampled plans are compared by their score first: a tie is on that
+    score, not on the average utility (found in review)."""
+    from pugu.explain.answers import Comparison
+    from pugu.explain.render import comparison_text
+
+    tie = Comparison(
+        winner=1, loser=2, criterion="states", winner_value=20, loser_value=30
+    )
+    assert comparison_text(tie).startswith(
+        "plan 1 ranks above plan 2: equal average utility and fewer states"
+    )
+    sampled = Comparison(
+        winner=1,
+        loser=2,
+        criterion="states",
+        winner_value=20,
+        loser_value=30,
+        sampled=True,
+    )
+    assert comparison_text(sampled) == (
+        "plan 1 ranks above plan 2: equal sampled score and fewer states (20 "
+        "against 30)"
+    )
