@@ -33,6 +33,7 @@ from pugu.plots.frame import (
     frame_axes,
     legend_circle,
     new_figure,
+    number_badge,
 )
 from pugu.plots.labels import SENSOR_OFFSETS, place_labels
 from pugu.plots.world import ORIGIN, Disc, Frame, Pose, Run, World
@@ -251,18 +252,7 @@ def _start_mark(
     here = (frame.pose.x, frame.pose.y)
     offset = sum(1 for x, y in starts if math.hypot(x - here[0], y - here[1]) < 0.05)
     starts.append(here)
-    ax.annotate(
-        str(number),
-        (frame.pose.x, frame.pose.y),
-        xytext=(-12 - 13 * offset, 12),
-        textcoords="offset points",
-        ha="center",
-        va="center",
-        fontsize="x-small",
-        color=colour,
-        bbox={"boxstyle": "circle,pad=0.2", "fc": "white", "ec": colour, "lw": 1.0},
-        zorder=6,
-    )
+    number_badge(ax, here, number, colour, offset)
 
 
 def _robot_discs(ax: Axes, world: World, run: Run, colour: str) -> None:

@@ -88,3 +88,25 @@ def mark_motion_plans(axes: Sequence[Axes], lengths: Sequence[int]) -> None:
             color="#515a5a",
         )
         start += length
+
+
+def number_badge(
+    ax: Axes, at: tuple[float, float], number: int, colour: str, shift: int = 0
+) -> None:
+    """A motion plan's number in a small circle up and left of `at`.
+
+    `shift` moves it a further badge's width left (past earlier badges at
+    the same place).
+    """
+    ax.annotate(
+        str(number),
+        at,
+        xytext=(-12 - 13 * shift, 12),
+        textcoords="offset points",
+        ha="center",
+        va="center",
+        fontsize="x-small",
+        color=colour,
+        bbox={"boxstyle": "circle,pad=0.2", "fc": "white", "ec": colour, "lw": 1.0},
+        zorder=6,
+    )

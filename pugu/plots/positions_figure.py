@@ -28,7 +28,7 @@ from pugu.plots.figure import (
     SENSOR_COLOUR,
     TARGET_COLOUR,
 )
-from pugu.plots.frame import figure_size, frame_axes, new_figure
+from pugu.plots.frame import figure_size, frame_axes, new_figure, number_badge
 from pugu.plots.positions import Placed, PlacedRun
 
 SCENE_COLOURS = (
@@ -130,24 +130,9 @@ def _draw_run(ax: Axes, run: PlacedRun, number: int, by_plan: bool) -> None:
                 zorder=3.5 - 0.1 * number,
             )
             if by_plan and length:
-                _start_mark(ax, mover, start, index + 1, colour)
+                number_badge(ax, (mover.xs[start], mover.ys[start]), index + 1, colour)
         edge = "black" if by_plan else PATH_COLOURS[number % len(PATH_COLOURS)]
         _mover_discs(ax, mover, edge)
-
-
-def _start_mark(ax: Axes, mover: Placed, step: int, number: int, colour: str) -> None:
-    ax.annotate(
-        str(number),
-        (mover.xs[step], mover.ys[step]),
-        xytext=(-12, 12),
-        textcoords="offset points",
-        ha="center",
-        va="center",
-        fontsize="x-small",
-        color=colour,
-        bbox={"boxstyle": "circle,pad=0.2", "fc": "white", "ec": colour, "lw": 1.0},
-        zorder=6,
-    )
 
 
 def _mover_discs(ax: Axes, mover: Placed, colour: str) -> None:
